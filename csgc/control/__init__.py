@@ -1,0 +1,1 @@
+"""csgc.control layer (see DESIGN.md)."""

@@ -1,0 +1,1 @@
+"""csgc.estimators layer (see DESIGN.md)."""

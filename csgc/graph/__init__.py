@@ -1,0 +1,1 @@
+"""csgc.graph layer (see DESIGN.md)."""

@@ -1,0 +1,1 @@
+"""csgc.runtime layer (see DESIGN.md)."""

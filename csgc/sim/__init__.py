@@ -1,0 +1,1 @@
+"""csgc.sim layer (see DESIGN.md)."""

@@ -1,0 +1,1 @@
+"""csgc.spec layer (see DESIGN.md)."""

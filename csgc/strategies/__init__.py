@@ -1,0 +1,1 @@
+"""csgc.strategies layer (see DESIGN.md)."""
