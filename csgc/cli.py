@@ -1,0 +1,308 @@
+"""The ``csgc`` command line.
+
+Light commands (``validate``, ``compile``, ``graph``, ``schema``, ``strategies``) import
+only the spec, graph and compiler layers; MuJoCo and PlaCo are imported inside ``run``
+alone, so validating task files in CI stays fast.
+
+Exit codes: 0 success, 2 invalid input (diagnostics printed as FILE:LINE:COL), 1 internal
+error (no traceback unless ``--debug``), 3 a task failed at run time.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from enum import Enum
+from pathlib import Path
+from typing import Callable, List, Optional, TypeVar
+
+import typer
+from rich.console import Console
+
+app = typer.Typer(
+    name="csgc",
+    help="Describe humanoid object manipulation by contact states, compile it into Contact "
+    "States Graphs, and execute it.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+graph_app = typer.Typer(help="Export the Contact States Graphs of a task file.",
+                        no_args_is_help=True)
+app.add_typer(graph_app, name="graph")
+
+EXIT_OK, EXIT_INTERNAL, EXIT_INVALID, EXIT_TASK_FAILED = 0, 1, 2, 3
+
+_state = {"debug": False}
+out = Console(highlight=False, soft_wrap=True)
+err = Console(stderr=True, highlight=False, soft_wrap=True)
+
+T = TypeVar("T")
+
+SetOption = typer.Option(
+    None, "--set", metavar="PATH=VALUE",
+    help="Override a field after loading, value read as YAML; repeatable "
+    "(e.g. --set objects.basket.sim.mass_kg=5.3, --set tasks.0.objective.hinge_deg=60).",
+)
+
+
+class DiagFormat(str, Enum):
+    text = "text"
+    json = "json"
+    github = "github"
+
+
+class GraphFormat(str, Enum):
+    dot = "dot"
+    json = "json"
+    mermaid = "mermaid"
+    svg = "svg"
+    png = "png"
+
+
+@app.callback()
+def _main(debug: bool = typer.Option(False, "--debug", help="Show tracebacks of internal errors.")
+          ) -> None:
+    _state["debug"] = debug
+
+
+def _guarded(fn: Callable[[], T]) -> T:
+    """Run a command body: SpecError -> diagnostics + exit 2; other errors -> exit 1."""
+    from csgc.spec.diagnostics import SpecError, format_text
+
+    try:
+        return fn()
+    except SpecError as exc:
+        for d in exc.diagnostics:
+            err.print(format_text(d), markup=False)
+        n = sum(1 for d in exc.diagnostics if d.level == "error")
+        err.print(f"{n} error{'s' if n != 1 else ''}", style="bold red")
+        raise typer.Exit(EXIT_INVALID)
+    except typer.Exit:
+        raise
+    except KeyboardInterrupt:
+        err.print("interrupted")
+        raise typer.Exit(130)
+    except Exception as exc:  # noqa: BLE001 - the CLI's last line of defence
+        if _state["debug"]:
+            raise
+        err.print(f"internal error: {type(exc).__name__}: {exc} (run with --debug for the "
+                  "traceback, and please report it)", markup=False)
+        raise typer.Exit(EXIT_INTERNAL)
+
+
+def _usage_error(message: str, hint: str | None = None) -> None:
+    err.print(f"error: {message}", markup=False)
+    if hint:
+        err.print(f"  hint: {hint}", markup=False)
+    raise typer.Exit(EXIT_INVALID)
+
+
+@app.command()
+def validate(
+    files: List[Path] = typer.Argument(..., help="Task files to check."),
+    fmt: DiagFormat = typer.Option(DiagFormat.text, "--format", help="Diagnostics format."),
+    sets: Optional[List[str]] = SetOption,
+) -> None:
+    """Check task files (schema, references, graphs, strategies); for CI and pre-commit."""
+
+    def body() -> None:
+        from csgc.compiler import CompileContext, compile_file
+        from csgc.spec.diagnostics import SpecError, format_github, format_text, to_json
+
+        ctx = CompileContext.default()
+        all_diags, results = [], []
+        for f in files:
+            try:
+                plan = compile_file(f, sets or (), ctx)
+                results.append({"file": str(f), "ok": True,
+                                "tasks": len(plan.tasks),
+                                "phases": sum(len(t.phases) for t in plan.tasks)})
+            except SpecError as exc:
+                all_diags.extend(exc.diagnostics)
+                results.append({"file": str(f), "ok": False,
+                                "diagnostics": [to_json(d) for d in exc.diagnostics]})
+        if fmt is DiagFormat.json:
+            out.print_json(json.dumps({"ok": not all_diags, "files": results}))
+        else:
+            render = format_github if fmt is DiagFormat.github else format_text
+            for d in all_diags:
+                (out if fmt is DiagFormat.github else err).print(render(d), markup=False)
+            if fmt is DiagFormat.text:
+                for r in results:
+                    if r["ok"]:
+                        err.print(f"{r['file']}: ok ({r['tasks']} tasks, {r['phases']} phases)",
+                                  markup=False)
+        if all_diags:
+            raise typer.Exit(EXIT_INVALID)
+
+    _guarded(body)
+
+
+@app.command("compile")
+def compile_cmd(
+    file: Path = typer.Argument(..., help="Task file."),
+    output: Optional[Path] = typer.Option(None, "-o", "--output", help="Write the plan JSON here."),
+    as_json: bool = typer.Option(False, "--json", help="Print the plan JSON on stdout."),
+    sets: Optional[List[str]] = SetOption,
+) -> None:
+    """Compile a task file into a Plan: one CSG per task with a strategy on every phase."""
+
+    def body() -> None:
+        from csgc.atomic_write import write_atomic
+        from csgc.compiler import compile_file
+
+        plan = compile_file(file, sets or ())
+        text = json.dumps(plan.to_json_dict(), indent=2, sort_keys=False) + "\n"
+        if output:
+            write_atomic(output, text)
+        if as_json:
+            sys.stdout.write(text)
+            return
+        _print_plan_summary(plan)
+        if output:
+            err.print(f"plan written to {output}", markup=False)
+
+    _guarded(body)
+
+
+def _print_plan_summary(plan) -> None:
+    from rich.table import Table
+
+    table = Table(title=f"{plan.source} — robot {plan.robot}", title_justify="left")
+    for col in ("task", "object", "primitives", "phases", "arcs", "strategies"):
+        table.add_column(col)
+    for t in plan.tasks:
+        prims = ", ".join(f"{p['arms']}-arm {p['type']}" for p in t.primitives)
+        strategies = sorted({p.strategy for p in t.phases if p.strategy})
+        table.add_row(t.name, t.object, prims, str(len(t.phases)), str(len(t.arcs)),
+                      ", ".join(strategies))
+    out.print(table)
+
+
+@graph_app.command("export")
+def graph_export(
+    file: Path = typer.Argument(..., help="Task file."),
+    task: Optional[str] = typer.Option(None, "--task", help="Only this task (default: all)."),
+    fmt: GraphFormat = typer.Option(GraphFormat.dot, "--format", help="Output format."),
+    output: Optional[Path] = typer.Option(
+        None, "-o", "--output",
+        help="Output file; with several tasks, a folder receiving <task>.<format>."),
+    sets: Optional[List[str]] = SetOption,
+) -> None:
+    """Export CSGs as DOT, JSON or Mermaid; SVG/PNG through Graphviz when installed."""
+
+    def body() -> None:
+        from csgc.atomic_write import write_atomic
+        from csgc.compiler import compile_file
+        from csgc.graph import export
+
+        plan = compile_file(file, sets or ())
+        tasks = list(plan.tasks)
+        if task is not None:
+            names = [t.name for t in tasks]
+            if task not in names:
+                import difflib
+
+                close = difflib.get_close_matches(task, names, n=1)
+                _usage_error(f"no task '{task}' in {file}",
+                             (f"did you mean '{close[0]}'? " if close else "")
+                             + f"tasks: {', '.join(names)}")
+            tasks = [plan.task(task)]
+        rendered = {t.name: _render_graph(export, t.graph(), fmt) for t in tasks}
+        binary = fmt in (GraphFormat.svg, GraphFormat.png)
+        if output is None:
+            if binary:
+                _usage_error(f"--format {fmt.value} writes binary data", "give -o FILE")
+            if fmt is GraphFormat.json:
+                doc = next(iter(rendered.values())) if len(rendered) == 1 else rendered
+                sys.stdout.write(json.dumps(doc, indent=2) + "\n")
+            else:
+                sys.stdout.write("\n".join(rendered.values()))
+            return
+        if len(rendered) == 1:
+            write_atomic(output, _as_payload(next(iter(rendered.values()))))
+            err.print(f"wrote {output}", markup=False)
+            return
+        for name, data in rendered.items():
+            target = output / f"{name}.{fmt.value}"
+            write_atomic(target, _as_payload(data))
+            err.print(f"wrote {target}", markup=False)
+
+    _guarded(body)
+
+
+def _render_graph(export, g, fmt: GraphFormat):
+    if fmt is GraphFormat.dot:
+        return export.to_dot(g)
+    if fmt is GraphFormat.json:
+        return export.to_json(g)
+    if fmt is GraphFormat.mermaid:
+        return export.to_mermaid(g)
+    return export.render(export.to_dot(g), fmt.value)
+
+
+def _as_payload(data) -> str | bytes:
+    if isinstance(data, (bytes, str)):
+        return data
+    return json.dumps(data, indent=2) + "\n"
+
+
+@app.command()
+def schema(
+    output: Optional[Path] = typer.Option(None, "-o", "--output", help="Write the schema here."),
+) -> None:
+    """Print the JSON Schema of the task file (for yaml-language-server and editors)."""
+
+    def body() -> None:
+        from csgc.atomic_write import write_atomic
+        from csgc.spec.schema import task_file_json_schema
+
+        text = json.dumps(task_file_json_schema(), indent=2) + "\n"
+        if output:
+            write_atomic(output, text)
+            err.print(f"wrote {output}", markup=False)
+        else:
+            sys.stdout.write(text)
+
+    _guarded(body)
+
+
+@app.command()
+def strategies(
+    as_json: bool = typer.Option(False, "--json", help="Machine-readable output."),
+    plugins: bool = typer.Option(False, "--plugins",
+                                 help="Also load strategies from installed entry points."),
+) -> None:
+    """List the registered Manipulation Strategies and the phases they serve."""
+
+    def body() -> None:
+        from csgc.strategies import REGISTRY, load_entry_point_strategies
+        from csgc.strategies.registry import strategy_table
+
+        if plugins:
+            load_entry_point_strategies()
+        rows = strategy_table(REGISTRY)
+        if as_json:
+            sys.stdout.write(json.dumps(rows, indent=2) + "\n")
+            return
+        from rich.table import Table
+
+        table = Table(title="Manipulation Strategies", title_justify="left")
+        for col in ("name", "family", "serves", "outcomes", "estimators", "behaviour"):
+            table.add_column(col)
+        for r in rows:
+            table.add_row(r["name"], r["family"], "\n".join(r["serves"]),
+                          ", ".join(r["outcomes"]), ", ".join(r["estimators"]),
+                          "implemented" if r["implemented"] else "declared only")
+        out.print(table)
+
+    _guarded(body)
+
+
+def main() -> None:  # pragma: no cover - console entry point
+    app()
+
+
+if __name__ == "__main__":  # pragma: no cover
+    main()

@@ -1,0 +1,234 @@
+"""The compiler: a validated task file + the primitive library -> a frozen :class:`Plan`.
+
+For every task it builds the Contact States Graph from the task's primitives (ordered by
+priority), binds a Manipulation Strategy from the registry to every phase, and checks
+statically:
+
+- every phase has exactly one strategy that serves it;
+- every arc's outcome label is an outcome its phase's strategy can return;
+- every phase is reachable from ``start`` and ``final`` is reachable from every phase;
+- every fault names a phase the task's graph has.
+
+All problems of a file are reported together as :class:`~csgc.spec.diagnostics.Diagnostic`
+located in the task file (file:line:col), raised as one
+:class:`~csgc.spec.diagnostics.SpecError`. Imports nothing heavy (no MuJoCo, no PlaCo).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Sequence
+
+import networkx as nx
+
+from csgc.graph.generate import PrimitiveRequest, build_csg
+from csgc.graph.primitives import PrimitiveLibrary
+from csgc.plan import ArcPlan, PhasePlan, Plan, SimulationSetup, TaskPlan
+from csgc.spec.diagnostics import Diagnostic, SpecError
+from csgc.spec.loader import LoadedTaskFile, load_task_file
+from csgc.spec.references import check_references
+from csgc.strategies import REGISTRY, StrategyRegistry, StrategyRegistryError
+
+_BOUND_KINDS = ("steady", "transition")
+
+
+@dataclass
+class CompileContext:
+    """What the compiler compiles against (defaults: the bundled library, all strategies)."""
+
+    library: PrimitiveLibrary
+    registry: StrategyRegistry
+    known_robots: Sequence[str]
+
+    @classmethod
+    def default(cls) -> "CompileContext":
+        from csgc.paths import primitives_dir
+        from csgc.robots import list_robots
+
+        return cls(PrimitiveLibrary.load(primitives_dir()), REGISTRY, list_robots())
+
+
+def load_checked(path: str | Path, overrides: Sequence[str] = (),
+                 ctx: CompileContext | None = None) -> LoadedTaskFile:
+    """Load a task file and check its references (robot, primitives, arms)."""
+    ctx = ctx or CompileContext.default()
+    loaded = load_task_file(path, overrides)
+    diags = check_references(loaded, ctx.library.allowed_arms(), ctx.known_robots)
+    if any(d.level == "error" for d in diags):
+        raise SpecError(diags)
+    return loaded
+
+
+def compile_file(path: str | Path, overrides: Sequence[str] = (),
+                 ctx: CompileContext | None = None) -> Plan:
+    """Load, validate and compile ``path``; raises SpecError with every problem found."""
+    ctx = ctx or CompileContext.default()
+    return compile_loaded(load_checked(path, overrides, ctx), ctx)
+
+
+def compile_loaded(loaded: LoadedTaskFile, ctx: CompileContext) -> Plan:
+    """Compile an already validated task file."""
+    model = loaded.model
+    diags: list[Diagnostic] = []
+    tasks: list[TaskPlan] = []
+    for ti, task in enumerate(model.tasks):
+        requests = _requests(task)
+        graph = build_csg(task.name, requests, ctx.library)
+        where = ("tasks", ti, "primitives")
+        phases = _bind(loaded, graph, ctx.registry, where, diags)
+        diags.extend(_check_arcs(loaded, graph, phases, where))
+        diags.extend(_check_connectivity(loaded, graph, where))
+        arcs = tuple(
+            ArcPlan(source=u, target=v, outcome=data["outcome"])
+            for u, v, data in sorted(graph.edges(data=True), key=_edge_order)
+        )
+        tasks.append(TaskPlan(
+            name=task.name,
+            object=task.object,
+            primitives=tuple(dataclasses.asdict(r) for r in requests),
+            objective=task.objective.model_dump(mode="json", exclude_none=True),
+            phases=tuple(phases[n] for n in graph.nodes),
+            arcs=arcs,
+        ))
+    diags.extend(_check_faults(loaded, {t.name: t for t in tasks}))
+    if any(d.level == "error" for d in diags):
+        raise SpecError(diags)
+    return Plan(
+        source=str(loaded.path),
+        robot=model.robot,
+        objects={name: _known(obj) for name, obj in model.objects.items()},
+        tasks=tuple(tasks),
+        simulation=SimulationSetup(
+            objects_truth={name: _truth(obj) for name, obj in model.objects.items()},
+            faults=tuple(f.model_dump(mode="json", exclude_none=True) for f in model.faults),
+        ),
+        settings=_settings(model),
+    )
+
+
+def _requests(task: Any) -> list[PrimitiveRequest]:
+    """The task's primitives as graph requests, priority order (ties: file order)."""
+    indexed = list(enumerate(task.primitives))
+    default = {id(p): i + 1 for i, p in indexed}
+    ordered = sorted(indexed, key=lambda ip: (ip[1].priority if ip[1].priority is not None
+                                              else default[id(ip[1])], ip[0]))
+    return [
+        PrimitiveRequest(type=p.type, arms=p.arms, hand=p.hand,
+                         priority=p.priority if p.priority is not None else i + 1)
+        for i, p in ordered
+    ]
+
+
+def _bind(loaded: LoadedTaskFile, graph: nx.MultiDiGraph, registry: StrategyRegistry,
+          where: tuple, diags: list[Diagnostic]) -> dict[str, PhasePlan]:
+    phases: dict[str, PhasePlan] = {}
+    for name, attrs in graph.nodes(data=True):
+        node = {**attrs, "name": name}
+        strategy = None
+        if node.get("kind") in _BOUND_KINDS:
+            try:
+                strategy = registry.resolve(node)
+            except StrategyRegistryError as exc:
+                diags.append(_diag(loaded, where, str(exc),
+                                   "add a strategy serving this phase (see `csgc strategies`)"))
+        phases[name] = PhasePlan(
+            name=name,
+            kind=node["kind"],
+            key=node.get("key"),
+            states=tuple(node.get("states") or ()),
+            role=node.get("role"),
+            primitive=node.get("primitive"),
+            primitive_index=node.get("primitive_index"),
+            arms=node.get("arms"),
+            hand=node.get("hand"),
+            strategy=strategy.name if strategy else None,
+            estimators=tuple(strategy.estimators) if strategy else (),
+            outcomes=tuple(sorted(strategy.outcomes)) if strategy else (),
+        )
+    return phases
+
+
+def _check_arcs(loaded: LoadedTaskFile, graph: nx.MultiDiGraph,
+                phases: dict[str, PhasePlan], where: tuple) -> list[Diagnostic]:
+    diags = []
+    for u, v, data in graph.edges(data=True):
+        phase = phases[u]
+        if phase.kind not in _BOUND_KINDS or phase.strategy is None:
+            continue
+        if data["outcome"] not in phase.outcomes:
+            diags.append(_diag(
+                loaded, where,
+                f"arc '{u}' --{data['outcome']}--> '{v}' cannot be taken: strategy "
+                f"'{phase.strategy}' of phase '{u}' never returns '{data['outcome']}' "
+                f"(its outcomes: {', '.join(phase.outcomes)})",
+                "declare the outcome on the strategy or bind another strategy",
+            ))
+    return diags
+
+
+def _check_connectivity(loaded: LoadedTaskFile, graph: nx.MultiDiGraph,
+                        where: tuple) -> list[Diagnostic]:
+    diags = []
+    nodes = set(graph.nodes)
+    unreachable = nodes - nx.descendants(graph, "start") - {"start"}
+    for n in sorted(unreachable):
+        diags.append(_diag(loaded, where, f"phase '{n}' is not reachable from 'start'",
+                           "a primitive file or heuristic leaves this phase without an entry arc"))
+    stuck = nodes - nx.ancestors(graph, "final") - {"final"}
+    for n in sorted(stuck):
+        diags.append(_diag(loaded, where, f"'final' is not reachable from phase '{n}'",
+                           "every phase needs a path to 'final' (dead end or closed loop)"))
+    return diags
+
+
+def _check_faults(loaded: LoadedTaskFile, tasks: dict[str, TaskPlan]) -> list[Diagnostic]:
+    diags = []
+    for fi, fault in enumerate(loaded.model.faults):
+        task = tasks.get(fault.task)
+        if task is None or fault.phase is None:
+            continue  # unknown task names are reported by the spec layer
+        names = [p.name for p in task.phases]
+        if fault.phase not in names:
+            close = difflib.get_close_matches(fault.phase, names, n=1)
+            hint = (f"did you mean '{close[0]}'? " if close else "") + \
+                f"phases of task '{task.name}': {', '.join(names)}"
+            diags.append(_diag(loaded, ("faults", fi, "phase"),
+                               f"task '{task.name}' has no phase '{fault.phase}'", hint))
+    return diags
+
+
+def _diag(loaded: LoadedTaskFile, path: tuple, message: str, hint: str | None) -> Diagnostic:
+    line, col = loaded.locate(path)
+    return Diagnostic(level="error", file=str(loaded.path), line=line, col=col,
+                      yaml_path=_yaml_path(path), message=message, hint=hint)
+
+
+def _yaml_path(path: tuple) -> str:
+    out = ""
+    for part in path:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+    return out
+
+
+def _edge_order(edge: tuple) -> tuple:
+    u, v, data = edge
+    return (u, data["outcome"], v)
+
+
+def _known(obj: Any) -> dict[str, Any]:
+    """The robot-visible part of an object model (everything but ``sim``)."""
+    known = obj.known_model()
+    return known.model_dump(mode="json") if hasattr(known, "model_dump") else dict(known)
+
+
+def _truth(obj: Any) -> dict[str, Any]:
+    sim = getattr(obj, "sim", None)
+    return sim.model_dump(mode="json", exclude_none=True) if sim is not None else {}
+
+
+def _settings(model: Any) -> dict[str, Any]:
+    run = getattr(model, "run", None)
+    return run.model_dump(mode="json") if run is not None else {}
