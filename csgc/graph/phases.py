@@ -20,7 +20,7 @@ Manipulation Strategy if the phase is the same".
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, fields
 from typing import Any, Literal, Sequence
 
 from csgc.graph.contact_states import StateLabel, parse_state_label
@@ -121,8 +121,6 @@ class Phase:
         primitive_index: position of the primitive in priority order, 0-based.
         arms: ``single`` or ``dual``.
         hand: ``left``/``right`` for a single-arm primitive whose hand is fixed.
-        group: the ``<arms>-<type>[#n]`` prefix of the primitive's phases (also set when
-            the names are bare), used to draw one cluster per primitive.
     """
 
     name: str
@@ -134,7 +132,6 @@ class Phase:
     primitive_index: int | None = None
     arms: str | None = None
     hand: str | None = None
-    group: str | None = None
 
     def attributes(self) -> dict[str, Any]:
         """The fields as a plain dict (the node attributes in the graph)."""
@@ -142,7 +139,10 @@ class Phase:
 
     @classmethod
     def from_attributes(cls, attributes: dict[str, Any]) -> "Phase":
-        """Rebuild a phase from node attributes (lists are accepted for ``states``)."""
-        data = dict(attributes)
-        data["states"] = tuple(data.get("states", ()))
+        """Rebuild a phase from node attributes (lists are accepted for ``states``).
+
+        Attributes that are not Phase fields (e.g. a bound strategy) are ignored.
+        """
+        data = {f.name: attributes[f.name] for f in fields(cls) if f.name in attributes}
+        data["states"] = tuple(data.get("states") or ())
         return cls(**data)
