@@ -1,0 +1,210 @@
+"""Resistance force and moment of a pushed object (cart) from the hands (Nozawa et al. 2012).
+
+While pushing an object over the floor in quasi-steady motion, the hands' horizontal
+forces balance the floor's resistance (friction, rolling resistance). With the object's
+planar motion observed through the hands (no hand-object slip: the object moves as the
+hands' midpoint ``o`` and turns as the hand-to-hand heading ``psi``)::
+
+    f_par = (sum_i f_i) . v_hat   = F_r + m a_par        (along the motion direction)
+    m_z   = sum_i ((p_i - o) x f_i + n_i) . up  = M_r + I psi_ddot
+
+``F_r`` (N) is the resistance force magnitude and ``M_r`` (N m) the resistance moment
+about the vertical axis through ``o`` (or through ``p_world_ref`` when given). The
+object's velocity and acceleration come from a local quadratic fit of the hand
+trajectory over a sliding window (``window_s``); the force and moment of the window's
+centre sample are paired with them. Samples with a speed below ``min_speed_m_s`` are
+excluded (static friction, start and stop transients). The inertial terms ``m`` and
+``I`` are fitted jointly (with a weak ridge towards 0, so steady-only data reduce to the
+mean), which removes the acceleration transients' bias.
+
+Signs: ``resistance_force_n`` is the magnitude (>= 0 when the hands push against the
+resistance). ``resistance_moment_nm`` is the steady vertical moment (world ``up``) that
+the hands apply about the reference axis to keep the motion, i.e. minus the moment of
+the environment's resistance about that axis. ``resistance_force_world_n`` is the
+environment's resistance force vector (horizontal, world), i.e. minus the hands' steady
+force.
+
+The running estimate accumulates normal equations (O(1) memory beyond the window) and
+gives standard errors from the residual variance (white-noise assumption).
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from typing import Any
+
+import numpy as np
+
+from .base import Estimator, EstimatorInputError, as_hand_array, finite_or_none, unit
+from .filtering import polyfit_derivatives
+from .registry import register
+
+
+class _LinearFit2:
+    """Running least squares of y = b0 + b1 x with a ridge on b1, and standard errors."""
+
+    def __init__(self, ridge: float) -> None:
+        self.ridge = float(ridge)
+        self.AtA = np.zeros((2, 2))
+        self.Atb = np.zeros(2)
+        self.btb = 0.0
+        self.n = 0
+
+    def add(self, x: float, y: float) -> None:
+        a = np.array([1.0, x])
+        self.AtA += np.outer(a, a)
+        self.Atb += a * y
+        self.btb += y * y
+        self.n += 1
+
+    def solve(self) -> tuple[np.ndarray, np.ndarray]:
+        """(coefficients (2,), standard errors (2,)); NaN if no data."""
+        if self.n == 0:
+            return np.full(2, math.nan), np.full(2, math.inf)
+        M = self.AtA + np.diag([0.0, self.ridge * self.n])
+        beta = np.linalg.solve(M, self.Atb)
+        rss = self.btb - 2.0 * beta @ self.Atb + beta @ self.AtA @ beta
+        if self.n <= 2:
+            return beta, np.full(2, math.inf)
+        sigma2 = max(rss, 0.0) / (self.n - 2)
+        cov = sigma2 * np.linalg.inv(M)
+        return beta, np.sqrt(np.maximum(np.diag(cov), 0.0))
+
+
+@register("resistance")
+class ResistanceEstimator(Estimator):
+    """Resistance force (N) and moment (N m) while pushing, with standard errors.
+
+    Args:
+        window_s: duration of the sliding window used to differentiate the hand
+            trajectory, s (the estimate lags by half of it).
+        min_speed_m_s: samples slower than this are excluded, m/s.
+        min_samples: samples needed before ``ready``.
+        fit_inertia: fit ``F = F_r + m a`` (True) or average the gated samples (False).
+        accel_ridge: ridge on the inertial coefficient, (m/s^2)^2 per sample; the fitted
+            mass shrinks to 0 when the acceleration varies much less than sqrt(ridge).
+        up: world vertical.
+    """
+
+    def __init__(
+        self,
+        window_s: float = 0.4,
+        min_speed_m_s: float = 0.03,
+        min_samples: int = 50,
+        fit_inertia: bool = True,
+        accel_ridge: float = 1e-4,
+        up=(0.0, 0.0, 1.0),
+    ) -> None:
+        super().__init__()
+        if window_s <= 0:
+            raise ValueError("window_s must be > 0")
+        self.window_s = float(window_s)
+        self.min_speed_m_s = float(min_speed_m_s)
+        self.min_samples = int(min_samples)
+        self.fit_inertia = bool(fit_inertia)
+        self.accel_ridge = float(accel_ridge) if fit_inertia else 1e12
+        self.up = unit(up, "up")
+        self.reset()
+
+    def reset(self) -> None:
+        super().reset()
+        self._buf: deque[tuple[float, np.ndarray, float, np.ndarray, float]] = deque()
+        self._force_fit = _LinearFit2(self.accel_ridge)
+        self._moment_fit = _LinearFit2(self.accel_ridge)
+        self._sum_F_h = np.zeros(3)
+        self._sum_a_h = np.zeros(3)
+        self._psi_unwrapped: float | None = None
+        self.last_speed_m_s = math.nan
+
+    def _horizontal(self, v: np.ndarray) -> np.ndarray:
+        return v - np.outer(v @ self.up, self.up) if v.ndim == 2 else v - (v @ self.up) * self.up
+
+    def _heading(self, p: np.ndarray) -> float:
+        """Unwrapped heading (rad) of the first-to-last hand vector about ``up``; 0 for one hand."""
+        if p.shape[0] < 2:
+            return 0.0
+        d = self._horizontal(p[-1] - p[0])
+        e1 = unit(self._horizontal(np.array([1.0, 0.0, 0.0]) if abs(self.up[0]) < 0.9 else np.array([0.0, 1.0, 0.0])))
+        e2 = np.cross(self.up, e1)
+        psi = math.atan2(float(d @ e2), float(d @ e1))
+        if self._psi_unwrapped is not None:
+            psi = self._psi_unwrapped + math.remainder(psi - self._psi_unwrapped, 2 * math.pi)
+        self._psi_unwrapped = psi
+        return psi
+
+    def update(self, t: float, p_world_hands, f_world_on_object, n_world_on_object=None, p_world_ref=None) -> None:
+        """One tick.
+
+        Args:
+            t: time, s.
+            p_world_hands: (k, 3) hand sensor points, m, world (controller kinematics).
+            f_world_on_object: (k, 3) forces the hands apply to the object, N, world.
+            n_world_on_object: (k, 3) moments about the sensor points, N m, world (None: 0).
+            p_world_ref: (3,) point of the object's vertical axis for the moment, m,
+                world; None: the hands' midpoint.
+        """
+        self._advance_time(t)
+        p = as_hand_array(p_world_hands, (3,), "p_world_hands")
+        f = as_hand_array(f_world_on_object, (3,), "f_world_on_object")
+        n = np.zeros_like(f) if n_world_on_object is None else as_hand_array(n_world_on_object, (3,), "n_world_on_object")
+        if not (p.shape == f.shape == n.shape):
+            raise EstimatorInputError("p_world_hands, f_world_on_object, n_world_on_object disagree in shape")
+        o = p.mean(axis=0)
+        ref = o if p_world_ref is None else np.asarray(p_world_ref, dtype=float).reshape(3)
+        F_h = self._horizontal(f.sum(axis=0))
+        m_z = float((np.cross(p - ref, f).sum(axis=0) + n.sum(axis=0)) @ self.up)
+        self._buf.append((float(t), o, self._heading(p), F_h, m_z))
+        while self._buf and float(t) - self._buf[0][0] > self.window_s:
+            self._buf.popleft()
+        if len(self._buf) < 5 or self._buf[-1][0] - self._buf[0][0] < 0.8 * self.window_s:
+            return
+        ts = np.array([b[0] for b in self._buf])
+        t_c = 0.5 * (ts[0] + ts[-1])
+        i_c = int(np.argmin(np.abs(ts - t_c)))
+        t_c = ts[i_c]
+        pos = np.array([b[1] for b in self._buf])
+        psi = np.array([b[2] for b in self._buf])
+        _, v, a = polyfit_derivatives(ts, pos, t_c, degree=2)
+        _, _, psi_dd = polyfit_derivatives(ts, psi, t_c, degree=2)
+        v_h, a_h = self._horizontal(v), self._horizontal(a)
+        speed = float(np.linalg.norm(v_h))
+        self.last_speed_m_s = speed
+        if speed < self.min_speed_m_s:
+            return
+        v_hat = v_h / speed
+        _, _, _, F_c, m_c = self._buf[i_c]
+        self._force_fit.add(float(a_h @ v_hat), float(F_c @ v_hat))
+        self._moment_fit.add(float(psi_dd), m_c)
+        self._sum_F_h += F_c
+        self._sum_a_h += a_h
+
+    @property
+    def n_samples(self) -> int:
+        return self._force_fit.n
+
+    @property
+    def ready(self) -> bool:
+        return self._force_fit.n >= self.min_samples
+
+    def estimate(self) -> dict[str, Any]:
+        """Keys: ``resistance_force_n``, ``resistance_force_se_n``, ``resistance_moment_nm``,
+        ``resistance_moment_se_nm``, ``resistance_force_world_n``, ``object_mass_fit_kg``,
+        ``object_inertia_fit_kgm2``, ``n_samples``."""
+        (F_r, m_fit), (F_se, _) = self._force_fit.solve()
+        (M_r, I_fit), (M_se, _) = self._moment_fit.solve()
+        n = self._force_fit.n
+        if n:
+            F_world = -(self._sum_F_h - m_fit * self._sum_a_h) / n
+        else:
+            F_world = np.full(3, math.nan)
+        return {
+            "resistance_force_n": finite_or_none(F_r),
+            "resistance_force_se_n": finite_or_none(F_se),
+            "resistance_moment_nm": finite_or_none(M_r),
+            "resistance_moment_se_nm": finite_or_none(M_se),
+            "resistance_force_world_n": [finite_or_none(x) for x in F_world],
+            "object_mass_fit_kg": finite_or_none(m_fit),
+            "object_inertia_fit_kgm2": finite_or_none(I_fit),
+            "n_samples": n,
+        }
