@@ -1,0 +1,129 @@
+"""Hand impedance (admittance) control: force error -> hand trajectory modification.
+
+Each hand gets a virtual mass-spring-damper per world axis,
+
+    M * x'' + D * x' + K * x = f_meas - f_ref,
+
+where ``f_meas`` is the measured wrist force (N, world frame, force applied ON the robot
+by the environment) and ``f_ref`` the reference force the strategy wants the environment
+to apply on the hand. ``x`` (m, world frame) is added to the nominal hand position. In
+steady state ``x = (f_meas - f_ref) / K``: the hand yields with the configured stiffness.
+
+The ODE is discretised exactly (zero-order hold on the force, matrix exponential), so the
+update is stable for any time step and any positive gains.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import expm
+
+from csgc.control.errors import InvalidControllerInput
+
+
+@dataclass(frozen=True)
+class ImpedanceGains:
+    """Per-axis admittance gains, world axes (x, y, z).
+
+    Attributes:
+        stiffness_n_per_m: K per axis (N/m); ``inf`` makes the axis rigid (no motion).
+        damping_ratio: D = 2 * ratio * sqrt(K * M) per axis (dimensionless).
+        virtual_mass_kg: M per axis (kg).
+        max_displacement_m: the displacement is clipped to this norm per axis (m).
+    """
+
+    stiffness_n_per_m: tuple[float, float, float] = (1000.0, 1000.0, 1000.0)
+    damping_ratio: float = 1.0
+    virtual_mass_kg: float = 2.0
+    max_displacement_m: float = 0.15
+
+    @staticmethod
+    def uniform(stiffness_n_per_m: float, **kw: float) -> "ImpedanceGains":
+        k = float(stiffness_n_per_m)
+        return ImpedanceGains(stiffness_n_per_m=(k, k, k), **kw)
+
+
+def _zoh_msd(k: float, d: float, m: float, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """Exact discretisation of x'' = (u - d x' - k x)/m; returns (Ad 2x2, Bd 2)."""
+    a = np.array([[0.0, 1.0], [-k / m, -d / m]])
+    b = np.array([0.0, 1.0 / m])
+    aug = np.zeros((3, 3))
+    aug[:2, :2] = a
+    aug[:2, 2] = b
+    e = expm(aug * dt)
+    return e[:2, :2].copy(), e[:2, 2].copy()
+
+
+class HandAdmittance:
+    """Discrete-time admittance of one hand (three independent world axes).
+
+    Args:
+        dt: control period (s).
+        gains: :class:`ImpedanceGains`.
+    """
+
+    def __init__(self, dt: float, gains: ImpedanceGains | None = None) -> None:
+        if dt <= 0:
+            raise InvalidControllerInput(f"dt must be positive, got {dt}")
+        self.dt = float(dt)
+        self._x = np.zeros(3)
+        self._v = np.zeros(3)
+        self.set_gains(gains or ImpedanceGains())
+
+    @property
+    def gains(self) -> ImpedanceGains:
+        return self._gains
+
+    def set_gains(self, gains: ImpedanceGains) -> None:
+        """Change gains on line; the current displacement and velocity are kept."""
+        ks = np.asarray(gains.stiffness_n_per_m, dtype=float)
+        if ks.shape != (3,) or np.any(ks < 0) or gains.virtual_mass_kg <= 0:
+            raise InvalidControllerInput(f"invalid impedance gains {gains}")
+        self._gains = gains
+        self._rigid = ~np.isfinite(ks)
+        self._ad = np.zeros((3, 2, 2))
+        self._bd = np.zeros((3, 2))
+        m = gains.virtual_mass_kg
+        for i, k in enumerate(ks):
+            if self._rigid[i]:
+                continue
+            d = 2.0 * gains.damping_ratio * np.sqrt(max(k, 1e-9) * m)
+            if k == 0.0:  # pure damper: choose a damping as if K = 100 N/m
+                d = 2.0 * gains.damping_ratio * np.sqrt(100.0 * m)
+            self._ad[i], self._bd[i] = _zoh_msd(k, d, m, self.dt)
+        self._x[self._rigid] = 0.0
+        self._v[self._rigid] = 0.0
+
+    def reset(self) -> None:
+        self._x[:] = 0.0
+        self._v[:] = 0.0
+
+    @property
+    def displacement(self) -> np.ndarray:
+        """Current hand position modification (m, world), shape (3,)."""
+        return self._x.copy()
+
+    def shift(self, delta_world: np.ndarray) -> None:
+        """Move the spring's rest point: the displacement becomes ``x - delta``.
+
+        Used by the footstep modifier when the walking path absorbs part of the hand
+        motion (the hand's absolute target stays where it was).
+        """
+        self._x = self._x - np.asarray(delta_world, dtype=float)
+        self._x[self._rigid] = 0.0
+
+    def update(self, f_meas_world: np.ndarray, f_ref_world: np.ndarray) -> np.ndarray:
+        """Advance one period with the force error; returns the displacement (m, world)."""
+        err = np.asarray(f_meas_world, dtype=float) - np.asarray(f_ref_world, dtype=float)
+        x_new = self._ad[:, 0, 0] * self._x + self._ad[:, 0, 1] * self._v + self._bd[:, 0] * err
+        v_new = self._ad[:, 1, 0] * self._x + self._ad[:, 1, 1] * self._v + self._bd[:, 1] * err
+        lim = self._gains.max_displacement_m
+        clipped = np.abs(x_new) > lim
+        x_new = np.clip(x_new, -lim, lim)
+        v_new[clipped] = 0.0
+        x_new[self._rigid] = 0.0
+        v_new[self._rigid] = 0.0
+        self._x, self._v = x_new, v_new
+        return self._x.copy()

@@ -1,0 +1,187 @@
+"""Timing of a walk: support phases, the footstep ZMP reference and swing-foot motion.
+
+A walk from standing feet through footsteps ``s_1..s_n`` is the phase sequence
+
+    DS_0 (ZMP: feet middle -> stance foot of step 1), SS_1 (swing s_1), DS_1, SS_2, ...,
+    SS_n, DS_end (ZMP -> middle of the final feet)
+
+with the ZMP reference at the stance sole centre during single support and moving
+linearly between soles during double support. World frame, z up, ground at z = 0.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from csgc.control.footsteps import LEFT, RIGHT, Footstep, rot2, wrap_angle
+
+
+@dataclass(frozen=True)
+class GaitTiming:
+    """Durations (s) and swing height (m)."""
+
+    single_support_s: float = 0.6
+    double_support_s: float = 0.2
+    start_shift_s: float = 0.6
+    end_shift_s: float = 0.8
+    swing_height_m: float = 0.05
+
+
+@dataclass(frozen=True)
+class Phase:
+    """One support phase. ``swing`` is None in double support."""
+
+    t_start: float
+    t_end: float
+    zmp_start: np.ndarray
+    zmp_end: np.ndarray
+    swing: str | None = None
+    swing_from: Footstep | None = None
+    swing_to: Footstep | None = None
+    step_index: int = -1  # index in the footstep list of the step being made/just made
+
+
+def _smooth(t: np.ndarray | float) -> np.ndarray | float:
+    return t * t * t * (10.0 + t * (-15.0 + 6.0 * t))
+
+
+class WalkingSchedule:
+    """Phases of one walk, queried by time.
+
+    Args:
+        left, right: standing feet at ``t0``.
+        steps: footsteps to make, in order.
+        t0: start time (s); timing: :class:`GaitTiming`.
+    """
+
+    def __init__(
+        self,
+        left: Footstep,
+        right: Footstep,
+        steps: list[Footstep],
+        t0: float,
+        timing: GaitTiming = GaitTiming(),
+    ) -> None:
+        self.timing = timing
+        self.t0 = float(t0)
+        self.start_feet = {LEFT: left, RIGHT: right}
+        self.steps = list(steps)
+        self.phases: list[Phase] = []
+        self._build()
+
+    # ------------------------------------------------------------------ building
+    def _build(self) -> None:
+        tm = self.timing
+        feet = dict(self.start_feet)
+        t = self.t0
+        mid = (feet[LEFT].xy + feet[RIGHT].xy) / 2.0
+        self.phases = []
+        if not self.steps:
+            self.phases.append(Phase(t, t + 1e-3, mid, mid))
+            self.t_end = t
+            return
+        zmp = mid
+        for i, step in enumerate(self.steps):
+            stance = RIGHT if step.side == LEFT else LEFT
+            stance_xy = feet[stance].xy
+            dur = tm.start_shift_s if i == 0 else tm.double_support_s
+            self.phases.append(Phase(t, t + dur, zmp, stance_xy, step_index=i - 1))
+            t += dur
+            self.phases.append(
+                Phase(t, t + tm.single_support_s, stance_xy, stance_xy, step.side,
+                      feet[step.side], step, step_index=i)
+            )
+            t += tm.single_support_s
+            feet[step.side] = step
+            zmp = stance_xy
+        final_mid = (feet[LEFT].xy + feet[RIGHT].xy) / 2.0
+        self.phases.append(Phase(t, t + tm.end_shift_s, zmp, final_mid,
+                                 step_index=len(self.steps) - 1))
+        self.t_end = t + tm.end_shift_s
+        self.final_feet = feet
+
+    def replace_future_steps(self, t_now: float, new_steps: list[Footstep]) -> None:
+        """Replace the footsteps whose swing starts after ``t_now`` (same count & sides)."""
+        first = self.first_future_step(t_now)
+        if first is None:
+            return
+        if len(new_steps) != len(self.steps) - first:
+            raise ValueError("replace_future_steps must keep the number of steps")
+        self.steps = self.steps[:first] + list(new_steps)
+        self._build()
+
+    def first_future_step(self, t_now: float) -> int | None:
+        """Index of the first footstep whose swing has not started at ``t_now``."""
+        for ph in self.phases:
+            if ph.swing is not None and ph.t_start > t_now:
+                return ph.step_index
+        return None
+
+    # ------------------------------------------------------------------- queries
+    def phase_at(self, t: float) -> Phase:
+        if t <= self.phases[0].t_start:
+            return self.phases[0]
+        for ph in self.phases:
+            if t < ph.t_end:
+                return ph
+        return self.phases[-1]
+
+    def finished(self, t: float) -> bool:
+        return t >= self.t_end
+
+    def zmp_reference(self, times: np.ndarray) -> np.ndarray:
+        """ZMP reference (len(times), 2) world (m); held constant outside the walk."""
+        tb = [self.phases[0].t_start]
+        pb = [self.phases[0].zmp_start]
+        for ph in self.phases:
+            tb.append(ph.t_end)
+            pb.append(ph.zmp_end)
+        tb_a = np.asarray(tb)
+        pb_a = np.asarray(pb)
+        times = np.asarray(times, dtype=float)
+        return np.stack([np.interp(times, tb_a, pb_a[:, 0]), np.interp(times, tb_a, pb_a[:, 1])],
+                        axis=1)
+
+    def feet_at(self, t: float) -> tuple[dict[str, np.ndarray], str | None]:
+        """World 4x4 sole poses of both feet at ``t`` and the swinging side (or None)."""
+        feet = dict(self.start_feet)
+        swing_side = None
+        T_swing = None
+        for ph in self.phases:
+            if ph.swing is None:
+                continue
+            if t >= ph.t_end:
+                feet[ph.swing] = ph.swing_to
+            elif t >= ph.t_start:
+                swing_side = ph.swing
+                tau = (t - ph.t_start) / (ph.t_end - ph.t_start)
+                T_swing = self._swing_pose(ph.swing_from, ph.swing_to, tau)
+                break
+            else:
+                break
+        out = {side: fs.T_world_sole() for side, fs in feet.items()}
+        if swing_side is not None:
+            out[swing_side] = T_swing
+        return out, swing_side
+
+    def planar_feet_at(self, t: float) -> dict[str, Footstep]:
+        """Planar poses of the feet that are (or were last) on the ground at ``t``."""
+        feet = dict(self.start_feet)
+        for ph in self.phases:
+            if ph.swing is not None and t >= ph.t_end:
+                feet[ph.swing] = ph.swing_to
+        return feet
+
+    def _swing_pose(self, a: Footstep, b: Footstep, tau: float) -> np.ndarray:
+        tau = float(np.clip(tau, 0.0, 1.0))
+        s = _smooth(np.clip((tau - 0.1) / 0.8, 0.0, 1.0))
+        xy = a.xy + s * (b.xy - a.xy)
+        yaw = a.yaw + s * wrap_angle(b.yaw - a.yaw)
+        z = self.timing.swing_height_m * 16.0 * tau * tau * (1.0 - tau) ** 2
+        T = np.eye(4)
+        T[:2, :2] = rot2(yaw)
+        T[:2, 3] = xy
+        T[2, 3] = z
+        return T

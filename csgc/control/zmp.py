@@ -1,0 +1,182 @@
+"""Zero Moment Point: measured from foot wrenches, and modelled with hand forces.
+
+Frames: world, z up, the ground (ZMP plane) at ``z = ground_z``. Forces are the ones
+applied ON the robot (by the ground, by the object at the hands).
+
+Model with hand forces (Harada et al. 2003), point-mass robot of mass ``M`` at COM ``c``
+with horizontal COM acceleration ``a`` and hand forces ``f_i`` applied at ``h_i``
+(heights measured from the ZMP plane), wrist torques ``t_i``:
+
+    p_x = (M g c_x - M c_z a_x + sum(h_iz f_ix - h_ix f_iz + t_iy)) / (M g - sum f_iz)
+    p_y = (M g c_y - M c_z a_y + sum(h_iz f_iy - h_iy f_iz - t_ix)) / (M g - sum f_iz)
+
+Without hand forces this is the cart-table ZMP ``c - c_z a / g``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+
+GRAVITY = 9.81
+
+
+def zmp_from_foot_wrenches(
+    wrenches: Sequence[np.ndarray],
+    T_world_sensors: Sequence[np.ndarray],
+    ground_z: float = 0.0,
+    min_normal_force_n: float = 20.0,
+) -> tuple[np.ndarray | None, float]:
+    """Measured ZMP from 6-axis foot sensors.
+
+    Args:
+        wrenches: per foot, ``[fx, fy, fz, tx, ty, tz]`` in the sensor frame (N, N m),
+            the wrench applied ON the robot at the sensor origin.
+        T_world_sensors: per foot, 4x4 pose of the sensor frame in the world (m).
+        ground_z: height of the ZMP plane (m).
+        min_normal_force_n: below this total vertical force there is no ZMP (flight).
+
+    Returns:
+        (zmp_xy (2,) world or None, total vertical force fz (N)).
+    """
+    f_tot = np.zeros(3)
+    m_tot = np.zeros(3)  # moment about the world point (0, 0, ground_z)
+    for w, T in zip(wrenches, T_world_sensors):
+        R = T[:3, :3]
+        p = T[:3, 3] - np.array([0.0, 0.0, ground_z])
+        f = R @ np.asarray(w[:3], dtype=float)
+        tau = R @ np.asarray(w[3:6], dtype=float)
+        f_tot += f
+        m_tot += np.cross(p, f) + tau
+    fz = float(f_tot[2])
+    if fz < min_normal_force_n:
+        return None, fz
+    return np.array([-m_tot[1] / fz, m_tot[0] / fz]), fz
+
+
+def _hand_terms(
+    hand_points: np.ndarray, hand_forces: np.ndarray, hand_torques: np.ndarray | None,
+    ground_z: float,
+) -> tuple[np.ndarray, float]:
+    """(moment-like numerator terms (2,), total vertical hand force) of the Harada ZMP."""
+    h = np.atleast_2d(np.asarray(hand_points, dtype=float)).copy()
+    f = np.atleast_2d(np.asarray(hand_forces, dtype=float))
+    h[:, 2] -= ground_z
+    nx = np.sum(h[:, 2] * f[:, 0] - h[:, 0] * f[:, 2])
+    ny = np.sum(h[:, 2] * f[:, 1] - h[:, 1] * f[:, 2])
+    if hand_torques is not None:
+        t = np.atleast_2d(np.asarray(hand_torques, dtype=float))
+        nx += np.sum(t[:, 1])
+        ny -= np.sum(t[:, 0])
+    return np.array([nx, ny]), float(np.sum(f[:, 2]))
+
+
+def zmp_with_hand_forces(
+    com: np.ndarray,
+    com_acc: np.ndarray,
+    mass_kg: float,
+    hand_points: np.ndarray,
+    hand_forces: np.ndarray,
+    hand_torques: np.ndarray | None = None,
+    ground_z: float = 0.0,
+    g: float = GRAVITY,
+) -> np.ndarray:
+    """Total ZMP (world xy, m) of the point-mass robot pushed at its hands (formula above).
+
+    Args:
+        com: COM position (3,) world (m); com_acc: horizontal COM acceleration (2 or 3,) m/s^2.
+        hand_points: (n, 3) application points (m); hand_forces: (n, 3) forces on robot (N);
+        hand_torques: (n, 3) torques on robot (N m) or None.
+    """
+    c = np.asarray(com, dtype=float)
+    a = np.asarray(com_acc, dtype=float)[:2]
+    cz = c[2] - ground_z
+    num_h, fz = _hand_terms(hand_points, hand_forces, hand_torques, ground_z)
+    mg = mass_kg * g
+    return (mg * c[:2] - mass_kg * cz * a + num_h) / (mg - fz)
+
+
+class HandForceZmpCompensation:
+    """Affine map from the wanted total ZMP to the cart-table (gravity+inertia) ZMP.
+
+    With hand forces held constant, the total ZMP equals ``p_ref`` when the cart-table
+    ZMP follows ``p_gi = scale * p_ref + offset``; ``scale = (M g - F_z) / (M g)`` and
+    ``offset = -numerator_hands / (M g)``. The preview controller is fed ``p_gi``.
+    A backward force ``F < 0`` at height ``h`` gives ``offset_x = -h F / (M g) > 0``:
+    the COM leans into the push.
+    """
+
+    def __init__(self, scale: float = 1.0, offset: np.ndarray | None = None) -> None:
+        self.scale = float(scale)
+        self.offset = np.zeros(2) if offset is None else np.asarray(offset, dtype=float)
+
+    @staticmethod
+    def from_hand_forces(
+        mass_kg: float,
+        hand_points: np.ndarray,
+        hand_forces: np.ndarray,
+        hand_torques: np.ndarray | None = None,
+        ground_z: float = 0.0,
+        g: float = GRAVITY,
+    ) -> "HandForceZmpCompensation":
+        num_h, fz = _hand_terms(hand_points, hand_forces, hand_torques, ground_z)
+        mg = mass_kg * g
+        return HandForceZmpCompensation((mg - fz) / mg, -num_h / mg)
+
+    def apply(self, p_ref_total: np.ndarray) -> np.ndarray:
+        """Cart-table ZMP reference (..., 2) for the wanted total ZMP (..., 2)."""
+        return self.scale * np.asarray(p_ref_total) + self.offset
+
+
+def support_polygon_margin(point_xy: np.ndarray, polygon_xy: np.ndarray) -> float:
+    """Signed distance (m) from a point to the edges of a convex polygon.
+
+    Positive inside (distance to the nearest edge), negative outside. ``polygon_xy`` is
+    (n, 2) in counter-clockwise order.
+    """
+    p = np.asarray(point_xy, dtype=float)
+    poly = np.asarray(polygon_xy, dtype=float)
+    a = poly
+    b = np.roll(poly, -1, axis=0)
+    e = b - a
+    n = np.stack([e[:, 1], -e[:, 0]], axis=1)  # outward normal for CCW polygons
+    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    signed = np.einsum("ij,ij->i", p - a, n)  # > 0 outside that edge
+    if np.all(signed <= 0):
+        return float(-np.max(signed))
+    # outside: distance to the polygon boundary
+    d = []
+    for ai, ei in zip(a, e):
+        t = np.clip(np.dot(p - ai, ei) / np.dot(ei, ei), 0.0, 1.0)
+        d.append(np.linalg.norm(p - (ai + t * ei)))
+    return -float(min(d))
+
+
+def convex_hull_ccw(points_xy: np.ndarray) -> np.ndarray:
+    """Convex hull (counter-clockwise, monotone chain) of 2-D points, shape (m, 2)."""
+    pts = sorted(set(map(tuple, np.round(np.asarray(points_xy, dtype=float), 12))))
+    if len(pts) <= 2:
+        return np.array(pts)
+
+    def cross(o, a, b):
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    lower: list = []
+    for p in pts:
+        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
+            lower.pop()
+        lower.append(p)
+    upper: list = []
+    for p in reversed(pts):
+        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0:
+            upper.pop()
+        upper.append(p)
+    return np.array(lower[:-1] + upper[:-1])
+
+
+def foot_corners_world(T_world_sole: np.ndarray, length_m: float, width_m: float) -> np.ndarray:
+    """The four sole corners (4, 2) in world xy for a sole frame at the sole centre."""
+    hx, hy = length_m / 2.0, width_m / 2.0
+    local = np.array([[hx, hy, 0, 1], [-hx, hy, 0, 1], [-hx, -hy, 0, 1], [hx, -hy, 0, 1.0]])
+    return (T_world_sole @ local.T).T[:, :2]
