@@ -1,0 +1,340 @@
+"""Robot descriptions: ``robots/<name>/robot.yaml`` loaded into a validated ``RobotDescription``.
+
+Pure Python (pydantic, pyyaml, pathlib): importing this module never loads MuJoCo or PlaCo,
+so the spec/graph/compiler layers may use it to check that a task file's robot exists.
+
+A robot folder holds one model file (a URDF without a floating joint; PlaCo adds its own
+free-flyer and ``csgc.sim.robot`` adds a MuJoCo free joint) and a ``robot.yaml`` naming:
+
+- ``frames``: the URDF frames the controller uses (trunk, feet at the sole centre with z up,
+  hand grasp frames, IMU frame);
+- ``joint_names``: the actuated body joints, in the order of every joint vector in csgc
+  (``SensorFrame.q``, joint targets);
+- ``hands``: per hand, its finger joints with their open and fully closed angles;
+- ``grasp_references``: per hand, the reference finger postures ``success`` (stopped on a
+  handle of ``handle_diameter_m``), ``fail1`` (closed on air, fully closed) and ``fail2``
+  (stopped early, on the handle's edge with the fingertips), used to classify a grasp by
+  the nearest reference posture (paper Fig. 9);
+- ``sensors``: force/torque sensor mount bodies and frames, IMU body;
+- ``gains``: joint servo gains by joint group;
+- ``standing``: the standing posture (knees pre-bent) and the resulting trunk height.
+
+All angles in radians, lengths in metres, gains in N m/rad and N m s/rad.
+"""
+
+from __future__ import annotations
+
+import fnmatch
+import math
+from pathlib import Path
+from typing import Literal
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from csgc.paths import robots_dir
+
+HAND_NAMES = ("left_hand", "right_hand")
+FOOT_NAMES = ("left_foot", "right_foot")
+WRENCH_SENSOR_NAMES = ("left_hand", "right_hand", "left_foot", "right_foot")
+GRASP_REFERENCE_NAMES = ("success", "fail1", "fail2")
+
+
+class RobotDescriptionError(ValueError):
+    """A robot folder or its robot.yaml is missing or invalid; the message names the file."""
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Frames(_Strict):
+    """URDF frame names (links) the controller and simulator use."""
+
+    trunk: str
+    left_foot: str = Field(description="sole centre of the left foot, z up")
+    right_foot: str
+    left_hand: str = Field(description="grasp point between the fingers (see hand_frame_axes)")
+    right_hand: str
+    imu: str
+    hand_frame_axes: str = Field(
+        default="x: approach (palm to fingertips), y: handle axis, z: closing direction toward the thumb",
+        description="documentation of the hand frame convention",
+    )
+
+
+class WrenchSensor(_Strict):
+    """A 6-axis force/torque sensor between ``body`` (the measured side) and its parent.
+
+    ``frame`` is the URDF frame at the sensor's measuring point (same pose as ``body``'s
+    origin). Readings are the wrench the environment applies on the robot beyond the sensor,
+    in the sensor frame: [fx, fy, fz, tx, ty, tz] (N, N m), torque about the sensor origin.
+    """
+
+    body: str
+    frame: str
+
+
+class ImuSensor(_Strict):
+    body: str
+    frame: str
+
+
+class Sensors(_Strict):
+    wrench: dict[str, WrenchSensor]
+    imu: ImuSensor
+
+    @model_validator(mode="after")
+    def _all_wrench_sensors(self) -> "Sensors":
+        missing = set(WRENCH_SENSOR_NAMES) - set(self.wrench)
+        if missing:
+            raise ValueError(f"sensors.wrench must define {sorted(missing)}")
+        return self
+
+
+class Hand(_Strict):
+    """Finger joints of one hand, each with its own actuator and encoder."""
+
+    joints: list[str] = Field(min_length=2)
+    open: list[float]
+    closed: list[float] = Field(description="fully closed on air (the finger servo target when grasping)")
+
+    @model_validator(mode="after")
+    def _lengths(self) -> "Hand":
+        if not (len(self.open) == len(self.closed) == len(self.joints)):
+            raise ValueError("hands.<hand>.open/closed must have one angle per finger joint")
+        return self
+
+
+class HandGeometry(_Strict):
+    """Jaw geometry of the two-sided hand, in the hand plane (used to compute grasp references).
+
+    Each jaw is a capsule of ``finger_radius_m`` hinged at ``hinge_offset_m`` from the grasp
+    axis; at angle 0 it points along the approach direction; positive angles close it.
+    The grasp point (handle centre of a good grasp) lies ``hinge_to_grasp_m`` beyond the
+    hinge line along the approach direction.
+    """
+
+    hinge_offset_m: float = Field(gt=0)
+    hinge_to_grasp_m: float = Field(gt=0)
+    finger_length_m: float = Field(gt=0)
+    finger_radius_m: float = Field(gt=0)
+
+
+class GroupGains(_Strict):
+    """Joint servo gains for the joints matching ``joints`` (fnmatch patterns)."""
+
+    joints: list[str]
+    kp: float = Field(gt=0, description="N m/rad")
+    kv: float = Field(ge=0, description="N m s/rad")
+    armature: float = Field(ge=0, description="kg m^2 (reflected rotor inertia)")
+    damping: float = Field(default=0.0, ge=0, description="passive joint damping, N m s/rad")
+
+
+class Gains(_Strict):
+    groups: dict[str, GroupGains]
+
+
+class Standing(_Strict):
+    posture: dict[str, float] = Field(description="joint angles; joints not listed are 0")
+    trunk_height_m: float = Field(gt=0, description="trunk frame height above the floor in this posture")
+
+
+class FootSize(_Strict):
+    length_m: float = Field(gt=0)
+    width_m: float = Field(gt=0)
+
+
+class _RobotYaml(_Strict):
+    name: str
+    urdf: str
+    license: str
+    frames: Frames
+    joint_names: list[str] = Field(min_length=1)
+    hands: dict[str, Hand]
+    hand_geometry: HandGeometry
+    handle_diameter_m: float = Field(gt=0, description="the handle diameter the success reference is for")
+    grasp_references: dict[str, dict[str, list[float]]]
+    sensors: Sensors
+    gains: Gains
+    standing: Standing
+    foot: FootSize
+
+
+class RobotDescription(_Strict):
+    """A validated robot: everything in robot.yaml plus resolved paths.
+
+    Joint vectors everywhere in csgc follow ``joint_names``. Hand finger vectors follow
+    ``hands[hand].joints``.
+    """
+
+    name: str
+    folder: Path
+    urdf_path: Path
+    license: str
+    frames: Frames
+    joint_names: tuple[str, ...]
+    hands: dict[str, Hand]
+    hand_geometry: HandGeometry
+    handle_diameter_m: float
+    grasp_references: dict[str, dict[str, tuple[float, ...]]]
+    sensors: Sensors
+    gains: Gains
+    standing: Standing
+    foot: FootSize
+
+    @property
+    def hand_joint_names(self) -> tuple[str, ...]:
+        """All finger joints, hand by hand in ``HAND_NAMES`` order."""
+        return tuple(j for h in HAND_NAMES for j in self.hands[h].joints)
+
+    def gains_for(self, joint: str) -> GroupGains:
+        """The gain group whose patterns match ``joint`` (first match in file order)."""
+        for group in self.gains.groups.values():
+            if any(fnmatch.fnmatchcase(joint, pat) for pat in group.joints):
+                return group
+        raise KeyError(f"robot {self.name!r}: no gain group matches joint {joint!r}")
+
+    def standing_q(self) -> list[float]:
+        """Standing joint angles in ``joint_names`` order (rad)."""
+        return [float(self.standing.posture.get(j, 0.0)) for j in self.joint_names]
+
+
+def jaw_contact_angle(geometry: HandGeometry, handle_radius_m: float, handle_depth_m: float | None = None) -> float:
+    """Jaw angle (rad) at which a jaw first touches a handle cylinder centred on the grasp axis.
+
+    Planar model in the hand plane: hinge H at lateral ``d`` (hinge_offset), handle centre C
+    on the axis at depth ``a`` beyond the hinge line (default: the grasp point). A jaw at angle
+    θ is the segment from H along u = (cos θ, -sin θ) (axial, lateral). It touches the
+    handle when the distance from C to the jaw line equals r + ρ (handle + finger radius):
+    d cos θ - a sin θ = r + ρ, i.e. θ = acos((r+ρ)/√(a²+d²)) - atan2(a, d), provided the
+    foot of the perpendicular lies on the jaw (0 ≤ a cos θ + d sin θ ≤ L).
+    """
+    d = geometry.hinge_offset_m
+    a = geometry.hinge_to_grasp_m if handle_depth_m is None else handle_depth_m
+    rho = handle_radius_m + geometry.finger_radius_m
+    reach = math.hypot(a, d)
+    if rho >= d:
+        raise ValueError("handle too thick: it does not fit between the open jaws")
+    theta = math.acos(rho / reach) - math.atan2(a, d)
+    along = a * math.cos(theta) + d * math.sin(theta)
+    if not 0.0 <= along <= geometry.finger_length_m:
+        raise ValueError(f"contact point {along:.4f} m along the jaw is off the jaw")
+    return theta
+
+
+def jaw_tip_contact_angle(geometry: HandGeometry, handle_radius_m: float) -> float:
+    """Jaw angle (rad) at which the fingertip rests on a handle centred on the grasp axis.
+
+    This is the 'caught on the edge' posture (``fail2``): the handle sits beyond the grasp
+    point, so only the jaw tips reach it. With the tip at distance L along the jaw and the
+    handle r + ρ inward from it, the handle centre is on the axis when
+    L sin θ + (r + ρ) cos θ = d, i.e. θ = asin(d / √(L² + (r+ρ)²)) - atan2(r+ρ, L).
+    """
+    d = geometry.hinge_offset_m
+    length = geometry.finger_length_m
+    rho = handle_radius_m + geometry.finger_radius_m
+    return math.asin(d / math.hypot(length, rho)) - math.atan2(rho, length)
+
+
+def _read_yaml(path: Path) -> dict:
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise RobotDescriptionError(f"{path}: cannot read robot description ({exc})") from exc
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise RobotDescriptionError(f"{path}: not valid YAML: {exc}") from exc
+    if not isinstance(data, dict):
+        raise RobotDescriptionError(f"{path}: expected a mapping at the top level, got {type(data).__name__}")
+    return data
+
+
+def _format_validation(path: Path, exc: ValidationError) -> str:
+    lines = [f"{path}: invalid robot description ({exc.error_count()} error(s))"]
+    for err in exc.errors():
+        where = ".".join(str(p) for p in err["loc"]) or "<top>"
+        lines.append(f"  {where}: {err['msg']}")
+    return "\n".join(lines)
+
+
+def _check_consistency(path: Path, raw: _RobotYaml) -> None:
+    problems: list[str] = []
+    if len(set(raw.joint_names)) != len(raw.joint_names):
+        problems.append("joint_names: duplicate names")
+    for hand in HAND_NAMES:
+        if hand not in raw.hands:
+            problems.append(f"hands: missing {hand!r}")
+            continue
+        refs = raw.grasp_references.get(hand)
+        if refs is None:
+            problems.append(f"grasp_references: missing {hand!r}")
+            continue
+        for ref in GRASP_REFERENCE_NAMES:
+            if ref not in refs:
+                problems.append(f"grasp_references.{hand}: missing {ref!r}")
+            elif len(refs[ref]) != len(raw.hands[hand].joints):
+                problems.append(f"grasp_references.{hand}.{ref}: expected {len(raw.hands[hand].joints)} angles")
+        extra = set(refs) - set(GRASP_REFERENCE_NAMES)
+        if extra:
+            problems.append(f"grasp_references.{hand}: unknown references {sorted(extra)}")
+        overlap = set(raw.hands[hand].joints) & set(raw.joint_names)
+        if overlap:
+            problems.append(f"hands.{hand}.joints: {sorted(overlap)} also listed in joint_names")
+    unknown = set(raw.standing.posture) - set(raw.joint_names)
+    if unknown:
+        problems.append(f"standing.posture: unknown joints {sorted(unknown)}")
+    all_joints = list(raw.joint_names) + [j for h in raw.hands.values() for j in h.joints]
+    for joint in all_joints:
+        if not any(fnmatch.fnmatchcase(joint, p) for g in raw.gains.groups.values() for p in g.joints):
+            problems.append(f"gains: no group matches joint {joint!r}")
+    if problems:
+        raise RobotDescriptionError(f"{path}: inconsistent robot description:\n  " + "\n  ".join(problems))
+
+
+def load_robot(name_or_path: str | Path) -> RobotDescription:
+    """Load a robot by name (a folder of ``csgc.paths.robots_dir()``) or by path.
+
+    ``name_or_path`` may be a robot name (``"hrp2box"``), a robot folder, or a robot.yaml
+    file. Raises ``RobotDescriptionError`` naming the file and what was expected.
+    """
+    candidate = Path(name_or_path)
+    if candidate.is_file():
+        yaml_path = candidate
+    elif candidate.is_dir():
+        yaml_path = candidate / "robot.yaml"
+    elif "/" not in str(name_or_path) and (robots_dir() / str(name_or_path)).is_dir():
+        yaml_path = robots_dir() / str(name_or_path) / "robot.yaml"
+    else:
+        known = ", ".join(list_robots()) or "none"
+        raise RobotDescriptionError(
+            f"{name_or_path}: no such robot (expected a folder of {robots_dir()} with a robot.yaml, "
+            f"or a path to one; known robots: {known})"
+        )
+    yaml_path = yaml_path.resolve()
+    data = _read_yaml(yaml_path)
+    try:
+        raw = _RobotYaml.model_validate(data)
+    except ValidationError as exc:
+        raise RobotDescriptionError(_format_validation(yaml_path, exc)) from None
+    _check_consistency(yaml_path, raw)
+    urdf_path = (yaml_path.parent / raw.urdf).resolve()
+    if not urdf_path.is_file():
+        raise RobotDescriptionError(f"{yaml_path}: urdf {raw.urdf!r} not found at {urdf_path}")
+    fields = raw.model_dump(exclude={"urdf", "joint_names", "grasp_references"})
+    return RobotDescription(
+        **{k: getattr(raw, k) for k in fields},
+        folder=yaml_path.parent,
+        urdf_path=urdf_path,
+        joint_names=tuple(raw.joint_names),
+        grasp_references={h: {k: tuple(v) for k, v in refs.items()} for h, refs in raw.grasp_references.items()},
+    )
+
+
+def list_robots() -> list[str]:
+    """Names of the robot folders (those holding a robot.yaml) in ``robots_dir()``, sorted."""
+    root = robots_dir()
+    if not root.is_dir():
+        return []
+    return sorted(p.name for p in root.iterdir() if (p / "robot.yaml").is_file())
