@@ -118,7 +118,7 @@ class PrimitiveDef(BaseModel):
     @classmethod
     def _arms_not_empty(cls, value: frozenset[str]) -> frozenset[str]:
         if not value:
-            raise ValueError("arms must list at least one of: single, dual")
+            raise ValueError("must list at least one of: single, dual")
         return value
 
     @field_validator("states")
@@ -126,15 +126,15 @@ class PrimitiveDef(BaseModel):
     def _states_are_a_primitive(cls, value: tuple[str, ...]) -> tuple[str, ...]:
         labels = [parse_state_label(s) for s in value]
         if len(labels) < 3:
-            raise ValueError("states needs at least sep1, one contact state, and sep2")
+            raise ValueError("needs at least sep1, one contact state, and sep2")
         if value[0] != "sep1" or value[-1] != "sep2":
             raise ValueError(
-                f"states must start with 'sep1' (reaching) and end with 'sep2' (releasing), "
+                f"must start with 'sep1' (reaching) and end with 'sep2' (releasing), "
                 f"got {value[0]!r} ... {value[-1]!r}"
             )
         duplicates = sorted({s for s in value if value.count(s) > 1})
         if duplicates:
-            raise ValueError(f"state labels must be unique, repeated: {', '.join(duplicates)}")
+            raise ValueError(f"labels must be unique, repeated: {', '.join(duplicates)}")
         for label in labels[1:-1]:
             if label.state.or_contact is not ORContact.ALL_ON:
                 raise ValueError(
@@ -158,32 +158,36 @@ class PrimitiveDef(BaseModel):
         names = ", ".join(p.name for p in chain)
         first_detecting, release = 1, len(chain) - 2  # sep1->..., last transition into sep2
         seen: set[tuple[str, str]] = set()
-        for detector in self.detectors:
+        for i, detector in enumerate(self.detectors):
+            where = f"detectors.{i}"
             if detector.phase not in position:
-                raise ValueError(f"detector phase {detector.phase!r} is not a phase of {names}")
+                raise ValueError(f"{where}.phase: {detector.phase!r} is not a phase of {names}")
             if not first_detecting <= position[detector.phase] < release:
                 raise ValueError(
-                    f"detector phase {detector.phase!r} must lie after sep1-manip and before the "
-                    f"release phase {chain[release].name!r}"
+                    f"{where}.phase: detectors sit on phases from {chain[first_detecting].name!r} "
+                    f"up to, not including, the release phase {chain[release].name!r}; "
+                    f"got {detector.phase!r}"
                 )
-            _check_own_outcome(detector.outcome, f"detector on {detector.phase!r}")
-            seen_key = (detector.phase, detector.outcome)
-            if seen_key in seen:
-                raise ValueError(f"outcome {detector.outcome!r} declared twice on {detector.phase!r}")
-            seen.add(seen_key)
-        for loop in self.loops:
-            for end in (loop.source, loop.target):
+            _check_own_outcome(detector.outcome, f"{where}.outcome")
+            if (detector.phase, detector.outcome) in seen:
+                raise ValueError(
+                    f"{where}.outcome: {detector.outcome!r} declared twice on {detector.phase!r}"
+                )
+            seen.add((detector.phase, detector.outcome))
+        for i, loop in enumerate(self.loops):
+            where = f"loops.{i}"
+            for field, end in (("from", loop.source), ("to", loop.target)):
                 if end not in position:
-                    raise ValueError(f"loop phase {end!r} is not a phase of {names}")
+                    raise ValueError(f"{where}.{field}: {end!r} is not a phase of {names}")
             if position[loop.target] >= position[loop.source]:
                 raise ValueError(
-                    f"loop {loop.source!r} -> {loop.target!r} must return to an earlier phase"
+                    f"{where}: a loop returns to an earlier phase; {loop.target!r} does not "
+                    f"come before {loop.source!r}"
                 )
-            _check_own_outcome(loop.outcome, f"loop from {loop.source!r}")
-            seen_key = (loop.source, loop.outcome)
-            if seen_key in seen:
-                raise ValueError(f"outcome {loop.outcome!r} declared twice on {loop.source!r}")
-            seen.add(seen_key)
+            _check_own_outcome(loop.outcome, f"{where}.outcome")
+            if (loop.source, loop.outcome) in seen:
+                raise ValueError(f"{where}.outcome: {loop.outcome!r} declared twice on {loop.source!r}")
+            seen.add((loop.source, loop.outcome))
         return self
 
     def chain(self) -> list[ChainPhase]:
@@ -202,10 +206,10 @@ class PrimitiveDef(BaseModel):
 
 def _check_own_outcome(label: str, where: str) -> None:
     if not outcomes.is_valid_label(label):
-        raise ValueError(f"{where}: outcome {label!r} must be lowercase words joined by '-'")
+        raise ValueError(f"{where}: {label!r} must be lowercase words joined by '-'")
     if label in outcomes.RESERVED:
         raise ValueError(
-            f"{where}: outcome {label!r} is reserved by the graph generator "
+            f"{where}: {label!r} is reserved by the graph generator "
             f"(reserved: {', '.join(sorted(outcomes.RESERVED))})"
         )
 
@@ -221,7 +225,7 @@ def _construct_unique_mapping(loader: yaml.SafeLoader, node: yaml.MappingNode, d
         if key in keys:
             mark = key_node.start_mark
             raise yaml.constructor.ConstructorError(
-                None, None, f"duplicate key {key!r} (line {mark.line + 1})", mark
+                None, None, f"duplicate key {key!r}", mark
             )
         keys.add(key)
     return loader.construct_mapping(node, deep=deep)
@@ -235,11 +239,11 @@ _UniqueKeySafeLoader.add_constructor(
 def _format_validation_error(error: ValidationError) -> str:
     parts = []
     for item in error.errors():
-        where = ".".join(str(p) for p in item["loc"]) or "<file>"
+        where = ".".join(str(p) for p in item["loc"])
         message = item["msg"].removeprefix("Value error, ")
         if item["type"] == "extra_forbidden":
             message = f"unknown field {item['loc'][-1]!r}; known: {', '.join(_known_fields(item['loc']))}"
-        parts.append(f"{where}: {message}")
+        parts.append(f"{where}: {message}" if where else message)
     return "; ".join(parts)
 
 
@@ -270,6 +274,8 @@ def load_primitive_file(path: Path | str) -> PrimitiveDef:
         where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark else ""
         problem = getattr(exc, "problem", None) or str(exc)
         raise PrimitiveFileError(path, f"{where}invalid YAML: {problem}") from None
+    if data is None:
+        raise PrimitiveFileError(path, "the file is empty; expected name, description, states")
     if not isinstance(data, dict):
         raise PrimitiveFileError(
             path, f"expected a mapping with name, description, states; got {type(data).__name__}"
