@@ -84,3 +84,64 @@ def skew(v: np.ndarray) -> np.ndarray:
     """Skew-symmetric matrix [v]x with [v]x w = v x w."""
     x, y, z = np.asarray(v, dtype=float)
     return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+
+
+def cross_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise cross product of (..., 3) arrays (a faster np.cross for small arrays)."""
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    return np.stack(
+        [
+            a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1],
+            a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
+            a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0],
+        ],
+        axis=-1,
+    )
+
+
+class SlidingWindow:
+    """FIFO of time-stamped rows in contiguous numpy storage (amortized O(1) append).
+
+    ``t`` (n,) and ``x`` (n, d) are views of the samples currently held, oldest first.
+    """
+
+    def __init__(self, dim: int, capacity: int = 256) -> None:
+        self.dim = int(dim)
+        self._t = np.empty(max(capacity, 8))
+        self._x = np.empty((max(capacity, 8), self.dim))
+        self._start = 0
+        self._end = 0
+
+    def __len__(self) -> int:
+        return self._end - self._start
+
+    def clear(self) -> None:
+        self._start = self._end = 0
+
+    def append(self, t: float, row) -> None:
+        if self._end == len(self._t):
+            n = len(self)
+            if n > len(self._t) // 2:  # grow
+                new_t = np.empty(2 * len(self._t))
+                new_x = np.empty((2 * len(self._t), self.dim))
+            else:  # compact in place
+                new_t, new_x = self._t, self._x
+            new_t[:n] = self._t[self._start : self._end]
+            new_x[:n] = self._x[self._start : self._end]
+            self._t, self._x = new_t, new_x
+            self._start, self._end = 0, n
+        self._t[self._end] = t
+        self._x[self._end] = row
+        self._end += 1
+
+    def pop_front(self, count: int = 1) -> None:
+        self._start = min(self._start + count, self._end)
+
+    @property
+    def t(self) -> np.ndarray:
+        return self._t[self._start : self._end]
+
+    @property
+    def x(self) -> np.ndarray:
+        return self._x[self._start : self._end]

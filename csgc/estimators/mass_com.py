@@ -39,7 +39,7 @@ from typing import Any
 import numpy as np
 
 from .base import DEFAULT_GRAVITY_M_S2, Estimator, EstimatorInputError, as_hand_array, finite_or_none
-from .filtering import mean_rotation, project_to_rotation, rotation_angle, skew
+from .filtering import cross_rows, mean_rotation, project_to_rotation, rotation_angle, skew
 from .registry import register
 
 
@@ -146,7 +146,7 @@ class MassComEstimator(Estimator):
         if not quasi_static or np.linalg.norm(F) < self.min_force_n:
             self.rejected_samples += 1
             return
-        tau_o = np.cross(p - o, f).sum(axis=0) + n.sum(axis=0)
+        tau_o = cross_rows(p - o, f).sum(axis=0) + n.sum(axis=0)
         A = -skew(F) @ R_hold
         self._n += 1
         self._sum_F += F

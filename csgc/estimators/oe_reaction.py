@@ -29,14 +29,13 @@ the persistent candidate) and ``rising_time_s`` (confirmation), likewise for lan
 from __future__ import annotations
 
 import math
-from collections import deque
 from typing import Any
 
 import numpy as np
 
 from .base import Estimator, EstimatorInputError, as_hand_array, finite_or_none, unit
 from .detection import PersistentThreshold
-from .filtering import LowPass
+from .filtering import LowPass, SlidingWindow
 from .registry import register
 
 
@@ -99,7 +98,7 @@ class OEReactionEstimator(Estimator):
     def reset(self) -> None:
         super().reset()
         self._lp = LowPass(self.filter_tau_s)
-        self._buf: deque[tuple[float, float, float]] = deque()  # (t, h, L_filtered)
+        self._buf = SlidingWindow(2)  # columns: hands' height h, filtered lifting force L
         self.lifting_force_n = math.nan
         self.slope_n_m = math.nan
         self.rise_speed_m_s = math.nan
@@ -131,9 +130,7 @@ class OEReactionEstimator(Estimator):
 
     def _fit_slope(self) -> tuple[float, float]:
         """(dL/dh N/m, dh/dt m/s) over the buffer; NaN slope if the hands barely moved."""
-        ts = np.array([b[0] for b in self._buf])
-        hs = np.array([b[1] for b in self._buf])
-        Ls = np.array([b[2] for b in self._buf])
+        ts, hs, Ls = self._buf.t, self._buf.x[:, 0], self._buf.x[:, 1]
         if len(ts) < 3 or ts[-1] - ts[0] <= 0:
             return math.nan, math.nan
         tc, hc = ts - ts.mean(), hs - hs.mean()
@@ -160,13 +157,15 @@ class OEReactionEstimator(Estimator):
         h = float(p.mean(axis=0) @ self.up)
         L = float(self._lp.update(float(f.sum(axis=0) @ self.up), dt))
         self.lifting_force_n = L
-        self._buf.append((float(t), h, L))
+        self._buf.append(float(t), (h, L))
         # keep the shortest tail of the buffer that spans slope_window_m of height, within the horizon
-        while len(self._buf) > 3 and (
-            float(t) - self._buf[0][0] > self.slope_horizon_s
-            or abs(h - self._buf[1][1]) >= self.slope_window_m
-        ):
-            self._buf.popleft()
+        ts, hs = self._buf.t, self._buf.x[:, 0]
+        far = np.flatnonzero(np.abs(h - hs) >= self.slope_window_m)
+        start = int(far[-1]) if far.size else 0
+        start = max(start, int(np.searchsorted(ts, float(t) - self.slope_horizon_s, side="left")))
+        start = min(start, max(len(ts) - 3, 0))
+        if start:
+            self._buf.pop_front(start)
         slope, rise_speed = self._fit_slope()
         self.slope_n_m, self.rise_speed_m_s = slope, rise_speed
 

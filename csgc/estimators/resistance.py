@@ -31,13 +31,12 @@ gives standard errors from the residual variance (white-noise assumption).
 from __future__ import annotations
 
 import math
-from collections import deque
 from typing import Any
 
 import numpy as np
 
 from .base import Estimator, EstimatorInputError, as_hand_array, finite_or_none, unit
-from .filtering import polyfit_derivatives
+from .filtering import SlidingWindow, cross_rows, polyfit_derivatives
 from .registry import register
 
 
@@ -93,7 +92,7 @@ class ResistanceEstimator(Estimator):
         min_speed_m_s: float = 0.03,
         min_samples: int = 50,
         fit_inertia: bool = True,
-        accel_ridge: float = 1e-4,
+        accel_ridge: float = 1e-6,
         up=(0.0, 0.0, 1.0),
     ) -> None:
         super().__init__()
@@ -105,11 +104,15 @@ class ResistanceEstimator(Estimator):
         self.fit_inertia = bool(fit_inertia)
         self.accel_ridge = float(accel_ridge) if fit_inertia else 1e12
         self.up = unit(up, "up")
+        ref = np.array([1.0, 0.0, 0.0]) if abs(self.up[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+        self._e1 = unit(ref - (ref @ self.up) * self.up)  # horizontal basis for the heading
+        self._e2 = np.cross(self.up, self._e1)
         self.reset()
 
     def reset(self) -> None:
         super().reset()
-        self._buf: deque[tuple[float, np.ndarray, float, np.ndarray, float]] = deque()
+        # columns: midpoint position (3), heading psi, horizontal hands' force (3), moment m_z
+        self._buf = SlidingWindow(8)
         self._force_fit = _LinearFit2(self.accel_ridge)
         self._moment_fit = _LinearFit2(self.accel_ridge)
         self._sum_F_h = np.zeros(3)
@@ -124,10 +127,8 @@ class ResistanceEstimator(Estimator):
         """Unwrapped heading (rad) of the first-to-last hand vector about ``up``; 0 for one hand."""
         if p.shape[0] < 2:
             return 0.0
-        d = self._horizontal(p[-1] - p[0])
-        e1 = unit(self._horizontal(np.array([1.0, 0.0, 0.0]) if abs(self.up[0]) < 0.9 else np.array([0.0, 1.0, 0.0])))
-        e2 = np.cross(self.up, e1)
-        psi = math.atan2(float(d @ e2), float(d @ e1))
+        d = p[-1] - p[0]
+        psi = math.atan2(float(d @ self._e2), float(d @ self._e1))
         if self._psi_unwrapped is not None:
             psi = self._psi_unwrapped + math.remainder(psi - self._psi_unwrapped, 2 * math.pi)
         self._psi_unwrapped = psi
@@ -153,27 +154,27 @@ class ResistanceEstimator(Estimator):
         o = p.mean(axis=0)
         ref = o if p_world_ref is None else np.asarray(p_world_ref, dtype=float).reshape(3)
         F_h = self._horizontal(f.sum(axis=0))
-        m_z = float((np.cross(p - ref, f).sum(axis=0) + n.sum(axis=0)) @ self.up)
-        self._buf.append((float(t), o, self._heading(p), F_h, m_z))
-        while self._buf and float(t) - self._buf[0][0] > self.window_s:
-            self._buf.popleft()
-        if len(self._buf) < 5 or self._buf[-1][0] - self._buf[0][0] < 0.8 * self.window_s:
+        m_z = float((cross_rows(p - ref, f).sum(axis=0) + n.sum(axis=0)) @ self.up)
+        self._buf.append(float(t), np.concatenate([o, [self._heading(p)], F_h, [m_z]]))
+        ts = self._buf.t
+        n_old = int(np.searchsorted(ts, float(t) - self.window_s, side="left"))
+        if n_old:
+            self._buf.pop_front(n_old)
+            ts = self._buf.t
+        if len(ts) < 5 or ts[-1] - ts[0] < 0.8 * self.window_s:
             return
-        ts = np.array([b[0] for b in self._buf])
-        t_c = 0.5 * (ts[0] + ts[-1])
-        i_c = int(np.argmin(np.abs(ts - t_c)))
+        i_c = int(np.searchsorted(ts, 0.5 * (ts[0] + ts[-1])))
         t_c = ts[i_c]
-        pos = np.array([b[1] for b in self._buf])
-        psi = np.array([b[2] for b in self._buf])
-        _, v, a = polyfit_derivatives(ts, pos, t_c, degree=2)
-        _, _, psi_dd = polyfit_derivatives(ts, psi, t_c, degree=2)
+        X = self._buf.x
+        _, d1, d2 = polyfit_derivatives(ts, X[:, :4], t_c, degree=2)
+        v, a, psi_dd = d1[:3], d2[:3], d2[3]
         v_h, a_h = self._horizontal(v), self._horizontal(a)
         speed = float(np.linalg.norm(v_h))
         self.last_speed_m_s = speed
         if speed < self.min_speed_m_s:
             return
         v_hat = v_h / speed
-        _, _, _, F_c, m_c = self._buf[i_c]
+        F_c, m_c = X[i_c, 4:7], float(X[i_c, 7])
         self._force_fit.add(float(a_h @ v_hat), float(F_c @ v_hat))
         self._moment_fit.add(float(psi_dd), m_c)
         self._sum_F_h += F_c
