@@ -208,9 +208,9 @@ def arm(side: str, sign: float) -> tuple[list[Link], list[Joint]]:
               axis=(1, 0, 0), lower=-1.3, upper=1.3, effort=25, velocity=5),
         Joint(p + "wrist_ft_mount", "fixed", p + "wrist_roll_link", p + "hand_link", (0, 0, -0.03)),
         Joint(p + "thumb", "revolute", p + "hand_link", p + "thumb_link", (FINGER_HINGE_X, 0, HINGE_Z),
-              axis=(0, 1, 0), lower=-0.3, upper=1.3, effort=4, velocity=4),
+              axis=(0, 1, 0), lower=-0.3, upper=1.3, effort=1.5, velocity=4),
         Joint(p + "fingers", "revolute", p + "hand_link", p + "fingers_link", (-FINGER_HINGE_X, 0, HINGE_Z),
-              axis=(0, -1, 0), lower=-0.3, upper=1.3, effort=4, velocity=4),
+              axis=(0, -1, 0), lower=-0.3, upper=1.3, effort=1.5, velocity=4),
         # grasp frame: x = approach (palm -> fingertips), y = handle axis, z = toward the thumb
         Joint(p + "grasp_frame", "fixed", p + "hand_link", p + "hand", (0, 0, HINGE_Z - GRASP_DEPTH),
               rpy=(0.0, math.pi / 2, 0.0)),

@@ -36,6 +36,7 @@ from csgc.robots import FOOT_NAMES, HAND_NAMES, WRENCH_SENSOR_NAMES, RobotDescri
 DEFAULT_TIMESTEP_S = 0.002
 ROBOT_CONTYPE = 2  # bit 1: robot geoms
 ROBOT_CONAFFINITY = 1  # collide with bit 0 (the world's default contype)
+FINGER_SOLREF_TIMECONST = 0.004  # s; MuJoCo clamps it to >= 2 x timestep
 
 
 def set_physics_options(spec: mujoco.MjSpec, timestep: float = DEFAULT_TIMESTEP_S) -> None:
@@ -142,6 +143,7 @@ def _configure_geoms(body: mujoco.MjsBody) -> None:
         geom.condim = 3
         if geom.type == mujoco.mjtGeom.mjGEOM_CYLINDER:
             geom.type = mujoco.mjtGeom.mjGEOM_CAPSULE  # same radius and half-length
+            geom.solref = [FINGER_SOLREF_TIMECONST, 1.0]  # stiff finger pads: small penetration
     for child in body.bodies:
         _configure_geoms(child)
 

@@ -684,14 +684,14 @@
     <child link="left_thumb_link"/>
     <origin xyz="0.05 0 -0.068" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-0.3" upper="1.3" effort="4" velocity="4"/>
+    <limit lower="-0.3" upper="1.3" effort="1.5" velocity="4"/>
   </joint>
   <joint name="left_fingers" type="revolute">
     <parent link="left_hand_link"/>
     <child link="left_fingers_link"/>
     <origin xyz="-0.05 0 -0.068" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="-0.3" upper="1.3" effort="4" velocity="4"/>
+    <limit lower="-0.3" upper="1.3" effort="1.5" velocity="4"/>
   </joint>
   <joint name="left_grasp_frame" type="fixed">
     <parent link="left_hand_link"/>
@@ -819,14 +819,14 @@
     <child link="right_thumb_link"/>
     <origin xyz="0.05 0 -0.068" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-0.3" upper="1.3" effort="4" velocity="4"/>
+    <limit lower="-0.3" upper="1.3" effort="1.5" velocity="4"/>
   </joint>
   <joint name="right_fingers" type="revolute">
     <parent link="right_hand_link"/>
     <child link="right_fingers_link"/>
     <origin xyz="-0.05 0 -0.068" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="-0.3" upper="1.3" effort="4" velocity="4"/>
+    <limit lower="-0.3" upper="1.3" effort="1.5" velocity="4"/>
   </joint>
   <joint name="right_grasp_frame" type="fixed">
     <parent link="right_hand_link"/>

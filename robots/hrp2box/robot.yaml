@@ -110,8 +110,8 @@ gains:
       damping: 0.5
     fingers:
       joints: ["*_thumb", "*_fingers"]
-      kp: 5.0
-      kv: 0.1
+      kp: 3.0
+      kv: 0.2
       armature: 0.001
       damping: 0.01
 
