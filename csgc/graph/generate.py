@@ -256,8 +256,8 @@ def _add_phase(g: nx.MultiDiGraph, phase: Phase) -> None:
 
 
 def _add_arc(g: nx.MultiDiGraph, source: str, target: str, outcome: str, heuristic: str) -> None:
-    for _, other, existing in g.out_edges(source, keys=True):
-        if existing == outcome:
+    for other, keyed in g.succ[source].items():
+        if outcome in keyed:  # edge keys are the outcomes
             raise GraphBuildError(
                 f"phase {source!r} would have two {outcome!r} arcs (to {other!r} and {target!r})"
             )

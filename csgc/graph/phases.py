@@ -20,7 +20,8 @@ Manipulation Strategy if the phase is the same".
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, fields
+from dataclasses import dataclass, fields
+from functools import lru_cache
 from typing import Any, Literal, Sequence
 
 from csgc.graph.contact_states import StateLabel, parse_state_label
@@ -74,6 +75,11 @@ def chain_phases(states: Sequence[str]) -> list[ChainPhase]:
     ``states`` must hold at least one label; labels are parsed with
     :func:`parse_state_label` (``ValueError`` on a bad one).
     """
+    return list(_cached_chain(tuple(states)))
+
+
+@lru_cache(maxsize=256)
+def _cached_chain(states: tuple[str, ...]) -> tuple[ChainPhase, ...]:
     labels = [parse_state_label(s) for s in states]
     chain: list[ChainPhase] = []
     for i, label in enumerate(labels):
@@ -87,7 +93,7 @@ def chain_phases(states: Sequence[str]) -> list[ChainPhase]:
                 )
             )
         chain.append(ChainPhase(name=steady_name(str(label)), kind="steady", labels=(label,)))
-    return chain
+    return tuple(chain)
 
 
 def group_name(arms: str, primitive: str, occurrence: int) -> str:
@@ -135,7 +141,7 @@ class Phase:
 
     def attributes(self) -> dict[str, Any]:
         """The fields as a plain dict (the node attributes in the graph)."""
-        return asdict(self)
+        return {name: getattr(self, name) for name in _PHASE_FIELDS}
 
     @classmethod
     def from_attributes(cls, attributes: dict[str, Any]) -> "Phase":
@@ -143,6 +149,9 @@ class Phase:
 
         Attributes that are not Phase fields (e.g. a bound strategy) are ignored.
         """
-        data = {f.name: attributes[f.name] for f in fields(cls) if f.name in attributes}
+        data = {name: attributes[name] for name in _PHASE_FIELDS if name in attributes}
         data["states"] = tuple(data.get("states") or ())
         return cls(**data)
+
+
+_PHASE_FIELDS: tuple[str, ...] = tuple(f.name for f in fields(Phase))
