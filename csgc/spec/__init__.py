@@ -24,6 +24,7 @@ from csgc.spec.loader import LoadedTaskFile, load_task_bytes, load_task_file, lo
 from csgc.spec.models import FORMAT_VERSION, TaskFile
 from csgc.spec.references import check_references
 from csgc.spec.schema import task_file_json_schema
+from csgc.spec.yaml_source import YamlLimits
 
 __all__ = [
     "Diagnostic",
@@ -41,4 +42,5 @@ __all__ = [
     "load_task_text",
     "task_file_json_schema",
     "to_json",
+    "YamlLimits",
 ]

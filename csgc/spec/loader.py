@@ -22,10 +22,11 @@ from csgc.spec.overrides import apply_overrides
 from csgc.spec.semantic_checks import check_semantics
 from csgc.spec.validation_errors import diagnostics_from_validation_error
 from csgc.spec.yaml_source import (
-    MAX_FILE_BYTES,
+    DEFAULT_LIMITS,
     Location,
     SourceMap,
     YamlDocument,
+    YamlLimits,
     decode_task_bytes,
     load_yaml_file,
     parse_task_document,
@@ -104,7 +105,7 @@ def validate_document(doc: YamlDocument, path: Path,
 
 def load_task_file(path: str | os.PathLike[str], overrides: Sequence[str] = (), *,
                    display_name: str | None = None,
-                   max_bytes: int = MAX_FILE_BYTES) -> LoadedTaskFile:
+                   limits: YamlLimits = DEFAULT_LIMITS) -> LoadedTaskFile:
     """Read, override, validate and check the task file at ``path``.
 
     Args:
@@ -112,30 +113,30 @@ def load_task_file(path: str | os.PathLike[str], overrides: Sequence[str] = (), 
         overrides: ``--set`` expressions (``"objects.basket.sim.mass_kg=5.3"``), applied
             in order after loading and before validation.
         display_name: how diagnostics name the file (default: ``path`` as given).
-        max_bytes: size cap of the file.
+        limits: caps on size, nesting, aliases and node count (hostile-input guards).
 
     Raises:
         SpecError: with every diagnostic found (errors and warnings).
     """
-    doc = load_yaml_file(path, display_name=display_name, max_bytes=max_bytes)
+    doc = load_yaml_file(path, display_name=display_name, limits=limits)
     return validate_document(doc, Path(path), overrides)
 
 
-def load_task_text(text: str, name: str = "<string>",
-                   overrides: Sequence[str] = ()) -> LoadedTaskFile:
+def load_task_text(text: str, name: str = "<string>", overrides: Sequence[str] = (), *,
+                   limits: YamlLimits = DEFAULT_LIMITS) -> LoadedTaskFile:
     """Like :func:`load_task_file` for YAML given as a string (tests, editors, stdin)."""
     doc = parse_task_document(decode_task_bytes(text.encode("utf-8", "surrogatepass"), name),
-                              name)
+                              name, limits)
     return validate_document(doc, Path(name), overrides)
 
 
 def load_task_bytes(raw: bytes, name: str = "<bytes>",
                     overrides: Sequence[str] = (), *,
-                    max_bytes: int = MAX_FILE_BYTES) -> LoadedTaskFile:
+                    limits: YamlLimits = DEFAULT_LIMITS) -> LoadedTaskFile:
     """Like :func:`load_task_file` for the raw bytes of a file."""
-    if len(raw) > max_bytes:
+    if len(raw) > limits.max_bytes:
         raise SpecError([Diagnostic("error", name, 1, 1, "",
                                     f"file is too large ({len(raw)} bytes; the limit is "
-                                    f"{max_bytes} bytes)", "split the tasks over several files")])
-    doc = parse_task_document(decode_task_bytes(raw, name), name)
+                                    f"{limits.max_bytes} bytes)", "split the tasks over several files")])
+    doc = parse_task_document(decode_task_bytes(raw, name), name, limits)
     return validate_document(doc, Path(name), overrides)

@@ -9,6 +9,7 @@ value), and rewrite the message so it names the key and what was found.
 
 from __future__ import annotations
 
+import difflib
 import re
 from typing import Any
 
@@ -71,6 +72,13 @@ def describe_value(value: Any) -> str:
     return f"a {type(value).__name__}"
 
 
+def _quoted(value: Any) -> str:
+    """``'abc'`` for strings, else :func:`describe_value`."""
+    if isinstance(value, str):
+        return repr(value if len(value) <= 40 else value[:37] + "...")
+    return describe_value(value)
+
+
 def _field_label(path: tuple[str | int, ...]) -> str:
     for element in reversed(path):
         if isinstance(element, str):
@@ -97,8 +105,23 @@ def _lower_first(text: str) -> str:
 def diagnostics_from_validation_error(error: ValidationError, data: Any,
                                       source_map: SourceMap) -> list[Diagnostic]:
     """One :class:`Diagnostic` per pydantic error, located in the YAML source."""
+    errors = error.errors(include_url=False)
+    # An unknown key that is a typo of a missing required key ("objetive") is reported
+    # once, as the unknown key with its did-you-mean hint, not also as "missing".
+    extra_by_parent: dict[tuple, list[str]] = {}
+    for err in errors:
+        if err["type"] == "extra_forbidden":
+            path, _ = data_path(tuple(err["loc"]), data)
+            if path and isinstance(path[-1], str):
+                extra_by_parent.setdefault(path[:-1], []).append(path[-1])
     out: list[Diagnostic] = []
-    for err in error.errors(include_url=False):
+    for err in errors:
+        if err["type"] == "missing":
+            path, _ = data_path(tuple(err["loc"]), data)
+            extras = extra_by_parent.get(path[:-1], [])
+            if path and isinstance(path[-1], str) and difflib.get_close_matches(
+                    path[-1], extras, n=1, cutoff=0.6):
+                continue
         out.append(_one(err, data, source_map))
     return out
 
@@ -146,18 +169,22 @@ def _one(err: dict[str, Any], data: Any, source_map: SourceMap) -> Diagnostic:
         loc = source_map.locate(path)
         expected = _QUOTED.findall(str(ctx.get("expected", ""))) or [
             s.strip() for s in str(ctx.get("expected", "")).split(" or ")]
-        message = f"invalid {label} {describe_value(value)}; expected {ctx.get('expected')}"
+        message = f"invalid {label} {_quoted(value)}; expected {ctx.get('expected')}"
         hint = did_you_mean(value, expected) if isinstance(value, str) else None
     elif kind == "union_tag_invalid":
         loc = source_map.locate(path + ("kind",))
         expected = _QUOTED.findall(str(ctx.get("expected_tags", "")))
-        message = f"unknown kind {describe_value(ctx.get('tag'))}"
+        message = f"unknown kind {_quoted(ctx.get('tag'))}"
         hint = did_you_mean(ctx.get("tag"), expected)
         path = path + ("kind",)
     elif kind == "union_tag_not_found":
         loc = source_map.locate(path)
         message = f"missing required key 'kind' in {format_yaml_path(path) or 'the top level'}"
         hint = None
+    elif kind == "tuple_type":
+        loc = source_map.locate(path)
+        message = f"{label}: expected a list of numbers, got {describe_value(value)}"
+        hint = "write e.g. [1.0, 0.0, 0.0]"
     elif kind.endswith("_type") or kind.endswith("_parsing"):
         loc = source_map.locate(path)
         message = f"{label}: {_lower_first(err['msg'])}, got {describe_value(value)}"
@@ -167,7 +194,7 @@ def _one(err: dict[str, Any], data: Any, source_map: SourceMap) -> Diagnostic:
         loc = source_map.locate(path)
         message = f"{label}: {_lower_first(err['msg'])}, got {describe_value(value)}"
         if kind == "string_pattern_mismatch":
-            message = f"{label}: invalid name {describe_value(value)}"
+            message = f"invalid name {_quoted(value)}"
             hint = "names use letters, digits, '-' and '_', and start with a letter or digit"
     else:
         loc = source_map.locate(path)

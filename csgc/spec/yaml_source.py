@@ -26,7 +26,7 @@ import re
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import yaml
 import yaml.constructor
@@ -47,6 +47,24 @@ MAX_ALIAS_EXPANSION = 10_000
 MAX_ANCHORS = 1_000
 """Most anchors in one document."""
 
+MAX_NODES = 50_000
+"""Most YAML nodes (keys and values) in one document; a hand-written task file has a few
+hundred. Parsing costs about 10 us per node, so the cap keeps any file under ~0.5 s."""
+
+
+@dataclass(frozen=True)
+class YamlLimits:
+    """Caps that keep hostile input cheap. Raise them for large generated files
+    (e.g. ``YamlLimits(max_nodes=500_000)`` for a 10,000-task benchmark)."""
+
+    max_bytes: int = MAX_FILE_BYTES
+    max_depth: int = MAX_DEPTH
+    max_alias_expansion: int = MAX_ALIAS_EXPANSION
+    max_nodes: int = MAX_NODES
+
+
+DEFAULT_LIMITS = YamlLimits()
+
 _MERGE_TAG = "tag:yaml.org,2002:merge"
 _MAP_TAGS = {None, "!", "tag:yaml.org,2002:map"}
 _SEQ_TAGS = {None, "!", "tag:yaml.org,2002:seq"}
@@ -57,8 +75,7 @@ _NON_PRINTABLE = re.compile(
 )
 
 
-@dataclass(frozen=True)
-class Location:
+class Location(NamedTuple):
     """Where a node starts: ``file`` as named by the caller, 1-based ``line`` and ``col``."""
 
     file: str
@@ -245,10 +262,11 @@ class _Frame:
 class _Builder:
     """Builds plain data and a source map from parser events, without recursion."""
 
-    def __init__(self, file: str, *, max_depth: int, max_alias_expansion: int):
+    def __init__(self, file: str, limits: YamlLimits):
         self.file = file
-        self.max_depth = max_depth
-        self.max_alias_expansion = max_alias_expansion
+        self.max_depth = limits.max_depth
+        self.max_alias_expansion = limits.max_alias_expansion
+        self.max_nodes = limits.max_nodes
         self.resolver = yaml.resolver.Resolver()
         self.constructor = yaml.constructor.SafeConstructor()
         self.stack: list[_Frame] = []
@@ -267,6 +285,9 @@ class _Builder:
 
     def _child_path(self, loc: Location) -> YamlPath:
         """Path a new value gets in the current container (or () at the root)."""
+        if len(self.entries) >= self.max_nodes:
+            raise self.fail(loc, f"the document has more than {self.max_nodes} nodes",
+                            "split the tasks over several files")
         if not self.stack:
             return ()
         top = self.stack[-1]
@@ -398,13 +419,12 @@ class _Builder:
                             "a task file holds one document; remove the extra '---'")
 
 
-def parse_yaml_text(text: str, file: str, *, max_depth: int = MAX_DEPTH,
-                    max_alias_expansion: int = MAX_ALIAS_EXPANSION) -> YamlDocument:
+def parse_yaml_text(text: str, file: str, limits: YamlLimits = DEFAULT_LIMITS) -> YamlDocument:
     """Parse YAML ``text`` (named ``file`` in diagnostics) into data and a source map.
 
     An empty document gives ``data=None``. Raises :class:`SpecError` on any problem.
     """
-    builder = _Builder(file, max_depth=max_depth, max_alias_expansion=max_alias_expansion)
+    builder = _Builder(file, limits)
     try:
         for event in _event_stream(text):
             if isinstance(event, ev.ScalarEvent):
@@ -440,13 +460,12 @@ def parse_yaml_text(text: str, file: str, *, max_depth: int = MAX_DEPTH,
     return YamlDocument(builder.root if builder.root_set else None, source_map)
 
 
-def parse_task_document(text: str, name: str, *, max_depth: int = MAX_DEPTH,
-                        max_alias_expansion: int = MAX_ALIAS_EXPANSION) -> YamlDocument:
+def parse_task_document(text: str, name: str,
+                        limits: YamlLimits = DEFAULT_LIMITS) -> YamlDocument:
     """Parse task-file text whose top level must be a non-empty mapping."""
     if not text.strip():
         raise _error(name, 1, 1, "file is empty", "a task file starts with 'csgc: 1'")
-    doc = parse_yaml_text(text, name, max_depth=max_depth,
-                          max_alias_expansion=max_alias_expansion)
+    doc = parse_yaml_text(text, name, limits)
     if doc.data is None:
         raise _error(name, 1, 1, "file has no content (only comments or an empty document)",
                      "a task file starts with 'csgc: 1'")
@@ -460,14 +479,12 @@ def parse_task_document(text: str, name: str, *, max_depth: int = MAX_DEPTH,
 
 
 def load_yaml_file(path: str | os.PathLike[str], *, display_name: str | None = None,
-                   max_bytes: int = MAX_FILE_BYTES, max_depth: int = MAX_DEPTH,
-                   max_alias_expansion: int = MAX_ALIAS_EXPANSION) -> YamlDocument:
+                   limits: YamlLimits = DEFAULT_LIMITS) -> YamlDocument:
     """Read and parse a task file whose top level must be a mapping.
 
     ``display_name`` is how diagnostics name the file (default: ``path`` as given).
     Raises :class:`SpecError` for every problem listed in the module docstring.
     """
     name = display_name if display_name is not None else os.fspath(path)
-    text = read_task_text(path, max_bytes=max_bytes, display_name=name)
-    return parse_task_document(text, name, max_depth=max_depth,
-                               max_alias_expansion=max_alias_expansion)
+    text = read_task_text(path, max_bytes=limits.max_bytes, display_name=name)
+    return parse_task_document(text, name, limits)

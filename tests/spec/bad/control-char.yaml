@@ -1,0 +1,3 @@
+csgc: 1
+robot: hrp2box
+objects:

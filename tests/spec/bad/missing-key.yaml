@@ -1,0 +1,10 @@
+csgc: 1
+robot: hrp2box
+objects:
+  cart:
+    kind: cart
+tasks:
+  - name: push-cart
+    object: cart
+    primitives:
+      - {type: push-pull, arms: dual}

@@ -1,0 +1,2 @@
+- csgc: 1
+- robot: hrp2box
