@@ -138,6 +138,7 @@ class Gains(_Strict):
 class Standing(_Strict):
     posture: dict[str, float] = Field(description="joint angles; joints not listed are 0")
     trunk_height_m: float = Field(gt=0, description="trunk frame height above the floor in this posture")
+    com_height_m: float = Field(gt=0, description="centre of mass height above the floor in this posture")
 
 
 class FootSize(_Strict):

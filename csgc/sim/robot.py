@@ -148,6 +148,24 @@ def _configure_geoms(body: mujoco.MjsBody) -> None:
         _configure_geoms(child)
 
 
+_EMPTY_PREFIX_WARNING = "Attaching a spec with an empty prefix"
+
+
+def _attach_quietly(frame: mujoco.MjsFrame, body: mujoco.MjsBody, prefix: str) -> mujoco.MjsBody:
+    """``frame.attach_body`` without MuJoCo's note about empty prefixes (other warnings pass)."""
+    previous = mujoco.get_mju_user_warning()
+
+    def forward(message: str) -> None:
+        if not message.startswith(_EMPTY_PREFIX_WARNING):
+            (previous or (lambda m: print(f"WARNING: {m}")))(message)
+
+    mujoco.set_mju_user_warning(forward)
+    try:
+        return frame.attach_body(body, prefix, "")
+    finally:
+        mujoco.set_mju_user_warning(previous)
+
+
 def add_robot(
     spec: mujoco.MjSpec,
     desc: RobotDescription,
@@ -170,7 +188,7 @@ def add_robot(
     urdf = mujoco.MjSpec.from_file(str(desc.urdf_path))
     root_name = desc.frames.trunk
     frame = spec.worldbody.add_frame(pos=list(base_xyz), quat=_yaw_quat(base_yaw))
-    root = frame.attach_body(urdf.body(root_name), prefix, "")
+    root = _attach_quietly(frame, urdf.body(root_name), prefix)
     root.add_freejoint(name=prefix + "root")
     _configure_geoms(root)
 
@@ -264,7 +282,7 @@ def compile_spec(spec: mujoco.MjSpec) -> mujoco.MjModel:
     (The warning concerns saving the model back to XML, which csgc does not do.)
     """
     with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message="Attaching a spec with an empty prefix")
+        warnings.filterwarnings("ignore", message=_EMPTY_PREFIX_WARNING)
         return spec.compile()
 
 

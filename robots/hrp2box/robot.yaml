@@ -130,6 +130,7 @@ standing:
     right_shoulder_roll: -0.15
     right_elbow: -0.4
   trunk_height_m: 0.8086      # trunk origin above the floor with feet flat (checked by a test)
+  com_height_m: 0.7942        # whole-body centre of mass above the floor (checked by a test)
 
 foot:
   length_m: 0.24

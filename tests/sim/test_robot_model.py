@@ -162,3 +162,37 @@ def test_collision_filtering(mj):
         assert model.geom_contype[g1] & 1 == 0 and model.geom_conaffinity[g1] & 1
     fingers = [g for g in robot if "thumb" in model.body(model.geom_bodyid[g]).name]
     assert all(model.geom_type[g] == mujoco.mjtGeom.mjGEOM_CAPSULE for g in fingers)
+
+
+def test_com_height_matches_description(placo_robot, mj, desc):
+    model, data, handles = mj
+    set_initial_posture(model, data, handles)
+    com = data.subtree_com[handles.root_body_id]
+    assert com[2] == pytest.approx(desc.standing.com_height_m, abs=5e-4)
+    _placo_pose(placo_robot, desc, desc.standing_q())
+    com_p = placo_robot.com_world() - placo_robot.get_T_world_frame(desc.frames.left_foot)[:3, 3]
+    assert com_p[2] == pytest.approx(desc.standing.com_height_m, abs=5e-4)
+    # the COM stands over the middle of the support polygon (feet side by side)
+    assert abs(com[0] - data.xpos[model.body(desc.frames.left_foot).id][0]) < 0.02 and abs(com[1]) < 1e-6
+
+
+def test_placo_whole_body_ik_uses_the_frames(desc):
+    """PlaCo's kinematics solver holds both soles and moves the COM down: frames are usable."""
+    robot = placo.HumanoidRobot(str(desc.urdf_path))
+    _placo_pose(robot, desc, desc.standing_q())
+    feet = {f: robot.get_T_world_frame(f).copy() for f in (desc.frames.left_foot, desc.frames.right_foot)}
+    solver = placo.KinematicsSolver(robot)
+    solver.mask_fbase(False)
+    solver.enable_joint_limits(True)
+    for name, pose in feet.items():
+        solver.add_frame_task(name, pose).configure(name, "hard", 1.0, 1.0)
+    target = robot.com_world() + np.array([0.01, 0.0, -0.04])
+    solver.add_com_task(target).configure("com", "soft", 1.0)
+    solver.add_orientation_task(desc.frames.trunk, np.eye(3)).configure("trunk", "soft", 1.0)
+    for _ in range(30):
+        solver.solve(True)
+        robot.update_kinematics()
+    assert np.linalg.norm(robot.com_world() - target) < 0.005
+    for name, pose in feet.items():
+        assert np.allclose(robot.get_T_world_frame(name), pose, atol=1e-5)
+    assert robot.get_joint("left_knee") > desc.standing.posture["left_knee"]  # crouched to lower the COM
