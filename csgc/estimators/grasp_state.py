@@ -5,8 +5,9 @@ angles for a successful grasp and for typical failures (``success``, ``fail1``,
 ``fail2``). The current hand joint angles (encoders, rad) are classified as the label of
 the nearest reference by (optionally weighted) Euclidean joint-angle distance; all the
 distances are returned. Optionally, the classification is only declared ``ready`` once
-the fingers have stopped moving (all joint speeds below ``stable_speed_rad_s`` for
-``stable_duration_s``).
+the fingers have stopped moving: over the last ``stable_duration_s`` every joint stayed
+within a band of ``stable_tol_rad`` (a travel test, robust to encoder noise, unlike a
+finite-difference speed).
 
 References may be given as ``{label: [q1, q2, ...]}`` (ordered like ``joint_names`` or the
 inputs) or ``{label: {joint_name: q}}`` (then ``joint_names`` fixes the order; by default
@@ -22,6 +23,7 @@ from typing import Any
 import numpy as np
 
 from .base import Estimator, EstimatorInputError
+from .filtering import SlidingWindow
 from .registry import register
 
 
@@ -61,7 +63,8 @@ class GraspStateEstimator(Estimator):
         references: ``{label: angles}`` as described in the module docstring, rad.
         joint_names: joint order (needed when inputs are mappings and references lists).
         weights: per-joint weights of the distance (default 1).
-        stable_speed_rad_s: fingers count as stopped below this joint speed, rad/s.
+        stable_tol_rad: fingers count as stopped if no joint moved more than this over
+            the last ``stable_duration_s``, rad.
         stable_duration_s: required stop time before ``ready``, s (0: ready at once).
         success_label: the label meaning a successful grasp.
     """
@@ -71,7 +74,7 @@ class GraspStateEstimator(Estimator):
         references: Mapping[str, Any],
         joint_names: Sequence[str] | None = None,
         weights: Sequence[float] | None = None,
-        stable_speed_rad_s: float = 0.05,
+        stable_tol_rad: float = 0.02,
         stable_duration_s: float = 0.2,
         success_label: str = "success",
     ) -> None:
@@ -86,15 +89,15 @@ class GraspStateEstimator(Estimator):
                 f"success label {success_label!r} not among the references {self.labels}"
             )
         self.success_label = success_label
-        self.stable_speed_rad_s = float(stable_speed_rad_s)
+        self.stable_tol_rad = float(stable_tol_rad)
         self.stable_duration_s = float(stable_duration_s)
         self.reset()
 
     def reset(self) -> None:
         super().reset()
         self._q: np.ndarray | None = None
-        self._stable_since: float | None = None
-        self._t = math.nan
+        self._window = SlidingWindow(self.reference_angles.shape[1])
+        self._stable = False
         self.label: str | None = None
         self.distances: dict[str, float] = {}
 
@@ -123,26 +126,25 @@ class GraspStateEstimator(Estimator):
 
     def update(self, t: float, joint_angles) -> None:
         """One tick: ``joint_angles`` (n,) array or {joint: rad} mapping (hand encoders)."""
-        dt = self._advance_time(t)
+        self._advance_time(t)
         q = self._as_vector(joint_angles)
-        moving = True
-        if self._q is not None and dt > 0:
-            moving = float(np.max(np.abs(q - self._q))) / dt > self.stable_speed_rad_s
-        elif self._q is not None:
-            moving = False
-        if moving:
-            self._stable_since = None
-        elif self._stable_since is None:
-            self._stable_since = float(t) - (dt if self._q is not None else 0.0)
+        t = float(t)
+        self._window.append(t, q)
+        ts = self._window.t
+        # keep the samples of the last stable_duration_s (and the one just before it)
+        n_old = int(np.searchsorted(ts, t - self.stable_duration_s, side="right")) - 1
+        if n_old > 0:
+            self._window.pop_front(n_old)
+            ts = self._window.t
+        X = self._window.x
+        spans = t - ts[0] >= self.stable_duration_s
+        self._stable = bool(spans and np.all(np.ptp(X, axis=0) <= self.stable_tol_rad))
         self._q = q
-        self._t = float(t)
         self.label, self.distances = self.classify(q)
 
     @property
     def stable(self) -> bool:
-        if self.stable_duration_s == 0.0:
-            return self._q is not None
-        return self._stable_since is not None and self._t - self._stable_since >= self.stable_duration_s
+        return self._stable
 
     @property
     def ready(self) -> bool:

@@ -136,7 +136,7 @@ def push_dataset(
     force_noise_n: float = 0.5,
     moment_noise_nm: float = 0.05,
     position_noise_m: float = 1e-4,
-    rate_hz: float = 500.0,
+    rate_hz: float = 250.0,
 ):
     """Dual-hand pushing: rest, accelerate, cruise with a gentle weave, decelerate, rest.
 
@@ -201,7 +201,7 @@ def lift_dataset(
     force_noise_n: float = 0.5,
     pause=None,
     hold_s: float = 2.0,
-    rate_hz: float = 500.0,
+    rate_hz: float = 250.0,
     rise_travel_m: float | None = None,
 ):
     """Lift then put down: the hands rise at ``speed_m_s``, hold, descend back to the start.
@@ -233,6 +233,8 @@ def lift_dataset(
 
     ts = np.arange(0.0, edges[-1], dt)
     h = np.array([h_rel(t) for t in ts])
+    k_smooth = int(0.2 * rate_hz)  # 0.2 s moving average: bounded acceleration at the speed changes
+    h = np.convolve(np.pad(h, (k_smooth // 2, k_smooth - 1 - k_smooth // 2), mode="edge"), np.ones(k_smooth) / k_smooth, mode="valid")
     L = np.minimum(stiffness_n_m * np.maximum(h, 0.0), weight_n)
     lifted = h > h_lift
     acc = np.gradient(np.gradient(h, dt), dt)
