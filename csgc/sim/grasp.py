@@ -1,0 +1,278 @@
+"""Physical grasping on the simulator side: fingers that stop on contact, and a firm grasp.
+
+The model
+---------
+* Fingers are real bodies driven by MuJoCo *position* actuators with a limited force
+  (``forcerange``). Commanding "closed" drives them towards their closed limit; when a
+  finger meets a handle the contact stops it and the actuator presses with at most its
+  force limit. So the finger encoders read where the fingers stopped: at the handle's
+  diameter on a good grasp, fully closed on air (a missed grasp).
+* A *firm grasp* is a MuJoCo weld equality between the hand body and the object's
+  grasp body, one per hand x graspable object, created **disabled** at build time
+  (:func:`add_grasp_welds`). Finger friction alone lets heavy objects slip in MuJoCo,
+  so the weld carries the load once the hand physically holds the handle.
+* :class:`GraspSupervisor` switches a weld on only while the hand is commanded closed
+  **and** at least two of its fingers press on that object's handle geoms from opposing
+  sides (contact normals at more than 120 deg, each with at least ``min_force_n`` normal
+  force), read from ``data.contact``. It freezes the current hand-object pose into the
+  weld, so switching on moves nothing. It switches the weld off when the hand is
+  commanded open, or when that enclosing contact has been absent for more than
+  ``grace_steps`` physics steps. A hand that closes on air, or on the outside of a
+  handle, meets no opposing contacts and holds nothing.
+
+The controller never sees this module: it commands finger targets through
+``World.step(hand_targets=...)`` and reads the finger encoders from the sensors.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from csgc.sim.objects.base import BuiltObject
+
+#: Commanded closure (0 open .. 1 closed) at or above which a hand counts as closing.
+CLOSING_THRESHOLD = 0.5
+
+
+@dataclass(frozen=True)
+class FingerDescriptor:
+    """One finger: its contact geoms and the position actuator that drives it.
+
+    ``open_ctrl`` and ``closed_ctrl`` are the actuator targets (joint units: rad or m)
+    of the fully open and fully closed finger.
+    """
+
+    name: str
+    geoms: tuple[str, ...]
+    actuator: str
+    open_ctrl: float
+    closed_ctrl: float
+
+
+@dataclass(frozen=True)
+class HandDescriptor:
+    """A hand the supervisor manages: the body a firm grasp welds, and its fingers."""
+
+    name: str
+    body: str
+    fingers: tuple[FingerDescriptor, ...]
+
+
+def weld_name(hand: str, obj: str) -> str:
+    """Name of the firm-grasp weld between ``hand`` and object ``obj``."""
+    return f"grasp/{hand}/{obj}"
+
+
+def add_grasp_welds(spec: mujoco.MjSpec, hands: Sequence[HandDescriptor],
+                    objects: Mapping[str, BuiltObject], *, timeconst_s: float = 0.01) -> None:
+    """Create one disabled weld per hand x object with handles (call before compiling)."""
+    for hand in hands:
+        for obj in objects.values():
+            if not obj.handles:
+                continue
+            eq = spec.add_equality(name=weld_name(hand.name, obj.name),
+                                   type=mujoco.mjtEq.mjEQ_WELD,
+                                   objtype=mujoco.mjtObj.mjOBJ_BODY,
+                                   name1=hand.body, name2=obj.grasp_body, active=False)
+            data = [0.0] * len(eq.data)
+            data[6], data[10] = 1.0, 1.0  # identity relative rotation, torquescale 1
+            eq.data = data
+            eq.solref = [timeconst_s, 1.0]
+
+
+@dataclass
+class _HandState:
+    desc: HandDescriptor
+    body_id: int
+    actuator_ids: np.ndarray
+    open_ctrl: np.ndarray
+    closed_ctrl: np.ndarray
+    commanded_closure: float = 0.0
+    override: float | None = None
+    override_saw_close: bool = False
+    held: str | None = None
+    missing_steps: int = 0
+
+
+@dataclass
+class GraspEvent:
+    """A change of firm-grasp state, for the run log."""
+
+    time_s: float
+    hand: str
+    object: str
+    kind: str  # "weld-on" or "weld-off"
+    reason: str
+
+    def as_dict(self) -> dict:
+        return {"t": self.time_s, "hand": self.hand, "object": self.object,
+                "event": self.kind, "reason": self.reason}
+
+
+@dataclass
+class GraspSupervisor:
+    """Drives the fingers from closure commands and gates the firm-grasp welds on contact."""
+
+    model: mujoco.MjModel
+    hands: Sequence[HandDescriptor]
+    objects: Mapping[str, BuiltObject]
+    min_force_n: float = 1.0
+    grace_steps: int = 5
+    events: list[GraspEvent] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        m = self.model
+        self._hands: dict[str, _HandState] = {}
+        self._finger_geom: dict[int, tuple[str, int]] = {}
+        for hand in self.hands:
+            self._hands[hand.name] = _HandState(
+                desc=hand, body_id=m.body(hand.body).id,
+                actuator_ids=np.array([m.actuator(f.actuator).id for f in hand.fingers]),
+                open_ctrl=np.array([f.open_ctrl for f in hand.fingers], dtype=float),
+                closed_ctrl=np.array([f.closed_ctrl for f in hand.fingers], dtype=float),
+            )
+            for k, finger in enumerate(hand.fingers):
+                for g in finger.geoms:
+                    self._finger_geom[m.geom(g).id] = (hand.name, k)
+        self._handle_geom: dict[int, str] = {}
+        self._weld: dict[tuple[str, str], int] = {}
+        self._grasp_body: dict[str, int] = {}
+        for obj in self.objects.values():
+            if not obj.handles:
+                continue
+            self._grasp_body[obj.name] = m.body(obj.grasp_body).id
+            for handle in obj.handles.values():
+                for g in handle.geoms:
+                    self._handle_geom[m.geom(g).id] = obj.name
+            for hand in self.hands:
+                self._weld[(hand.name, obj.name)] = m.equality(weld_name(hand.name, obj.name)).id
+
+    # --- commands ------------------------------------------------------------------
+
+    def hand_names(self) -> list[str]:
+        return list(self._hands)
+
+    def command(self, data: mujoco.MjData, hand: str, target: float | Sequence[float]) -> None:
+        """Command a hand: a closure in [0, 1] (0 open, 1 closed) or one target per finger.
+
+        Per-finger targets are actuator units (the finger joint's rad or m). While an
+        override (:meth:`force_closure`) is active it replaces the command.
+        """
+        st = self._hands[hand]
+        if np.ndim(target) == 0:
+            closure = float(np.clip(target, 0.0, 1.0))
+            ctrl = st.open_ctrl + closure * (st.closed_ctrl - st.open_ctrl)
+        else:
+            ctrl = np.asarray(target, dtype=float)
+            if ctrl.shape != st.open_ctrl.shape:
+                raise ValueError(f"hand {hand!r} has {st.open_ctrl.size} fingers, "
+                                 f"got {ctrl.size} targets")
+            span = st.closed_ctrl - st.open_ctrl
+            closure = float(np.mean((ctrl - st.open_ctrl) / np.where(span == 0, 1, span)))
+        if st.override is not None:
+            if closure >= CLOSING_THRESHOLD:
+                st.override_saw_close = True
+            elif st.override_saw_close:  # the controller released after closing: clear
+                st.override, st.override_saw_close = None, False
+        st.commanded_closure = closure
+        if st.override is not None:
+            closure = st.override
+            ctrl = st.open_ctrl + closure * (st.closed_ctrl - st.open_ctrl)
+        data.ctrl[st.actuator_ids] = ctrl
+
+    def force_closure(self, data: mujoco.MjData, hand: str, closure: float) -> None:
+        """Override a hand's closure now (fault injection), until the controller releases.
+
+        The override holds until the controller, having commanded the hand closed at
+        least once, commands it open again (a release).
+        """
+        st = self._hands[hand]
+        st.override, st.override_saw_close = float(closure), False
+        data.ctrl[st.actuator_ids] = st.open_ctrl + closure * (st.closed_ctrl - st.open_ctrl)
+
+    def effective_closure(self, hand: str) -> float:
+        """The closure the fingers are driven to now (command or override)."""
+        st = self._hands[hand]
+        return st.override if st.override is not None else st.commanded_closure
+
+    # --- contact gating ---------------------------------------------------------------
+
+    def enclosing_contacts(self, data: mujoco.MjData) -> dict[tuple[str, str], int]:
+        """For each (hand, object), how many fingers press on its handles from opposing sides.
+
+        Returns 0 or the number of fingers involved (at least 2) for every pair in touch.
+        """
+        pushes: dict[tuple[str, str], dict[int, list[np.ndarray]]] = {}
+        force = np.zeros(6)
+        for i in range(data.ncon):
+            con = data.contact[i]
+            g1, g2 = int(con.geom1), int(con.geom2)
+            if g1 in self._finger_geom and g2 in self._handle_geom:
+                finger, obj, sign = self._finger_geom[g1], self._handle_geom[g2], 1.0
+            elif g2 in self._finger_geom and g1 in self._handle_geom:
+                finger, obj, sign = self._finger_geom[g2], self._handle_geom[g1], -1.0
+            else:
+                continue
+            mujoco.mj_contactForce(self.model, data, i, force)
+            if force[0] < self.min_force_n:
+                continue
+            # The contact frame's first row points from geom1 to geom2: orient it as the
+            # direction in which the finger pushes the handle.
+            direction = sign * np.asarray(con.frame[:3])
+            pushes.setdefault((finger[0], obj), {}).setdefault(finger[1], []).append(direction)
+        result = {}
+        for key, by_finger in pushes.items():
+            means = [np.mean(v, axis=0) for v in by_finger.values()]
+            opposed = {a for a in range(len(means)) for b in range(len(means))
+                       if a != b and float(np.dot(means[a], means[b]))
+                       < -0.5 * np.linalg.norm(means[a]) * np.linalg.norm(means[b])}
+            result[key] = len(opposed) if len(opposed) >= 2 else 0
+        return result
+
+    def update(self, data: mujoco.MjData) -> list[GraspEvent]:
+        """Switch welds on/off from the commands and the contacts now; return the changes."""
+        enclosing = self.enclosing_contacts(data)
+        changes: list[GraspEvent] = []
+        for name, st in self._hands.items():
+            closing = self.effective_closure(name) >= CLOSING_THRESHOLD
+            if st.held is not None:
+                held_now = enclosing.get((name, st.held), 0) >= 2
+                st.missing_steps = 0 if held_now else st.missing_steps + 1
+                if not closing:
+                    changes.append(self._release(data, st, "hand opened"))
+                elif st.missing_steps > self.grace_steps:
+                    changes.append(self._release(data, st, "finger contact lost"))
+            if st.held is None and closing:
+                candidates = [obj for (hand, obj), n in enclosing.items() if hand == name and n >= 2]
+                if candidates:
+                    changes.append(self._attach(data, st, candidates[0]))
+        self.events.extend(changes)
+        return changes
+
+    def held_object(self, hand: str) -> str | None:
+        """The object a hand holds firmly (simulator-side truth; for logs and tests)."""
+        return self._hands[hand].held
+
+    def _attach(self, data: mujoco.MjData, st: _HandState, obj: str) -> GraspEvent:
+        eq = self._weld[(st.desc.name, obj)]
+        b1, b2 = st.body_id, self._grasp_body[obj]
+        rot1 = data.xmat[b1].reshape(3, 3)
+        q1_inv, rel_quat = np.zeros(4), np.zeros(4)
+        mujoco.mju_negQuat(q1_inv, data.xquat[b1])
+        mujoco.mju_mulQuat(rel_quat, q1_inv, data.xquat[b2])
+        self.model.eq_data[eq, 0:3] = 0.0                      # anchor: body2's origin
+        self.model.eq_data[eq, 3:6] = rot1.T @ (data.xpos[b2] - data.xpos[b1])
+        self.model.eq_data[eq, 6:10] = rel_quat
+        data.eq_active[eq] = 1
+        st.held, st.missing_steps = obj, 0
+        return GraspEvent(float(data.time), st.desc.name, obj, "weld-on", "fingers enclose handle")
+
+    def _release(self, data: mujoco.MjData, st: _HandState, reason: str) -> GraspEvent:
+        obj = st.held
+        data.eq_active[self._weld[(st.desc.name, obj)]] = 0
+        st.held, st.missing_steps = None, 0
+        return GraspEvent(float(data.time), st.desc.name, obj, "weld-off", reason)
