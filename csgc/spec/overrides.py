@@ -109,8 +109,11 @@ def apply_override(data: dict, source_map: SourceMap, override: Override) -> Non
     try:
         value_doc = parse_yaml_text(override.value_text, label)
     except SpecError as exc:
-        raise SpecError([_diag(label, override.value_col + d.col - 1 if d.line == 1 else d.col,
-                               d.message, d.hint) for d in exc.diagnostics])
+        # Values are one line; a problem found past it (end of input) is at the end.
+        raise SpecError([_diag(label, override.value_col + d.col - 1 if d.line == 1
+                               else len(override.expr) + 1, d.message,
+                               None if (d.hint or "").startswith("while ") else d.hint)
+                         for d in exc.diagnostics])
 
     node: Any = data
     walked: list[str | int] = []
