@@ -14,7 +14,9 @@ world spec being built (optionally with a name prefix), and adds what a URDF can
   ``accelerometer``) at the ``imu`` frame;
 - contact filtering: robot collision geoms have ``contype=2, conaffinity=1`` so they collide
   with world geoms (which must keep bit 0 of ``contype``, MuJoCo's default) but never with
-  each other (no self-collision, legs included). Finger cylinders become capsules.
+  each other (no self-collision, legs included). Finger cylinders become capsules with
+  stiff contacts. Collision geoms are named ``<body>/collision<i>`` (e.g.
+  ``left_foot_link/collision0``, the sole).
 
 Physics options (``implicitfast`` integrator, time step) are set on the world spec by
 ``set_physics_options`` (called by ``add_robot``).
@@ -135,9 +137,13 @@ def _yaw_quat(yaw: float) -> list[float]:
 
 def _configure_geoms(body: mujoco.MjsBody) -> None:
     """Robot collision filtering and finger capsules, recursively over the attached subtree."""
+    collision_index = 0
     for geom in body.geoms:
         if geom.contype == 0 and geom.conaffinity == 0:
             continue  # visual geom (group 1)
+        if not geom.name:
+            geom.name = f"{body.name}/collision{collision_index}"
+        collision_index += 1
         geom.contype = ROBOT_CONTYPE
         geom.conaffinity = ROBOT_CONAFFINITY
         geom.condim = 3
