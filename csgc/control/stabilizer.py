@@ -14,7 +14,10 @@ With ``omega = sqrt(g / z_c)`` and the divergent component of motion
 A robot falling forward has ``xi_meas > xi_ref``: the target moves back, the commanded
 COM acceleration points backwards and the ZMP moves forward, under the COM. A measured
 ZMP behind its reference likewise pulls the COM target back (the same reflex from the
-foot sensors). Both terms are clipped to ``max_offset_m``.
+foot sensors). Both terms are clipped to ``max_offset_m``, then smoothed by a critically
+damped second-order low-pass (``offset_cutoff_hz``): a position-controlled robot turns
+every COM-target acceleration into a ZMP shift (``z_c / g`` per m/s^2), so the offset must
+change smoothly.
 """
 
 from __future__ import annotations
@@ -36,6 +39,7 @@ class StabilizerGains:
         leak_per_s: decay of the ZMP admittance offset (1/s).
         max_offset_m: clip of the total offset norm per axis (m).
         velocity_cutoff_hz: low-pass of the measured COM velocity (Hz).
+        offset_cutoff_hz: natural frequency of the offset smoothing filter (Hz).
     """
 
     dcm_gain: float = 0.5
@@ -43,6 +47,7 @@ class StabilizerGains:
     leak_per_s: float = 1.0
     max_offset_m: float = 0.05
     velocity_cutoff_hz: float = 8.0
+    offset_cutoff_hz: float = 15.0
 
 
 class WalkingStabilizer:
@@ -61,6 +66,8 @@ class WalkingStabilizer:
         self._vel = np.zeros(2)
         self._zmp_offset = np.zeros(2)
         self.offset = np.zeros(2)
+        self._offset_rate = np.zeros(2)
+        self._wn = 2 * np.pi * self.gains.offset_cutoff_hz
         self.dcm_error = np.zeros(2)
         self.zmp_error = np.zeros(2)
 
@@ -69,6 +76,7 @@ class WalkingStabilizer:
         self._vel[:] = 0.0
         self._zmp_offset[:] = 0.0
         self.offset = np.zeros(2)
+        self._offset_rate = np.zeros(2)
 
     def measured_com_velocity(self) -> np.ndarray:
         return self._vel.copy()
@@ -100,5 +108,9 @@ class WalkingStabilizer:
         else:
             self._zmp_offset *= max(0.0, 1.0 - g.leak_per_s * self.dt)
         self._zmp_offset = np.clip(self._zmp_offset, -g.max_offset_m, g.max_offset_m)
-        self.offset = np.clip(delta_dcm + self._zmp_offset, -g.max_offset_m, g.max_offset_m)
+        raw = np.clip(delta_dcm + self._zmp_offset, -g.max_offset_m, g.max_offset_m)
+        # critically damped 2nd-order filter, semi-implicit Euler (stable for wn*dt < 1)
+        acc = self._wn ** 2 * (raw - self.offset) - 2.0 * self._wn * self._offset_rate
+        self._offset_rate = self._offset_rate + self.dt * acc
+        self.offset = self.offset + self.dt * self._offset_rate
         return self.offset.copy()

@@ -54,6 +54,7 @@ class WalkingSchedule:
         left, right: standing feet at ``t0``.
         steps: footsteps to make, in order.
         t0: start time (s); timing: :class:`GaitTiming`.
+        zmp_start: ZMP reference at ``t0`` (default: between the feet).
     """
 
     def __init__(
@@ -63,11 +64,13 @@ class WalkingSchedule:
         steps: list[Footstep],
         t0: float,
         timing: GaitTiming = GaitTiming(),
+        zmp_start: np.ndarray | None = None,
     ) -> None:
         self.timing = timing
         self.t0 = float(t0)
         self.start_feet = {LEFT: left, RIGHT: right}
         self.steps = list(steps)
+        self.zmp_start = None if zmp_start is None else np.asarray(zmp_start, dtype=float)[:2]
         self.phases: list[Phase] = []
         self._build()
 
@@ -79,10 +82,11 @@ class WalkingSchedule:
         mid = (feet[LEFT].xy + feet[RIGHT].xy) / 2.0
         self.phases = []
         if not self.steps:
-            self.phases.append(Phase(t, t + 1e-3, mid, mid))
+            z0 = mid if self.zmp_start is None else self.zmp_start
+            self.phases.append(Phase(t, t + 1e-3, z0, z0))
             self.t_end = t
             return
-        zmp = mid
+        zmp = mid if self.zmp_start is None else self.zmp_start
         for i, step in enumerate(self.steps):
             stance = RIGHT if step.side == LEFT else LEFT
             stance_xy = feet[stance].xy

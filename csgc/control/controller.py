@@ -1,0 +1,417 @@
+"""The Contact-force Controller (paper Sec. V-B, Fig. 5): one controller, inputs per phase.
+
+Each tick (``control_dt``, 500 Hz by default):
+
+1. state estimation from encoders + IMU + leg odometry (:mod:`.state_estimation`);
+2. wrist wrenches rotated to the world with the measured kinematics, low-passed;
+3. hand admittance: force error -> hand displacement (:mod:`.hand_impedance`);
+4. footsteps: a walk command becomes footsteps (:mod:`.footsteps`) and a schedule
+   (:mod:`.walking_schedule`); with ``follow_hands`` the footsteps not yet started are
+   shifted by the hands' displacement at every landing (footstep modifier);
+5. COM: preview control (:mod:`.com_preview`) of the ZMP whose reference is the
+   footstep ZMP shifted for the measured hand wrenches (Harada, :mod:`.zmp`), minus the
+   payload's own weight when the payload is in the model;
+6. stabilizer: DCM (measured COM) and ZMP (foot F/T) feedback on the COM target;
+7. full-body posture by PlaCo (:mod:`.whole_body`), with the payload in the model.
+
+The controller never reads simulator truth: only a :class:`csgc.sim.sensors.SensorFrame`
+(duck-typed: ``t, q, wrench, imu_quat_wxyz``) and its inputs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from csgc.control.com_preview import ZmpPreviewController, compute_preview_gains
+from csgc.control.errors import InvalidControllerInput
+from csgc.control.footsteps import (
+    LEFT, RIGHT, Footstep, FootstepModifier, StepLimits, plan_by_velocity, plan_to_pose,
+    transform_footsteps, wrap_angle,
+)
+from csgc.control.hand_impedance import HandAdmittance, ImpedanceGains
+from csgc.control.inputs import ControllerInputs, HandTarget, WalkCommand
+from csgc.control.payload import Payload
+from csgc.control.stabilizer import StabilizerGains, WalkingStabilizer
+from csgc.control.state_estimation import KinematicStateEstimator, rot_z, yaw_of
+from csgc.control.walking_schedule import GaitTiming, WalkingSchedule
+from csgc.control.whole_body import WholeBodySolver, WholeBodyTargets, WholeBodyWeights
+from csgc.control.zmp import GRAVITY, HandForceZmpCompensation, zmp_from_foot_wrenches
+
+HANDS = ("left_hand", "right_hand")
+FEET = {LEFT: "left_foot", RIGHT: "right_foot"}
+
+
+@dataclass(frozen=True)
+class ControllerConfig:
+    """Tunables of :class:`ContactForceController` (units in each field's name/comment)."""
+
+    preview_time_s: float = 1.6
+    hand_gains: ImpedanceGains = ImpedanceGains.uniform(1000.0)
+    wrench_cutoff_hz: float = 5.0
+    contact_force_n: float = 30.0  # a foot carrying more is in contact (odometry, ZMP)
+    stabilizer: StabilizerGains = StabilizerGains()
+    timing: GaitTiming = GaitTiming()
+    limits: StepLimits = StepLimits()
+    weights: WholeBodyWeights = WholeBodyWeights()
+    hand_force_in_zmp: bool = True  # Harada term on/off (off only for comparisons)
+
+
+@dataclass
+class ControllerStatus:
+    """Diagnostics of the last tick (controller world frame)."""
+
+    t: float = 0.0
+    walking: bool = False
+    swing: str | None = None
+    com_ref: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    com_cmd: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    com_meas: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    zmp_ref: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    zmp_meas: np.ndarray | None = None
+    stabilizer_offset: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    hand_forces_world: dict[str, np.ndarray] = field(default_factory=dict)
+    hand_displacement: dict[str, np.ndarray] = field(default_factory=dict)
+    zmp_compensation: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    task_errors: dict[str, float] = field(default_factory=dict)
+
+
+def _planar(T: np.ndarray, side: str) -> Footstep:
+    return Footstep(side, float(T[0, 3]), float(T[1, 3]), yaw_of(T[:3, :3]))
+
+
+def walk_frame(T_left: np.ndarray, T_right: np.ndarray) -> np.ndarray:
+    """Walking frame: on the ground between the soles, yaw the soles' mean (4x4)."""
+    yl, yr = yaw_of(T_left[:3, :3]), yaw_of(T_right[:3, :3])
+    T = np.eye(4)
+    T[:3, :3] = rot_z(yl + 0.5 * wrap_angle(yr - yl))
+    T[:2, 3] = (T_left[:2, 3] + T_right[:2, 3]) / 2.0
+    return T
+
+
+class ContactForceController:
+    """Contact-force Controller for one robot.
+
+    Args:
+        desc: the :class:`csgc.robots.RobotDescription`.
+        control_dt: control period (s); >= 200 Hz is expected, 500 Hz is the default.
+        config: :class:`ControllerConfig`.
+    """
+
+    def __init__(self, desc, control_dt: float = 0.002, config: ControllerConfig | None = None):
+        if not 0.0 < control_dt <= 0.005 + 1e-12:
+            raise InvalidControllerInput(f"control_dt must be in (0, 0.005] s, got {control_dt}")
+        self.desc = desc
+        self.dt = float(control_dt)
+        self.cfg = config or ControllerConfig()
+        fr = desc.frames
+        self.frames = {"trunk": fr.trunk, "left_foot": fr.left_foot, "right_foot": fr.right_foot,
+                       "left_hand": fr.left_hand, "right_hand": fr.right_hand}
+        self.sensor_frames = {k: desc.sensors.wrench[k].frame for k in desc.sensors.wrench}
+        posture = dict(zip(desc.joint_names, desc.standing_q()))
+        self.wb = WholeBodySolver(str(desc.urdf_path), desc.joint_names, desc.hand_joint_names,
+                                  self.frames, posture, self.dt, self.cfg.weights)
+        self.est = KinematicStateEstimator(
+            str(desc.urdf_path), desc.joint_names, fr.trunk, fr.imu,
+            {LEFT: fr.left_foot, RIGHT: fr.right_foot},
+            extra_frames=tuple(self.sensor_frames.values()))
+        self.admittance = {h: HandAdmittance(self.dt, self.cfg.hand_gains) for h in HANDS}
+        self.modifier = FootstepModifier()
+        self.inputs = ControllerInputs()
+        self.status = ControllerStatus()
+        self._gains = None
+        self._reset_done = False
+
+    # ------------------------------------------------------------------ set-up
+    def reset(self, frame, start_pose: tuple[float, float, float] = (0.0, 0.0, 0.0),
+              q_servo: np.ndarray | None = None) -> None:
+        """Initialise on the robot standing still; ``start_pose`` = mid-feet (x, y, yaw) (world).
+
+        The start pose is what the caller declares (e.g. the task file), not a measurement.
+        ``q_servo`` are the servo targets currently applied (the command history, default
+        the measured angles): the reference posture starts there, so the first command
+        does not jump by the servos' static deflection.
+        """
+        q = np.asarray(frame.q, dtype=float)
+        q_ref = q if q_servo is None else np.asarray(q_servo, dtype=float)
+        probe = self.est.update(q, frame.imu_quat_wxyz, 0.0, {LEFT: np.zeros(3)}, {LEFT: 1.0})
+        Tl, Tr = probe.frames[self.frames["left_foot"]], probe.frames[self.frames["right_foot"]]
+        W = walk_frame(Tl, Tr)
+        S = np.eye(4)
+        S[:3, :3] = rot_z(start_pose[2])
+        S[:2, 3] = start_pose[:2]
+        M = S @ np.linalg.inv(W)  # maps the probe frame to the declared start
+        feet = {}
+        for side, T in ((LEFT, Tl), (RIGHT, Tr)):
+            Tw = M @ T
+            fs = _planar(Tw, side)
+            feet[side] = fs
+        self.feet = feet  # last placed feet (planar)
+        self.schedule: WalkingSchedule | None = None
+        self._schedule_orig: WalkingSchedule | None = None
+        self._pending_walks: list[WalkCommand] = []
+        self._last_walk_cmd = None
+        self._hand_shift_prev = {h: np.zeros(3) for h in HANDS}
+        self.t0 = float(frame.t)
+        self.k = 0
+        self.t = self.t0
+        self.wb.reset(q_ref, feet[LEFT].T_world_sole())
+        self.wb.set_payload(None)
+        self._payload: Payload | None = None
+        com = self.wb.com_world()
+        self.com_height = float(com[2])
+        if self._gains is None or abs(self._gains.com_height_m - self.com_height) > 0.02:
+            self._gains = compute_preview_gains(self.dt, self.com_height, self.cfg.preview_time_s)
+        self.preview = ZmpPreviewController(self._gains, com[:2])
+        self.stabilizer = WalkingStabilizer(self.dt, self.com_height, self.cfg.stabilizer)
+        Tw = walk_frame(feet[LEFT].T_world_sole(), feet[RIGHT].T_world_sole())
+        self.default_hands = {h: np.linalg.inv(Tw) @ self.wb.T_world(self.frames[h]) for h in HANDS}
+        for a in self.admittance.values():
+            a.reset()
+        self._wrench_f = {k: np.zeros(6) for k in self.sensor_frames}
+        self._alpha = 1.0 - np.exp(-2 * np.pi * self.cfg.wrench_cutoff_hz * self.dt)
+        self.inputs = ControllerInputs()
+        targets = self._targets(feet_T={s: f.T_world_sole() for s, f in feet.items()},
+                                com_xy=com[:2], disp={h: np.zeros(3) for h in HANDS})
+        self.q_cmd = self.wb.converge(targets)
+        self.preview.reset(self.wb.com_world()[:2])
+        # standing: keep the ZMP where the COM is (no start-up motion); walks end between the feet
+        self._standing_zmp = self.wb.com_world()[:2].copy()
+        self._reset_done = True
+
+    def set_inputs(self, inputs: ControllerInputs) -> None:
+        """Switch the phase inputs (takes effect at the next :meth:`step`)."""
+        for h in (inputs.hand_targets or {}):
+            if h not in HANDS:
+                raise InvalidControllerInput(f"unknown hand {h!r}; known: {', '.join(HANDS)}")
+        for h, g in inputs.hand_gains.items():
+            if h not in HANDS:
+                raise InvalidControllerInput(f"unknown hand {h!r}; known: {', '.join(HANDS)}")
+            self.admittance[h].set_gains(g)
+        if inputs.walk is not None and inputs.walk is not self._last_walk_cmd:
+            self._pending_walks.append(inputs.walk)
+            self._last_walk_cmd = inputs.walk
+        if inputs.payload != self._payload:
+            self.wb.set_payload(inputs.payload)
+            self.est_payload(inputs.payload)
+            self._payload = inputs.payload
+        self.inputs = inputs
+
+    def est_payload(self, payload: Payload | None) -> None:
+        """The estimator's model carries the same payload (measured COM includes it)."""
+        from csgc.control.payload import PayloadAttachment
+
+        if not hasattr(self, "_est_payload"):
+            self._est_payload = PayloadAttachment(self.est.robot, self.frames["left_hand"],
+                                                  self.frames["right_hand"])
+        # attach at the reference hand poses, expressed through the reference model
+        self._est_payload.clear()
+        if payload is not None and payload.mass_kg > 0:
+            r = self.est.robot
+            q = r.state.q
+            r.state.q = self.wb.robot.state.q
+            r.update_kinematics()
+            self._est_payload.attach(payload)
+            r.state.q = q
+            r.update_kinematics()
+
+    @property
+    def walking(self) -> bool:
+        return self.schedule is not None
+
+    def finger_targets(self) -> dict[str, np.ndarray]:
+        """Finger servo targets per hand (rad); open unless the inputs say otherwise."""
+        ft = self.inputs.finger_targets or {}
+        return {h: np.asarray(ft.get(h, self.desc.hands[h].open), dtype=float) for h in HANDS}
+
+    # ------------------------------------------------------------------ walking
+    def _start_walk(self, cmd: WalkCommand, t_start: float) -> None:
+        left, right = self.feet[LEFT], self.feet[RIGHT]
+        lim = self.cfg.limits
+        if cmd.target_pose is not None:
+            steps = plan_to_pose(left, right, np.asarray(cmd.target_pose, float), lim)
+        elif cmd.footsteps is not None:
+            steps = list(cmd.footsteps)
+        else:
+            period = self.cfg.timing.single_support_s + self.cfg.timing.double_support_s
+            steps = plan_by_velocity(left, right, np.asarray(cmd.velocity, float), period,
+                                     cmd.n_steps, lim)
+        if not steps:
+            return
+        z0 = self._standing_zmp
+        self.schedule = WalkingSchedule(left, right, steps, t_start, self.cfg.timing, z0)
+        self._schedule_orig = WalkingSchedule(left, right, steps, t_start, self.cfg.timing, z0)
+        self._hand_shift_prev = {h: np.zeros(3) for h in HANDS}
+        self._last_phase = None
+        n = int(np.ceil((self.schedule.t_end - t_start) / self.dt)) + self._gains.horizon + 2
+        self._zmp_grid_t0 = t_start
+        self._zmp_grid = self.schedule.zmp_reference(t_start + self.dt * np.arange(n))
+
+    def _zmp_horizon(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """(reference now (2,), references at t+dt .. t+N dt (N, 2)) of the footstep ZMP."""
+        N = self._gains.horizon
+        if self.schedule is None:
+            z = self._standing_zmp
+            return z, np.broadcast_to(z, (N, 2))
+        i = int(round((t - self._zmp_grid_t0) / self.dt))
+        i = max(0, i)
+        g = self._zmp_grid
+        if i + N + 1 > g.shape[0]:
+            last = g[-1]
+            return (g[min(i, g.shape[0] - 1)], np.broadcast_to(last, (N, 2)))
+        return g[i], g[i + 1 : i + 1 + N]
+
+    def _modify_footsteps(self, t: float) -> None:
+        """Footstep modifier: at a landing, shift the future footsteps with the hands."""
+        sch = self.schedule
+        first = sch.first_future_step(t)
+        if first is None:
+            return
+        hl = self.wb.T_world(self.frames["left_hand"])[:2, 3]
+        hr = self.wb.T_world(self.frames["right_hand"])[:2, 3]
+        shift, dyaw, pivot = self.modifier.absorb(
+            self.admittance["left_hand"].displacement[:2], self.admittance["right_hand"].displacement[:2],
+            hl, hr)
+        if not np.any(shift) and dyaw == 0.0:
+            return
+        sch.replace_future_steps(t, transform_footsteps(sch.steps[first:], shift, dyaw, pivot))
+        n = int(np.ceil((sch.t_end - self._zmp_grid_t0) / self.dt)) + self._gains.horizon + 2
+        self._zmp_grid = sch.zmp_reference(self._zmp_grid_t0 + self.dt * np.arange(n))
+
+    # ------------------------------------------------------------------ tick
+    def _hand_nominal(self, h: str, T_walk: np.ndarray) -> np.ndarray:
+        targets = self.inputs.hand_targets or {}
+        ht: HandTarget | None = targets.get(h)
+        if ht is None:
+            return T_walk @ self.default_hands[h]
+        return ht.T if ht.frame == "world" else T_walk @ ht.T
+
+    def _targets(self, feet_T, com_xy, disp) -> WholeBodyTargets:
+        T_walk = walk_frame(feet_T[LEFT], feet_T[RIGHT])
+        hands = {}
+        for h in HANDS:
+            T = self._hand_nominal(h, T_walk).copy()
+            T[:3, 3] += disp[h]
+            hands[h] = T
+        return WholeBodyTargets(
+            T_world_left_foot=feet_T[LEFT], T_world_right_foot=feet_T[RIGHT],
+            com_world=np.array([com_xy[0], com_xy[1], self.com_height]),
+            R_world_trunk=T_walk[:3, :3], T_world_left_hand=hands["left_hand"],
+            T_world_right_hand=hands["right_hand"])
+
+    def step(self, frame) -> np.ndarray:
+        """One control period; returns the body joint targets (rad, ``joint_names`` order)."""
+        if not self._reset_done:
+            raise InvalidControllerInput("call reset(frame) before step(frame)")
+        self.k += 1
+        t = self.t0 + self.k * self.dt
+        self.t = t
+        cfg = self.cfg
+        # ---- walking schedule
+        if self.schedule is None and self._pending_walks:
+            self._start_walk(self._pending_walks.pop(0), t)
+        sch = self.schedule
+        if sch is not None:
+            feet_T, swing = sch.feet_at(t)
+            placed = sch.planar_feet_at(t)
+            phase = sch.phase_at(t)
+            if self.inputs.follow_hands and phase is not self._last_phase and phase.swing is None:
+                self._modify_footsteps(t)
+                feet_T, swing = sch.feet_at(t)
+            self._last_phase = phase
+        else:
+            feet_T = {s: f.T_world_sole() for s, f in self.feet.items()}
+            swing, placed = None, self.feet
+        # ---- estimation (encoders + IMU + odometry on the placed feet)
+        w = frame.wrench
+        fz = {LEFT: float(w["left_foot"][2]), RIGHT: float(w["right_foot"][2])}
+        anchors = {s: np.array([placed[s].x, placed[s].y, 0.0]) for s in (LEFT, RIGHT) if s != swing}
+        weights = {s: max(fz[s], 0.0) for s in anchors}
+        yaw_ref = yaw_of(walk_frame(feet_T[LEFT], feet_T[RIGHT])[:3, :3])
+        est = self.est.update(frame.q, frame.imu_quat_wxyz, yaw_ref, anchors, weights)
+        # ---- wrenches to the world, filtered
+        wrench_world = {}
+        for key, fname in self.sensor_frames.items():
+            T = est.frames[fname]
+            raw = np.asarray(w[key], dtype=float)
+            ww = np.concatenate([T[:3, :3] @ raw[:3], T[:3, :3] @ raw[3:]])
+            self._wrench_f[key] += self._alpha * (ww - self._wrench_f[key])
+            wrench_world[key] = ww
+        # ---- hand admittance
+        disp = {}
+        for h in HANDS:
+            f_ref = np.asarray(self.inputs.hand_forces_ref.get(h, np.zeros(3)), dtype=float)
+            disp[h] = self.admittance[h].update(self._wrench_f[h][:3], f_ref)
+        if sch is not None and self.inputs.follow_hands:
+            self._absorb_walk_frame_shift(t)
+            disp = {h: self.admittance[h].displacement for h in HANDS}
+        # ---- COM by preview control with the hands' wrenches in the ZMP
+        mass = self.wb.total_mass
+        zmp_now, zmp_future = self._zmp_horizon(t)
+        comp = HandForceZmpCompensation()
+        if cfg.hand_force_in_zmp:
+            pts, fs, ts = [], [], []
+            for h in HANDS:
+                pts.append(est.frames[self.sensor_frames[h]][:3, 3])
+                fs.append(self._wrench_f[h][:3])
+                ts.append(self._wrench_f[h][3:])
+            if self._payload is not None and self._payload.mass_kg > 0:
+                # the payload is in the model: remove its modelled weight from the hand terms
+                c_p = self._payload_com_world()
+                pts.append(c_p)
+                fs.append(np.array([0.0, 0.0, self._payload.mass_kg * GRAVITY]))
+                ts.append(np.zeros(3))
+            comp = HandForceZmpCompensation.from_hand_forces(mass, np.array(pts), np.array(fs),
+                                                            np.array(ts))
+        self.preview.step(comp.apply(zmp_now), comp.apply(zmp_future))
+        com_ref = self.preview.com
+        # ---- stabilizer
+        zmp_meas, _ = zmp_from_foot_wrenches(
+            [w["left_foot"], w["right_foot"]],
+            [est.frames[self.sensor_frames["left_foot"]], est.frames[self.sensor_frames["right_foot"]]],
+            min_normal_force_n=cfg.contact_force_n)
+        offset = self.stabilizer.update(com_ref, self.preview.com_vel, zmp_now, est.com[:2], zmp_meas)
+        com_cmd = com_ref + offset
+        # ---- whole body
+        targets = self._targets(feet_T, com_cmd, disp)
+        self.q_cmd = self.wb.solve(targets, t)
+        # ---- end of walk
+        if sch is not None and sch.finished(t):
+            self.feet = sch.final_feet
+            self._standing_zmp = (self.feet[LEFT].xy + self.feet[RIGHT].xy) / 2.0
+            self.schedule = None
+        st = self.status
+        st.t, st.walking, st.swing = t, self.schedule is not None, swing
+        st.com_ref = np.array([*com_ref, self.com_height])
+        st.com_cmd = np.array([*com_cmd, self.com_height])
+        st.com_meas = est.com
+        st.zmp_ref, st.zmp_meas, st.stabilizer_offset = zmp_now, zmp_meas, offset
+        st.hand_forces_world = {h: self._wrench_f[h][:3].copy() for h in HANDS}
+        st.hand_displacement = disp
+        st.zmp_compensation = comp.offset
+        return self.q_cmd
+
+    def _payload_com_world(self) -> np.ndarray:
+        from csgc.control.payload import T_world_hands_frame
+
+        T = T_world_hands_frame(self.wb.T_world(self.frames["left_hand"]),
+                                self.wb.T_world(self.frames["right_hand"]))
+        return T[:3, :3] @ np.asarray(self._payload.com_in_hands_frame, float) + T[:3, 3]
+
+    def _absorb_walk_frame_shift(self, t: float) -> None:
+        """Move the admittance rest points by what the modified footsteps moved the hands.
+
+        The hands' nominal targets ride on the walking frame; once the footsteps are
+        shifted, the part of the walking-frame motion due to the modification is taken
+        out of the admittance displacement, so the hands' absolute targets stay
+        continuous and the springs relax as the feet catch up (paper: the robot follows
+        the object's actual motion).
+        """
+        fm, _ = self.schedule.feet_at(t)
+        fo, _ = self._schedule_orig.feet_at(t)
+        Wm, Wo = walk_frame(fm[LEFT], fm[RIGHT]), walk_frame(fo[LEFT], fo[RIGHT])
+        for h in HANDS:
+            delta = self._hand_nominal(h, Wm)[:3, 3] - self._hand_nominal(h, Wo)[:3, 3]
+            self.admittance[h].shift(delta - self._hand_shift_prev[h])
+            self._hand_shift_prev[h] = delta

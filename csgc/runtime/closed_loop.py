@@ -1,0 +1,165 @@
+"""A minimal closed loop: MuJoCo physics substeps + the Contact-force Controller.
+
+Each control period: read the sensors (:func:`csgc.sim.sensors.read_sensors`), run the
+controller (which sees only the :class:`SensorFrame`), write the servo targets, step the
+physics ``substeps`` times. The loop also records, for evaluation only (never fed to the
+controller): the ZMP measured by the foot sensors expressed with the true sensor poses, the
+margin of that ZMP inside the true support polygon of the feet in contact, and the true
+base path.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from csgc.control.controller import ContactForceController, ControllerConfig
+from csgc.control.zmp import convex_hull_ccw, foot_corners_world, support_polygon_margin, zmp_from_foot_wrenches
+from csgc.sim.robot import apply_hand_targets, apply_joint_targets, build_robot_only_model, set_initial_posture
+from csgc.sim.sensors import read_sensors
+
+FOOT_KEYS = ("left_foot", "right_foot")
+
+
+@dataclass
+class LoopRecord:
+    """Time series of one run (truth-based evaluation; world frame of the simulator)."""
+
+    t: list[float] = field(default_factory=list)
+    zmp: list[np.ndarray] = field(default_factory=list)
+    zmp_margin: list[float] = field(default_factory=list)
+    base_xyz: list[np.ndarray] = field(default_factory=list)
+    base_yaw: list[float] = field(default_factory=list)
+    tick_wall_s: list[float] = field(default_factory=list)
+    fell: bool = False
+    fall_time: float | None = None
+    error: str | None = None
+    wall_time_s: float = 0.0
+
+    @property
+    def zmp_margin_min(self) -> float:
+        return float(np.min(self.zmp_margin)) if self.zmp_margin else float("nan")
+
+    @property
+    def sim_time_s(self) -> float:
+        return self.t[-1] - self.t[0] if self.t else 0.0
+
+
+class ClosedLoop:
+    """Robot + controller in a MuJoCo world.
+
+    Args:
+        desc: robot description.
+        model, handles: a compiled world with the robot (bound handles); default: the
+            robot alone on a floor (:func:`build_robot_only_model`).
+        control_dt: controller period (s), a multiple of the physics step.
+        config: controller configuration.
+        data: an MjData to use (e.g. prepared by a test), else a new one standing.
+    """
+
+    def __init__(self, desc, model=None, handles=None, control_dt: float = 0.002,
+                 config: ControllerConfig | None = None, data=None, noise=None) -> None:
+        if model is None:
+            model, handles = build_robot_only_model(desc)
+        self.desc, self.model, self.handles = desc, model, handles
+        self.data = data if data is not None else mujoco.MjData(model)
+        if data is None:
+            set_initial_posture(model, self.data, handles)
+        self.substeps = max(1, int(round(control_dt / model.opt.timestep)))
+        if abs(self.substeps * model.opt.timestep - control_dt) > 1e-9:
+            raise ValueError(f"control_dt {control_dt} is not a multiple of the physics step "
+                             f"{model.opt.timestep}")
+        self.noise = noise
+        self.controller = ContactForceController(desc, control_dt, config)
+        self.record = LoopRecord()
+        self._site_ids = {k: handles.site_ids[handles.wrench_sites[k]] for k in FOOT_KEYS}
+        self._foot_body = {k: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY,
+                                                handles.name(getattr(desc.frames, k)))
+                           for k in FOOT_KEYS}
+        self._settle()
+
+    def _settle(self, seconds: float = 0.3) -> None:
+        """Let the robot settle on the floor under its standing servo targets."""
+        for _ in range(int(seconds / self.model.opt.timestep)):
+            mujoco.mj_step(self.model, self.data)
+        frame = read_sensors(self.model, self.data, self.handles, self.noise)
+        self.controller.reset(frame, q_servo=self.data.ctrl[self.handles.actuator_ids].copy())
+
+    def base_pose(self) -> tuple[np.ndarray, float]:
+        """True base position and yaw (evaluation only)."""
+        a = self.handles.free_qpos_adr
+        q = self.data.qpos[a + 3 : a + 7]
+        yaw = float(np.arctan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] ** 2 + q[3] ** 2)))
+        return self.data.qpos[a : a + 3].copy(), yaw
+
+    def _fallen(self) -> bool:
+        a = self.handles.free_qpos_adr
+        q = self.data.qpos[a + 3 : a + 7]
+        up_z = 1 - 2 * (q[1] ** 2 + q[2] ** 2)  # z component of the base z axis
+        return bool(self.data.qpos[a + 2] < 0.5 * self.desc.standing.trunk_height_m or up_z < 0.7)
+
+    def _evaluate_zmp(self, frame) -> tuple[np.ndarray | None, float]:
+        d = self.data
+        Ts, corners = [], []
+        for k in FOOT_KEYS:
+            T = np.eye(4)
+            T[:3, :3] = d.site_xmat[self._site_ids[k]].reshape(3, 3)
+            T[:3, 3] = d.site_xpos[self._site_ids[k]]
+            Ts.append(T)
+        zmp, _ = zmp_from_foot_wrenches([frame.wrench[k] for k in FOOT_KEYS], Ts)
+        if zmp is None:
+            return None, float("nan")
+        for k in FOOT_KEYS:
+            if frame.wrench[k][2] > self.controller.cfg.contact_force_n:
+                b = self._foot_body[k]
+                Tf = np.eye(4)
+                Tf[:3, :3] = d.xmat[b].reshape(3, 3)
+                Tf[:3, 3] = d.xpos[b]
+                corners.append(foot_corners_world(Tf, self.desc.foot.length_m, self.desc.foot.width_m))
+        if not corners:
+            return zmp, float("nan")
+        return zmp, support_polygon_margin(zmp, convex_hull_ccw(np.vstack(corners)))
+
+    def run(self, duration_s: float,
+            on_tick: Callable[["ClosedLoop", float], None] | None = None,
+            stop_when_fallen: bool = True) -> LoopRecord:
+        """Run for ``duration_s`` of sim time; ``on_tick(loop, t)`` runs before each tick
+        (set controller inputs, apply test forces through ``data.xfrc_applied``)."""
+        m, d, h, ctl, rec = self.model, self.data, self.handles, self.controller, self.record
+        n_ticks = int(round(duration_s / (self.substeps * m.opt.timestep)))
+        wall0 = time.perf_counter()
+        for _ in range(n_ticks):
+            frame = read_sensors(m, d, h, self.noise)
+            if on_tick is not None:
+                on_tick(self, frame.t)
+            t0 = time.perf_counter()
+            try:
+                q_cmd = ctl.step(frame)
+            except Exception as exc:  # recorded; the caller decides (tests re-raise)
+                rec.error = f"{type(exc).__name__}: {exc}"
+                raise
+            rec.tick_wall_s.append(time.perf_counter() - t0)
+            apply_joint_targets(d, h, q_cmd)
+            for hand, ft in ctl.finger_targets().items():
+                apply_hand_targets(d, h, hand, ft)
+            zmp, margin = self._evaluate_zmp(frame)
+            base, yaw = self.base_pose()
+            rec.t.append(frame.t)
+            rec.zmp.append(zmp if zmp is not None else np.full(2, np.nan))
+            if np.isfinite(margin):
+                rec.zmp_margin.append(margin)
+            rec.base_xyz.append(base)
+            rec.base_yaw.append(yaw)
+            for _ in range(self.substeps):
+                mujoco.mj_step(m, d)
+            if self._fallen():
+                rec.fell = True
+                rec.fall_time = float(d.time)
+                if stop_when_fallen:
+                    break
+        rec.wall_time_s += time.perf_counter() - wall0
+        return rec
