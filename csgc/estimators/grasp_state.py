@@ -11,12 +11,13 @@ finite-difference speed).
 
 References may be given as ``{label: [q1, q2, ...]}`` (ordered like ``joint_names`` or the
 inputs) or ``{label: {joint_name: q}}`` (then ``joint_names`` fixes the order; by default
-the joints of the first reference).
+the joints of the first reference). ``robot.yaml`` holds them per hand
+(``grasp_references: {right_hand: {success: [...], fail1: [...], fail2: [...]}}``, joint
+order ``hands.<hand>.joints``): use :meth:`GraspStateEstimator.for_hand`.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -92,6 +93,25 @@ class GraspStateEstimator(Estimator):
         self.stable_tol_rad = float(stable_tol_rad)
         self.stable_duration_s = float(stable_duration_s)
         self.reset()
+
+    @classmethod
+    def for_hand(
+        cls,
+        grasp_references: Mapping[str, Any],
+        hand: str,
+        joint_names: Sequence[str] | None = None,
+        **kwargs: Any,
+    ) -> "GraspStateEstimator":
+        """Build from robot.yaml's per-hand ``grasp_references`` for ``hand`` (e.g. ``"right_hand"``).
+
+        ``joint_names``: the hand's joints (robot.yaml ``hands.<hand>.joints``), so joint
+        angles can be passed as a {joint: rad} mapping.
+        """
+        if hand not in grasp_references:
+            raise EstimatorInputError(
+                f"no grasp references for hand {hand!r}; known: {', '.join(map(str, grasp_references))}"
+            )
+        return cls(grasp_references[hand], joint_names=joint_names, **kwargs)
 
     def reset(self) -> None:
         super().reset()

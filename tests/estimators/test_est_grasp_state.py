@@ -71,3 +71,19 @@ def test_moving_fingers_are_not_ready():
     for k in range(50):
         est.update(k * 0.01, {j: 0.01 * k for j in JOINTS})  # 1 rad/s
     assert not est.ready and est.estimate()["grasp_stable"] is False
+
+
+ROBOT_STYLE = {
+    "left_hand": {"success": [0.4572, 0.4572], "fail1": [1.2, 1.2], "fail2": [0.2939, 0.2939]},
+    "right_hand": {"success": [0.5, 0.45], "fail1": [1.2, 1.2], "fail2": [0.3, 0.28]},
+}
+
+
+def test_for_hand_reads_robot_yaml_style_references():
+    est = GraspStateEstimator.for_hand(ROBOT_STYLE, "right_hand", joint_names=["right_thumb", "right_fingers"])
+    est.update(0.0, {"right_thumb": 1.15, "right_fingers": 1.19})  # closed on air
+    assert est.estimate()["grasp_state"] == "fail1"
+    assert est.classify([0.48, 0.46])[0] == "success"
+    assert est.classify([0.33, 0.27])[0] == "fail2"
+    with pytest.raises(EstimatorInputError, match="left_hand"):
+        GraspStateEstimator.for_hand(ROBOT_STYLE, "middle_hand")

@@ -67,3 +67,47 @@ def test_persistent_threshold_hysteresis_and_duration():
     det.update(0.0, 6.0)
     det.update(0.05, 2.0)  # below the off threshold: cancelled
     assert not det.update(0.12, 6.0)
+
+
+def test_estimates_are_strict_json_before_and_after_updates():
+    import json
+
+    for name in EXPECTED:
+        kwargs = {"references": {"success": [0.0], "fail1": [1.0]}} if name == "grasp_state" else {}
+        est = estimators.create(name, **kwargs)
+        json.dumps(est.estimate(), allow_nan=False)
+        for k in range(3):
+            t = 0.01 * k
+            p = np.array([[0.0, 0.2, 1.0 + 0.001 * k], [0.0, -0.2, 1.0 + 0.001 * k]])
+            R = np.array([np.eye(3), np.eye(3)])
+            f = np.array([[0.0, 0.0, 10.0], [0.0, 0.0, 10.0]])
+            if name == "mass_com":
+                est.update(t, p, R, f)
+            elif name in ("resistance", "oe_reaction"):
+                est.update(t, p, f)
+            elif name == "inclination":
+                est.update(t, R)
+            elif name == "grasp_state":
+                est.update(t, [0.1])
+            else:
+                est.update(t, f, [1.0, 0.0, 0.0])
+        json.dumps(est.estimate(), allow_nan=False)
+
+
+def test_layering_estimators_import_numpy_and_stdlib_only():
+    """DESIGN.md: csgc/estimators may import numpy only (no csgc layer, no mujoco, no placo)."""
+    import ast
+    import pathlib
+    import sys
+
+    allowed = {"numpy", "__future__"} | set(sys.stdlib_module_names)
+    for path in pathlib.Path(estimators.__file__).parent.glob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Import):
+                mods = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.level == 0:
+                mods = [node.module]
+            else:
+                continue
+            for mod in mods:
+                assert mod.split(".")[0] in allowed, f"{path.name} imports {mod}"
