@@ -34,8 +34,8 @@ app.add_typer(graph_app, name="graph")
 EXIT_OK, EXIT_INTERNAL, EXIT_INVALID, EXIT_TASK_FAILED = 0, 1, 2, 3
 
 _state = {"debug": False}
-out = Console(highlight=False, soft_wrap=True)
-err = Console(stderr=True, highlight=False, soft_wrap=True)
+out = Console(highlight=False, soft_wrap=True, emoji=False)
+err = Console(stderr=True, highlight=False, soft_wrap=True, emoji=False)
 
 T = TypeVar("T")
 
