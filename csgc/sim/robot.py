@@ -84,6 +84,15 @@ class RobotHandles:
     body_ids: dict[str, int] = field(default_factory=dict)
     site_ids: dict[str, int] = field(default_factory=dict)
     sensor_adr: dict[str, int] = field(default_factory=dict)
+    # sensordata indices for fast reads (see csgc.sim.sensors.read_sensors)
+    q_sensor_idx: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
+    dq_sensor_idx: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
+    hand_q_sensor_idx: dict[str, np.ndarray] = field(default_factory=dict)
+    wrench_keys: tuple[str, ...] = ()
+    wrench_sensor_idx: np.ndarray = field(default_factory=lambda: np.zeros((0, 6), int))  # [key, f+t]
+    wrench_site_idx: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
+    wrench_body_idx: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
+    imu_sensor_idx: tuple[np.ndarray, np.ndarray, np.ndarray] = ()
 
     def name(self, element: str) -> str:
         """The element's name in the compiled model (prefix applied)."""
@@ -123,6 +132,23 @@ class RobotHandles:
         sensors += [*self.imu_sensors, *self.jointpos_sensors, *self.jointvel_sensors]
         sensors += [s for ss in self.hand_jointpos_sensors.values() for s in ss]
         self.sensor_adr = {s: int(model.sensor_adr[check(mujoco.mjtObj.mjOBJ_SENSOR, s)]) for s in sensors}
+
+        def span(name: str, n: int) -> np.ndarray:
+            return np.arange(self.sensor_adr[name], self.sensor_adr[name] + n)
+
+        self.q_sensor_idx = np.array([self.sensor_adr[s] for s in self.jointpos_sensors], dtype=int)
+        self.dq_sensor_idx = np.array([self.sensor_adr[s] for s in self.jointvel_sensors], dtype=int)
+        self.hand_q_sensor_idx = {
+            h: np.array([self.sensor_adr[s] for s in ss], dtype=int) for h, ss in self.hand_jointpos_sensors.items()
+        }
+        self.wrench_keys = tuple(self.wrench_sensors)
+        self.wrench_sensor_idx = np.array(
+            [np.concatenate([span(f, 3), span(t, 3)]) for f, t in self.wrench_sensors.values()], dtype=int
+        )
+        self.wrench_site_idx = np.array([self.site_ids[self.wrench_sites[k]] for k in self.wrench_keys], dtype=int)
+        self.wrench_body_idx = np.array([self.body_ids[k] for k in self.wrench_keys], dtype=int)
+        quat_s, gyro_s, acc_s = self.imu_sensors
+        self.imu_sensor_idx = (span(quat_s, 4), span(gyro_s, 3), span(acc_s, 3))
         self.bound = True
         return self
 

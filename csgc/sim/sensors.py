@@ -28,7 +28,6 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from csgc.robots import HAND_NAMES, WRENCH_SENSOR_NAMES
 from csgc.sim.robot import RobotHandles
 
 
@@ -52,29 +51,28 @@ class SensorFrame:
     imu_acc: np.ndarray
 
 
-def _vec(data: mujoco.MjData, adr: int, n: int) -> np.ndarray:
-    return np.array(data.sensordata[adr : adr + n], dtype=float)
+def environment_wrenches(model: mujoco.MjModel, data: mujoco.MjData, handles: RobotHandles) -> np.ndarray:
+    """Wrenches the environment applies beyond each F/T sensor, shape (4, 6), in sensor frames.
+
+    Rows follow ``handles.wrench_keys``; columns [fx, fy, fz, tx, ty, tz] (N, N m), torque
+    about the sensor origin. Computed from MuJoCo's force/torque sensors (parent -> child
+    subtree) with the static weight of the child subtree removed (see module docstring).
+    """
+    raw = data.sensordata[handles.wrench_sensor_idx]  # (4, 6): parent on child, sensor frame
+    sites, bodies = handles.wrench_site_idx, handles.wrench_body_idx
+    rot = data.site_xmat[sites].reshape(-1, 3, 3)  # world <- sensor
+    weight = model.body_subtreemass[bodies][:, None] * model.opt.gravity  # world, N
+    lever = data.subtree_com[bodies] - data.site_xpos[sites]  # world, m
+    weight_torque = np.cross(lever, weight)
+    # express in the sensor frames: v_s = R^T v_w
+    weight_s = np.einsum("kji,kj->ki", rot, weight)
+    weight_torque_s = np.einsum("kji,kj->ki", rot, weight_torque)
+    return -raw - np.concatenate([weight_s, weight_torque_s], axis=1)
 
 
 def environment_wrench(model: mujoco.MjModel, data: mujoco.MjData, handles: RobotHandles, key: str) -> np.ndarray:
-    """Wrench the environment applies beyond sensor ``key``, in the sensor frame (N, N m).
-
-    Computed from MuJoCo's force/torque sensor (parent -> child subtree) with the static
-    weight of the child subtree removed (see module docstring).
-    """
-    force_name, torque_name = handles.wrench_sensors[key]
-    f_parent = _vec(data, handles.sensor_adr[force_name], 3)
-    t_parent = _vec(data, handles.sensor_adr[torque_name], 3)
-    site = handles.site_ids[handles.wrench_sites[key]]
-    body = handles.body_ids[key]
-    rot = data.site_xmat[site].reshape(3, 3)  # world <- sensor
-    weight = model.body_subtreemass[body] * model.opt.gravity  # world frame, N
-    lever = data.subtree_com[body] - data.site_xpos[site]  # world frame, m
-    weight_s = rot.T @ weight
-    torque_weight_s = rot.T @ np.cross(lever, weight)
-    force = -f_parent - weight_s
-    torque = -t_parent - torque_weight_s
-    return np.concatenate([force, torque])
+    """One row of ``environment_wrenches``: the wrench beyond sensor ``key`` (N, N m)."""
+    return environment_wrenches(model, data, handles)[handles.wrench_keys.index(key)]
 
 
 def read_sensors(model: mujoco.MjModel, data: mujoco.MjData, handles: RobotHandles, noise=None) -> SensorFrame:
@@ -83,20 +81,17 @@ def read_sensors(model: mujoco.MjModel, data: mujoco.MjData, handles: RobotHandl
     ``noise`` is a ``csgc.sim.noise.SensorNoise`` (seeded Gaussian noise and dropout) or None.
     """
     handles.require_bound()
-    adr = handles.sensor_adr
-    q = np.array([data.sensordata[adr[s]] for s in handles.jointpos_sensors])
-    dq = np.array([data.sensordata[adr[s]] for s in handles.jointvel_sensors])
-    hand_q = {h: np.array([data.sensordata[adr[s]] for s in handles.hand_jointpos_sensors[h]]) for h in HAND_NAMES}
-    wrench = {k: environment_wrench(model, data, handles, k) for k in WRENCH_SENSOR_NAMES}
-    quat_s, gyro_s, acc_s = handles.imu_sensors
+    sd = data.sensordata
+    wrenches = environment_wrenches(model, data, handles)
+    quat_i, gyro_i, acc_i = handles.imu_sensor_idx
     frame = SensorFrame(
         t=float(data.time),
-        q=q,
-        dq=dq,
-        hand_q=hand_q,
-        wrench=wrench,
-        imu_quat_wxyz=_vec(data, adr[quat_s], 4),
-        imu_gyro=_vec(data, adr[gyro_s], 3),
-        imu_acc=_vec(data, adr[acc_s], 3),
+        q=sd[handles.q_sensor_idx],
+        dq=sd[handles.dq_sensor_idx],
+        hand_q={h: sd[idx] for h, idx in handles.hand_q_sensor_idx.items()},
+        wrench={k: wrenches[i] for i, k in enumerate(handles.wrench_keys)},
+        imu_quat_wxyz=sd[quat_i],
+        imu_gyro=sd[gyro_i],
+        imu_acc=sd[acc_i],
     )
     return frame if noise is None else noise.apply(frame)
