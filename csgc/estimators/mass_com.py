@@ -114,7 +114,16 @@ class MassComEstimator(Estimator):
         R_delta = mean_rotation(np.einsum("kij,klj->kil", R, self._R0_hands))
         return p.mean(axis=0), R_delta @ self.R_world_axes0
 
-    def update(self, t: float, p_world_hands, R_world_hands, f_world_on_object, n_world_on_object=None) -> None:
+    def update(
+        self,
+        t: float,
+        p_world_hands,
+        R_world_hands,
+        f_world_on_object,
+        n_world_on_object=None,
+        p_world_frame=None,
+        R_world_frame=None,
+    ) -> None:
         """One tick.
 
         Args:
@@ -125,6 +134,10 @@ class MassComEstimator(Estimator):
                 (tared; see :mod:`csgc.estimators.wrench`).
             n_world_on_object: (k, 3) moments about the sensor points, N m, world; None
                 for point contacts.
+            p_world_frame, R_world_frame: optional explicit pose of a frame fixed to the
+                object (from the controller's kinematics, e.g. the object model frame
+                placed by the grasp), replacing the automatic hold frame's origin / axes.
+                It must move rigidly with the object for the COM to be consistent.
         """
         dt = self._advance_time(t)
         p = as_hand_array(p_world_hands, (3,), "p_world_hands")
@@ -133,6 +146,10 @@ class MassComEstimator(Estimator):
         if not (p.shape == f.shape == n.shape):
             raise EstimatorInputError("p_world_hands, f_world_on_object, n_world_on_object disagree in shape")
         o, R_hold = self.hold_frame(p, R_world_hands)
+        if p_world_frame is not None:
+            o = np.asarray(p_world_frame, dtype=float).reshape(3)
+        if R_world_frame is not None:
+            R_hold = np.asarray(R_world_frame, dtype=float).reshape(3, 3)
 
         quasi_static = True
         if self._prev_o is not None and dt > 0:
@@ -154,6 +171,14 @@ class MassComEstimator(Estimator):
         self._AtA += A.T @ A
         self._Atb += A.T @ tau_o
         self._btb += float(tau_o @ tau_o)
+
+    def express_in_hold_frame(self, p_world) -> np.ndarray:
+        """A world point (m) in the hold frame of the last sample, m.
+
+        For comparing with a true COM (tests, run summaries): ``com_m`` is comparable to
+        ``express_in_hold_frame(true_com_world)`` taken at the same instant.
+        """
+        return self._last_R_hold.T @ (np.asarray(p_world, dtype=float).reshape(3) - self._last_o)
 
     # ------------------------------------------------------------------------------------
     @property

@@ -124,3 +124,16 @@ def test_hold_frame_follows_the_hands_rotation():
     Rt = rot_z(0.3)
     o, R_hold = est.hold_frame(p, np.einsum("ij,kjl->kil", Rt, R0))
     assert np.allclose(R_hold, Rt) and np.allclose(o, [0, 0, 1.0])
+
+
+def test_true_com_expressed_in_the_hold_frame_matches_the_estimate_and_explicit_frames_work():
+    mass, com = 7.7, np.array([0.05, 0.01, 0.10])
+    data = carry_dataset(mass, com, np.random.default_rng(8), include_transport=False)
+    est, e = run(data)
+    assert np.allclose(est.express_in_hold_frame(data[-1]["com_world"]), e["com_m"], atol=1e-3)
+    # an explicit frame 0.1 m along the hold frame's x axis: the COM shifts by -0.1 in x
+    est2 = MassComEstimator(gravity_m_s2=G)
+    for s in data:
+        o, R_hold = est2.hold_frame(s["p"], s["R"])
+        est2.update(s["t"], s["p"], s["R"], s["f"], s["n"], p_world_frame=o + R_hold[:, 0] * 0.1, R_world_frame=R_hold)
+    assert np.allclose(est2.estimate()["com_m"], com - [0.1, 0.0, 0.0], atol=1e-3)
