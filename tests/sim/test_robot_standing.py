@@ -120,3 +120,60 @@ def test_wrist_sensor_reads_external_force_in_its_frame(model_handles, desc, han
     assert np.linalg.norm(rot @ frame.wrench[hand][3:] - np.cross(lever, force)) < 0.03 * np.linalg.norm(
         np.cross(lever, force)
     ) + 0.02
+
+
+@pytest.fixture(scope="module")
+def hung(desc):
+    """The robot hung in the air by a weld of its trunk to the world, in a twisted posture."""
+    from csgc.sim.robot import add_floor, add_robot, compile_spec
+
+    spec = mujoco.MjSpec()
+    add_floor(spec)
+    handles = add_robot(spec, desc, base_xyz=(0.0, 0.0, 1.5), base_yaw=0.6)
+    spec.add_equality(type=mujoco.mjtEq.mjEQ_WELD, objtype=mujoco.mjtObj.mjOBJ_BODY, name1=handles.root_body,
+                      solref=[0.004, 1.0])  # stiff, critically damped hanger
+    model = compile_spec(spec)
+    handles.bind(model)
+    data = mujoco.MjData(model)
+    q = np.array(desc.standing_q())
+    for name, value in {"left_ankle_pitch": 0.5, "left_ankle_roll": 0.3, "right_ankle_roll": -0.4,
+                        "left_wrist_pitch": 0.8, "right_wrist_yaw": 1.0, "right_wrist_roll": -0.7,
+                        "right_shoulder_pitch": -1.2}.items():
+        q[desc.joint_names.index(name)] = value
+    data.qpos[handles.qpos_adr] = q
+    for _ in range(int(2.0 / model.opt.timestep)):
+        apply_joint_targets(data, handles, q)
+        mujoco.mj_step(model, data)
+    return model, data, handles
+
+
+def test_free_hands_and_feet_read_zero_in_any_orientation(hung):
+    model, data, handles = hung
+    frame = read_sensors(model, data, handles)
+    for key, wrench in frame.wrench.items():
+        assert np.linalg.norm(wrench[:3]) < 0.1, key
+        assert np.linalg.norm(wrench[3:]) < 0.01, key
+
+
+def test_ankle_sensor_reads_a_push_on_the_sole(hung):
+    """A known force at the sole centre is read in the ankle sensor frame, torque about it."""
+    model, data, handles = hung
+    data = mujoco.MjData(model)
+    mujoco.mj_copyData(data, model, hung[1])
+    foot = handles.body_ids["left_foot"]
+    force = np.array([-15.0, 10.0, 120.0])  # a floor-like push, mostly upward
+    sole = data.xpos[model.body("left_foot").id].copy()
+    for _ in range(int(0.5 / model.opt.timestep)):
+        data.xfrc_applied[foot, :3] = force
+        # xfrc_applied acts at the body COM: add the moment that moves it to the sole centre
+        data.xfrc_applied[foot, 3:] = np.cross(data.xpos[model.body("left_foot").id] - data.xipos[foot], force)
+        mujoco.mj_step(model, data)
+    mujoco.mj_forward(model, data)
+    frame = read_sensors(model, data, handles)
+    site = handles.site_ids[handles.wrench_sites["left_foot"]]
+    rot = data.site_xmat[site].reshape(3, 3)
+    assert np.linalg.norm(rot @ frame.wrench["left_foot"][:3] - force) < 0.03 * np.linalg.norm(force)
+    lever = data.xpos[model.body("left_foot").id] - data.site_xpos[site]
+    expected_torque = np.cross(lever, force)
+    assert np.linalg.norm(rot @ frame.wrench["left_foot"][3:] - expected_torque) < 0.03 * np.linalg.norm(expected_torque)
+    assert np.linalg.norm(sole - data.xpos[model.body("left_foot").id]) < 0.04  # the stiff leg servos held it
