@@ -105,7 +105,7 @@ def check_semantics(data: Any, source_map: SourceMap) -> list[Diagnostic]:
 
     if tasks:
         for name in objects:
-            if name not in used_objects:
+            if isinstance(name, str) and name not in used_objects:
                 report.add(("objects", name), f"object '{name}' is not used by any task",
                            "remove it, or keep it as scenery", level="warning", at_key=True)
     return report.items

@@ -72,6 +72,14 @@ def describe_value(value: Any) -> str:
     return f"a {type(value).__name__}"
 
 
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
 def _quoted(value: Any) -> str:
     """``'abc'`` for strings, else :func:`describe_value`."""
     if isinstance(value, str):
@@ -136,8 +144,7 @@ def _one(err: dict[str, Any], data: Any, source_map: SourceMap) -> Diagnostic:
 
     if marker == "key":
         loc = source_map.locate_key(path)
-        message = f"invalid name {describe_value(path[-1] if path else value)}: " \
-                  f"{_lower_first(err['msg'])}"
+        message = f"invalid name {_quoted(path[-1] if path else value)}"
         hint = "names use letters, digits, '-' and '_', and start with a letter or digit"
         return Diagnostic("error", loc.file, loc.line, loc.col, format_yaml_path(path),
                           message, hint)
@@ -163,14 +170,15 @@ def _one(err: dict[str, Any], data: Any, source_map: SourceMap) -> Diagnostic:
             message = f"missing required key '{path[-1]}' in {where}"
     elif kind == "too_long" and isinstance(value, (list, tuple)):
         loc = source_map.locate(path)
-        message = f"'{label}' has too many items ({len(value)}); " \
-                  f"{_lower_first(err['msg'])}"
+        message = f"'{label}' has too many items: {len(value)}, expected at most " \
+                  f"{ctx.get('max_length', '?')}"
     elif kind == "literal_error":
         loc = source_map.locate(path)
         expected = _QUOTED.findall(str(ctx.get("expected", ""))) or [
             s.strip() for s in str(ctx.get("expected", "")).split(" or ")]
         message = f"invalid {label} {_quoted(value)}; expected {ctx.get('expected')}"
-        hint = did_you_mean(value, expected) if isinstance(value, str) else None
+        hint = did_you_mean(value, expected) if isinstance(value, str) and \
+            value not in expected else None
     elif kind == "union_tag_invalid":
         loc = source_map.locate(path + ("kind",))
         expected = _QUOTED.findall(str(ctx.get("expected_tags", "")))
@@ -188,6 +196,10 @@ def _one(err: dict[str, Any], data: Any, source_map: SourceMap) -> Diagnostic:
     elif kind.endswith("_type") or kind.endswith("_parsing"):
         loc = source_map.locate(path)
         message = f"{label}: {_lower_first(err['msg'])}, got {describe_value(value)}"
+        if kind in ("float_type", "int_type") and isinstance(value, str) and _is_number(value):
+            hint = ("YAML reads an exponent without a decimal point and sign as text: "
+                    "write 1.0e-5, not 1e-5") if "e" in value.lower() else \
+                "write the number without quotes"
     elif kind in ("greater_than", "greater_than_equal", "less_than", "less_than_equal",
                   "finite_number", "string_too_short", "string_too_long",
                   "string_pattern_mismatch", "too_short"):
