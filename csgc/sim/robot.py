@@ -198,6 +198,20 @@ def _attach_quietly(frame: mujoco.MjsFrame, body: mujoco.MjsBody, prefix: str) -
         mujoco.set_mju_user_warning(previous)
 
 
+def _frame_pose_in(spec: mujoco.MjSpec, desc: RobotDescription, frame: str, body: mujoco.MjsBody):
+    """Pose (pos, quat wxyz) of the URDF frame ``frame`` in ``body``: itself or a fixed child.
+
+    Sensor sites sit at their robot.yaml frame but on the body whose interaction they
+    measure (F/T) or which carries them (IMU).
+    """
+    if frame == body.name:
+        return [0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]
+    child = spec.body(frame)
+    if child is None or child.parent.name != body.name or child.joints:
+        raise KeyError(f"{desc.urdf_path}: sensor frame {frame!r} must be {body.name!r} or a fixed child of it")
+    return list(child.pos), list(child.quat)
+
+
 def add_robot(
     spec: mujoco.MjSpec,
     desc: RobotDescription,
@@ -254,7 +268,8 @@ def add_robot(
         body = spec.body(p(sensor.body))
         if body is None:
             raise KeyError(f"{desc.urdf_path}: sensor body {sensor.body!r} is not in the URDF")
-        site = body.add_site(name=p(sensor.frame + "_site"), pos=[0, 0, 0], size=[0.01, 0.01, 0.01], group=3)
+        pos, quat = _frame_pose_in(spec, desc, p(sensor.frame), body)
+        site = body.add_site(name=p(sensor.frame + "_site"), pos=pos, quat=quat, size=[0.01, 0.01, 0.01], group=3)
         force = spec.add_sensor(name=p(key + "_force"), type=mujoco.mjtSensor.mjSENS_FORCE,
                                 objtype=mujoco.mjtObj.mjOBJ_SITE, objname=site.name)
         torque = spec.add_sensor(name=p(key + "_torque"), type=mujoco.mjtSensor.mjSENS_TORQUE,
@@ -263,7 +278,8 @@ def add_robot(
         wrench_sensors[key] = (force.name, torque.name)
 
     imu_body = spec.body(p(desc.sensors.imu.body))
-    imu_site = imu_body.add_site(name=p("imu_site"), pos=[0, 0, 0], size=[0.01, 0.01, 0.01], group=3)
+    pos, quat = _frame_pose_in(spec, desc, p(desc.sensors.imu.frame), imu_body)
+    imu_site = imu_body.add_site(name=p("imu_site"), pos=pos, quat=quat, size=[0.01, 0.01, 0.01], group=3)
     quat = spec.add_sensor(name=p("imu_quat"), type=mujoco.mjtSensor.mjSENS_FRAMEQUAT,
                            objtype=mujoco.mjtObj.mjOBJ_SITE, objname=imu_site.name)
     gyro = spec.add_sensor(name=p("imu_gyro"), type=mujoco.mjtSensor.mjSENS_GYRO,
