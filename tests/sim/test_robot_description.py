@@ -163,3 +163,17 @@ def test_missing_urdf_and_missing_reference_are_reported(tmp_path, raw_yaml, des
 def test_unknown_robot_name_lists_known_ones():
     with pytest.raises(RobotDescriptionError, match="hrp2box"):
         load_robot("no_such_robot")
+
+
+def test_robots_path_override_and_pure_python(tmp_path, monkeypatch, desc):
+    import shutil
+    import subprocess
+    import sys
+
+    shutil.copytree(desc.folder, tmp_path / "mybot")
+    (tmp_path / "not_a_robot").mkdir()
+    monkeypatch.setenv("CSGC_ROBOTS_PATH", str(tmp_path))
+    assert list_robots() == ["mybot"]
+    assert load_robot("mybot").urdf_path == (tmp_path / "mybot" / "hrp2box.urdf").resolve()
+    code = "import sys, csgc.robots; sys.exit(int('mujoco' in sys.modules or 'placo' in sys.modules))"
+    assert subprocess.run([sys.executable, "-c", code], check=False).returncode == 0
