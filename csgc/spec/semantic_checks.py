@@ -121,7 +121,7 @@ def _check_primitives(report: _Report, task_path: YamlPath, task: dict) -> None:
         path = task_path + ("primitives", k)
         arms = _str(prim.get("arms"))
         hand = prim.get("hand")
-        if arms == "single" and "hand" not in prim:
+        if arms == "single" and hand is None:
             report.add(path, "a single-arm primitive needs a hand",
                        "add 'hand: left' or 'hand: right'")
         if arms == "dual" and "hand" in prim and hand is not None:
