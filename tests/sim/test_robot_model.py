@@ -196,3 +196,31 @@ def test_placo_whole_body_ik_uses_the_frames(desc):
     for name, pose in feet.items():
         assert np.allclose(robot.get_T_world_frame(name), pose, atol=1e-5)
     assert robot.get_joint("left_knee") > desc.standing.posture["left_knee"]  # crouched to lower the COM
+
+
+def test_two_prefixed_robots_in_one_world(desc):
+    """add_robot prefixes every name, so a world may hold several robots side by side."""
+    from csgc.sim.robot import add_floor, add_robot, compile_spec
+    from csgc.sim.sensors import read_sensors
+
+    spec = mujoco.MjSpec()
+    add_floor(spec)
+    a = add_robot(spec, desc, prefix="a/")
+    b = add_robot(spec, desc, base_xyz=(0.0, 1.0, desc.standing.trunk_height_m), base_yaw=np.pi / 2, prefix="b/")
+    model = compile_spec(spec)
+    a.bind(model)
+    b.bind(model)
+    assert model.nu == 2 * 32
+    assert set(a.actuator_ids).isdisjoint(b.actuator_ids)
+    data = mujoco.MjData(model)
+    set_initial_posture(model, data, a)
+    set_initial_posture(model, data, b)
+    assert data.xpos[b.root_body_id][:2] == pytest.approx([0.0, 1.0], abs=1e-9)
+    heading = data.xmat[b.root_body_id].reshape(3, 3)[:, 0]
+    assert heading == pytest.approx([0.0, 1.0, 0.0], abs=1e-9)
+    for _ in range(250):
+        mujoco.mj_step(model, data)
+    weight = float(model.body_subtreemass[a.root_body_id]) * 9.81
+    for h in (a, b):
+        frame = read_sensors(model, data, h)
+        assert frame.wrench["left_foot"][2] + frame.wrench["right_foot"][2] == pytest.approx(weight, rel=0.03)
