@@ -11,14 +11,15 @@ The model
   grasp body, one per hand x graspable object, created **disabled** at build time
   (:func:`add_grasp_welds`). Finger friction alone lets heavy objects slip in MuJoCo,
   so the weld carries the load once the hand physically holds the handle.
-* :class:`GraspSupervisor` switches a weld on only while the hand is commanded closed
-  **and** at least two of its fingers press on that object's handle geoms from opposing
-  sides (contact normals at more than 120 deg, each with at least ``min_force_n`` normal
+* :class:`GraspSupervisor` switches a weld on only when the hand is commanded closed
+  **and** two of its fingers press on that object's handle geoms from opposing sides
+  (push directions more than 120 deg apart, each with at least ``min_force_n`` normal
   force), read from ``data.contact``. It freezes the current hand-object pose into the
-  weld, so switching on moves nothing. It switches the weld off when the hand is
-  commanded open, or when that enclosing contact has been absent for more than
-  ``grace_steps`` physics steps. A hand that closes on air, or on the outside of a
-  handle, meets no opposing contacts and holds nothing.
+  weld, so switching on moves nothing. The weld stays on only while the hand stays
+  closed and in physical contact with the handle: it is switched off when the hand is
+  commanded open, or when no finger has touched the handle for more than
+  ``grace_steps`` physics steps. A hand that closes on air, or pushes a handle with
+  closed fingers from one side, meets no opposing contacts and holds nothing.
 
 The controller never sees this module: it commands finger targets through
 ``World.step(hand_targets=...)`` and reads the finger encoders from the sensors.
@@ -121,7 +122,7 @@ class GraspSupervisor:
     hands: Sequence[HandDescriptor]
     objects: Mapping[str, BuiltObject]
     min_force_n: float = 1.0
-    grace_steps: int = 5
+    grace_steps: int = 10
     events: list[GraspEvent] = field(default_factory=list)
 
     def __post_init__(self) -> None:
@@ -201,10 +202,12 @@ class GraspSupervisor:
 
     # --- contact gating ---------------------------------------------------------------
 
-    def enclosing_contacts(self, data: mujoco.MjData) -> dict[tuple[str, str], int]:
-        """For each (hand, object), how many fingers press on its handles from opposing sides.
+    def finger_contacts(self, data: mujoco.MjData) -> dict[tuple[str, str], tuple[int, bool]]:
+        """For each (hand, object) in touch: (fingers pressing its handles, enclosing?).
 
-        Returns 0 or the number of fingers involved (at least 2) for every pair in touch.
+        A finger presses when one of its geoms touches a handle geom with at least
+        ``min_force_n`` normal force. The grasp *encloses* the handle when two fingers
+        push it in directions more than 120 deg apart (from opposing sides).
         """
         pushes: dict[tuple[str, str], dict[int, list[np.ndarray]]] = {}
         force = np.zeros(6)
@@ -226,28 +229,33 @@ class GraspSupervisor:
             pushes.setdefault((finger[0], obj), {}).setdefault(finger[1], []).append(direction)
         result = {}
         for key, by_finger in pushes.items():
-            means = [np.mean(v, axis=0) for v in by_finger.values()]
-            opposed = {a for a in range(len(means)) for b in range(len(means))
-                       if a != b and float(np.dot(means[a], means[b]))
-                       < -0.5 * np.linalg.norm(means[a]) * np.linalg.norm(means[b])}
-            result[key] = len(opposed) if len(opposed) >= 2 else 0
+            dirs = [np.mean(v, axis=0) for v in by_finger.values()]
+            dirs = [d / max(np.linalg.norm(d), 1e-12) for d in dirs]
+            enclosing = any(float(np.dot(a, b)) < -0.5 for a in dirs for b in dirs)
+            result[key] = (len(dirs), enclosing)
         return result
 
     def update(self, data: mujoco.MjData) -> list[GraspEvent]:
-        """Switch welds on/off from the commands and the contacts now; return the changes."""
-        enclosing = self.enclosing_contacts(data)
+        """Switch welds on/off from the commands and the contacts now; return the changes.
+
+        On: the hand is commanded closed and its fingers enclose a handle. Off: the hand
+        is commanded open, or no finger has pressed on the held object's handles for
+        more than ``grace_steps`` steps (the hand slipped off or was pulled away).
+        """
+        contacts = self.finger_contacts(data)
         changes: list[GraspEvent] = []
         for name, st in self._hands.items():
             closing = self.effective_closure(name) >= CLOSING_THRESHOLD
             if st.held is not None:
-                held_now = enclosing.get((name, st.held), 0) >= 2
-                st.missing_steps = 0 if held_now else st.missing_steps + 1
+                touching = contacts.get((name, st.held), (0, False))[0] > 0
+                st.missing_steps = 0 if touching else st.missing_steps + 1
                 if not closing:
                     changes.append(self._release(data, st, "hand opened"))
                 elif st.missing_steps > self.grace_steps:
                     changes.append(self._release(data, st, "finger contact lost"))
             if st.held is None and closing:
-                candidates = [obj for (hand, obj), n in enclosing.items() if hand == name and n >= 2]
+                candidates = [obj for (hand, obj), (_, enclosing) in contacts.items()
+                              if hand == name and enclosing]
                 if candidates:
                     changes.append(self._attach(data, st, candidates[0]))
         self.events.extend(changes)
