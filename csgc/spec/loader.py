@@ -137,6 +137,7 @@ def load_task_bytes(raw: bytes, name: str = "<bytes>",
     if len(raw) > limits.max_bytes:
         raise SpecError([Diagnostic("error", name, 1, 1, "",
                                     f"file is too large ({len(raw)} bytes; the limit is "
-                                    f"{limits.max_bytes} bytes)", "split the tasks over several files")])
+                                    f"{limits.max_bytes} bytes)",
+                                    "split the tasks over several files")])
     doc = parse_task_document(decode_task_bytes(raw, name), name, limits)
     return validate_document(doc, Path(name), overrides)

@@ -19,7 +19,6 @@ Rules:
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from typing import Any
 
 from csgc.spec.diagnostics import Diagnostic, YamlPath, did_you_mean, format_yaml_path

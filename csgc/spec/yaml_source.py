@@ -33,7 +33,7 @@ import yaml.constructor
 import yaml.events as ev
 import yaml.resolver
 
-from csgc.spec.diagnostics import Diagnostic, PathElement, SpecError, YamlPath, format_yaml_path
+from csgc.spec.diagnostics import Diagnostic, SpecError, YamlPath, format_yaml_path
 
 MAX_FILE_BYTES = 2 * 1024 * 1024
 """Largest task file accepted, in bytes (2 MiB)."""
