@@ -9,6 +9,7 @@ import time
 from pathlib import Path
 
 import pytest
+import yaml
 
 from csgc.spec import SpecError, load_task_file
 from spec_bad_corpus import (
@@ -43,7 +44,10 @@ def test_case_matches_snapshot(name: str, tmp_path: Path):
     text = render(path, name)
     elapsed = time.perf_counter() - start
     assert elapsed < 1.0, f"{name} took {elapsed:.3f} s"
-    assert text == expected_path(name).read_text(encoding="utf-8")
+    expected = expected_path(name).read_text(encoding="utf-8")
+    if "YAML syntax error" in expected and not yaml.__with_libyaml__:
+        pytest.skip("syntax-error wording is libyaml's; this PyYAML lacks libyaml")
+    assert text == expected
     # Every case is invalid: at least one located error, never a success.
     assert ": error: " in text
     for line in text.splitlines():
