@@ -17,7 +17,11 @@ With ``r = R_world_hold^T (c - o)`` each sample gives three linear equations::
     tau_o = -[F]x R_world_hold r
 
 solved by least squares over all quasi-static samples (hand speed and angular speed
-below thresholds, so the object's acceleration is negligible).
+below thresholds, so the object's acceleration is negligible). In the regressor ``F`` is
+low-pass filtered (``regressor_filter_tau_s``): a noisy regressor would shrink the COM
+towards zero (errors in variables; about 1 % of the vertical offset with 0.5 N noise and
+a 15 deg tilt), while replacing it by the mean force would ignore the small inertial
+forces of a slow tilt. ``tau_o`` keeps the raw measurement (noise there does not bias).
 
 Observability: ``[F]x`` has the gravity direction as null space, so a level hold (hold
 frame orientation constant) observes only the COM components perpendicular to gravity;
@@ -39,7 +43,7 @@ from typing import Any
 import numpy as np
 
 from .base import DEFAULT_GRAVITY_M_S2, Estimator, EstimatorInputError, as_hand_array, finite_or_none
-from .filtering import cross_rows, mean_rotation, project_to_rotation, rotation_angle, skew
+from .filtering import LowPass, cross_rows, mean_rotation, project_to_rotation, rotation_angle, skew
 from .registry import register
 
 
@@ -58,6 +62,7 @@ class MassComEstimator(Estimator):
         observability_rel_tol: a COM direction is observable if its eigenvalue of the
             normal matrix exceeds this fraction of the largest one.
         com_prior_m: (3,) value used for unobservable COM components, hold frame, m.
+        regressor_filter_tau_s: low-pass time constant of the force in the regressor, s.
     """
 
     def __init__(
@@ -70,6 +75,7 @@ class MassComEstimator(Estimator):
         min_samples: int = 20,
         observability_rel_tol: float = 1e-3,
         com_prior_m=(0.0, 0.0, 0.0),
+        regressor_filter_tau_s: float = 0.1,
     ) -> None:
         super().__init__()
         self.gravity_m_s2 = float(gravity_m_s2)
@@ -82,11 +88,13 @@ class MassComEstimator(Estimator):
         self.min_samples = int(min_samples)
         self.observability_rel_tol = float(observability_rel_tol)
         self.com_prior_m = np.asarray(com_prior_m, dtype=float).reshape(3)
+        self.regressor_filter_tau_s = float(regressor_filter_tau_s)
         self.reset()
 
     def reset(self) -> None:
         super().reset()
         self._R0_hands: np.ndarray | None = None
+        self._F_filter = LowPass(self.regressor_filter_tau_s)
         self._prev_o: np.ndarray | None = None
         self._prev_R: np.ndarray | None = None
         self._n = 0
@@ -160,11 +168,12 @@ class MassComEstimator(Estimator):
         self._last_o, self._last_R_hold = o, R_hold
 
         F = f.sum(axis=0)
+        F_smooth = np.asarray(self._F_filter.update(F, dt))
         if not quasi_static or np.linalg.norm(F) < self.min_force_n:
             self.rejected_samples += 1
             return
         tau_o = cross_rows(p - o, f).sum(axis=0) + n.sum(axis=0)
-        A = -skew(F) @ R_hold
+        A = -skew(F_smooth) @ R_hold
         self._n += 1
         self._sum_F += F
         self._sum_FFt += np.outer(F, F)

@@ -34,8 +34,8 @@ def test_realistic_noise_mass_within_one_percent_and_com_within_its_uncertainty(
     assert 0 < e["mass_std_kg"] < 0.02
     err = np.abs(np.array(e["com_m"]) - com)
     std = np.array(e["com_std_m"])
-    assert np.all(err < 0.01)
-    assert np.all(err < 5 * std + 1e-4)
+    assert np.all(err < 0.002)  # 2 mm
+    assert np.all(err < 4 * std + 1e-4)  # the reported uncertainty is honest
 
 
 def test_level_hold_does_not_observe_the_vertical_com_offset():
