@@ -27,7 +27,6 @@ from __future__ import annotations
 import fnmatch
 import math
 from pathlib import Path
-from typing import Literal
 
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
@@ -58,7 +57,8 @@ class Frames(_Strict):
     right_hand: str
     imu: str
     hand_frame_axes: str = Field(
-        default="x: approach (palm to fingertips), y: handle axis, z: closing direction toward the thumb",
+        default="x: approach (palm to fingertips), y: handle axis, "
+        "z: closing direction toward the thumb",
         description="documentation of the hand frame convention",
     )
 
@@ -85,7 +85,7 @@ class Sensors(_Strict):
     imu: ImuSensor
 
     @model_validator(mode="after")
-    def _all_wrench_sensors(self) -> "Sensors":
+    def _all_wrench_sensors(self) -> Sensors:
         missing = set(WRENCH_SENSOR_NAMES) - set(self.wrench)
         if missing:
             raise ValueError(f"sensors.wrench must define {sorted(missing)}")
@@ -97,10 +97,12 @@ class Hand(_Strict):
 
     joints: list[str] = Field(min_length=2)
     open: list[float]
-    closed: list[float] = Field(description="fully closed on air (the finger servo target when grasping)")
+    closed: list[float] = Field(
+        description="fully closed on air (the finger servo target when grasping)"
+    )
 
     @model_validator(mode="after")
-    def _lengths(self) -> "Hand":
+    def _lengths(self) -> Hand:
         if not (len(self.open) == len(self.closed) == len(self.joints)):
             raise ValueError("hands.<hand>.open/closed must have one angle per finger joint")
         return self
@@ -137,8 +139,12 @@ class Gains(_Strict):
 
 class Standing(_Strict):
     posture: dict[str, float] = Field(description="joint angles; joints not listed are 0")
-    trunk_height_m: float = Field(gt=0, description="trunk frame height above the floor in this posture")
-    com_height_m: float = Field(gt=0, description="centre of mass height above the floor in this posture")
+    trunk_height_m: float = Field(
+        gt=0, description="trunk frame height above the floor in this posture"
+    )
+    com_height_m: float = Field(
+        gt=0, description="centre of mass height above the floor in this posture"
+    )
 
 
 class FootSize(_Strict):
@@ -154,7 +160,9 @@ class _RobotYaml(_Strict):
     joint_names: list[str] = Field(min_length=1)
     hands: dict[str, Hand]
     hand_geometry: HandGeometry
-    handle_diameter_m: float = Field(gt=0, description="the handle diameter the success reference is for")
+    handle_diameter_m: float = Field(
+        gt=0, description="the handle diameter the success reference is for"
+    )
     grasp_references: dict[str, dict[str, list[float]]]
     sensors: Sensors
     gains: Gains
@@ -201,7 +209,9 @@ class RobotDescription(_Strict):
         return [float(self.standing.posture.get(j, 0.0)) for j in self.joint_names]
 
 
-def jaw_contact_angle(geometry: HandGeometry, handle_radius_m: float, handle_depth_m: float | None = None) -> float:
+def jaw_contact_angle(
+    geometry: HandGeometry, handle_radius_m: float, handle_depth_m: float | None = None
+) -> float:
     """Jaw angle (rad) at which a jaw first touches a handle cylinder centred on the grasp axis.
 
     Planar model in the hand plane: hinge H at lateral ``d`` (hinge_offset), handle centre C
@@ -248,7 +258,9 @@ def _read_yaml(path: Path) -> dict:
     except yaml.YAMLError as exc:
         raise RobotDescriptionError(f"{path}: not valid YAML: {exc}") from exc
     if not isinstance(data, dict):
-        raise RobotDescriptionError(f"{path}: expected a mapping at the top level, got {type(data).__name__}")
+        raise RobotDescriptionError(
+            f"{path}: expected a mapping at the top level, got {type(data).__name__}"
+        )
     return data
 
 
@@ -276,7 +288,9 @@ def _check_consistency(path: Path, raw: _RobotYaml) -> None:
             if ref not in refs:
                 problems.append(f"grasp_references.{hand}: missing {ref!r}")
             elif len(refs[ref]) != len(raw.hands[hand].joints):
-                problems.append(f"grasp_references.{hand}.{ref}: expected {len(raw.hands[hand].joints)} angles")
+                problems.append(
+                    f"grasp_references.{hand}.{ref}: expected {len(raw.hands[hand].joints)} angles"
+                )
         extra = set(refs) - set(GRASP_REFERENCE_NAMES)
         if extra:
             problems.append(f"grasp_references.{hand}: unknown references {sorted(extra)}")
@@ -288,10 +302,14 @@ def _check_consistency(path: Path, raw: _RobotYaml) -> None:
         problems.append(f"standing.posture: unknown joints {sorted(unknown)}")
     all_joints = list(raw.joint_names) + [j for h in raw.hands.values() for j in h.joints]
     for joint in all_joints:
-        if not any(fnmatch.fnmatchcase(joint, p) for g in raw.gains.groups.values() for p in g.joints):
+        if not any(
+            fnmatch.fnmatchcase(joint, p) for g in raw.gains.groups.values() for p in g.joints
+        ):
             problems.append(f"gains: no group matches joint {joint!r}")
     if problems:
-        raise RobotDescriptionError(f"{path}: inconsistent robot description:\n  " + "\n  ".join(problems))
+        raise RobotDescriptionError(
+            f"{path}: inconsistent robot description:\n  " + "\n  ".join(problems)
+        )
 
 
 def load_robot(name_or_path: str | Path) -> RobotDescription:
@@ -310,8 +328,8 @@ def load_robot(name_or_path: str | Path) -> RobotDescription:
     else:
         known = ", ".join(list_robots()) or "none"
         raise RobotDescriptionError(
-            f"{name_or_path}: no such robot (expected a folder of {robots_dir()} with a robot.yaml, "
-            f"or a path to one; known robots: {known})"
+            f"{name_or_path}: no such robot (expected a folder of {robots_dir()} "
+            f"with a robot.yaml, or a path to one; known robots: {known})"
         )
     yaml_path = yaml_path.resolve()
     data = _read_yaml(yaml_path)
@@ -329,7 +347,9 @@ def load_robot(name_or_path: str | Path) -> RobotDescription:
         folder=yaml_path.parent,
         urdf_path=urdf_path,
         joint_names=tuple(raw.joint_names),
-        grasp_references={h: {k: tuple(v) for k, v in refs.items()} for h, refs in raw.grasp_references.items()},
+        grasp_references={
+            h: {k: tuple(v) for k, v in refs.items()} for h, refs in raw.grasp_references.items()
+        },
     )
 
 

@@ -102,7 +102,14 @@ class Joint:
 def rpy_matrix(rpy: tuple[float, float, float]) -> np.ndarray:
     """URDF fixed-axis roll-pitch-yaw: R = Rz(yaw) Ry(pitch) Rx(roll)."""
     r, p, y = rpy
-    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
+    cr, sr, cp, sp, cy, sy = (
+        math.cos(r),
+        math.sin(r),
+        math.cos(p),
+        math.sin(p),
+        math.cos(y),
+        math.sin(y),
+    )
     rx = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
     ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
     rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
@@ -139,8 +146,15 @@ def leg(side: str, sign: float) -> tuple[list[Link], list[Joint]]:
         Link(
             p + "foot_link",
             1.2,
-            [Shape("box", FOOT_SIZE, (SOLE_FROM_ANKLE_FT[0], 0, SOLE_FROM_ANKLE_FT[2] + FOOT_SIZE[2] / 2),
-                   collision=True, color="dark")],
+            [
+                Shape(
+                    "box",
+                    FOOT_SIZE,
+                    (SOLE_FROM_ANKLE_FT[0], 0, SOLE_FROM_ANKLE_FT[2] + FOOT_SIZE[2] / 2),
+                    collision=True,
+                    color="dark",
+                )
+            ],
         ),
         Link(p + "foot"),
         Link(p + "ankle_ft"),
@@ -149,18 +163,78 @@ def leg(side: str, sign: float) -> tuple[list[Link], list[Joint]]:
     roll_lo, roll_hi = (-0.35, 0.6) if sign > 0 else (-0.6, 0.35)
     yaw_lo, yaw_hi = (-0.5, 0.8) if sign > 0 else (-0.8, 0.5)
     joints = [
-        Joint(p + "hip_yaw", "revolute", "trunk", p + "hip_yaw_link", (0, sign * 0.09, -0.08),
-              axis=(0, 0, 1), lower=yaw_lo, upper=yaw_hi, effort=150, velocity=6),
-        Joint(p + "hip_roll", "revolute", p + "hip_yaw_link", p + "hip_roll_link", (0, 0, -0.06),
-              axis=(1, 0, 0), lower=roll_lo, upper=roll_hi, effort=250, velocity=6),
-        Joint(p + "hip_pitch", "revolute", p + "hip_roll_link", p + "thigh_link", (0, 0, 0),
-              axis=(0, 1, 0), lower=-2.0, upper=0.7, effort=250, velocity=6),
-        Joint(p + "knee", "revolute", p + "thigh_link", p + "shin_link", (0, 0, -0.30),
-              axis=(0, 1, 0), lower=0.0, upper=2.4, effort=350, velocity=6),
-        Joint(p + "ankle_pitch", "revolute", p + "shin_link", p + "ankle_pitch_link", (0, 0, -0.30),
-              axis=(0, 1, 0), lower=-1.3, upper=0.8, effort=200, velocity=6),
-        Joint(p + "ankle_roll", "revolute", p + "ankle_pitch_link", p + "ankle_roll_link", (0, 0, 0),
-              axis=(1, 0, 0), lower=-0.5, upper=0.5, effort=150, velocity=6),
+        Joint(
+            p + "hip_yaw",
+            "revolute",
+            "trunk",
+            p + "hip_yaw_link",
+            (0, sign * 0.09, -0.08),
+            axis=(0, 0, 1),
+            lower=yaw_lo,
+            upper=yaw_hi,
+            effort=150,
+            velocity=6,
+        ),
+        Joint(
+            p + "hip_roll",
+            "revolute",
+            p + "hip_yaw_link",
+            p + "hip_roll_link",
+            (0, 0, -0.06),
+            axis=(1, 0, 0),
+            lower=roll_lo,
+            upper=roll_hi,
+            effort=250,
+            velocity=6,
+        ),
+        Joint(
+            p + "hip_pitch",
+            "revolute",
+            p + "hip_roll_link",
+            p + "thigh_link",
+            (0, 0, 0),
+            axis=(0, 1, 0),
+            lower=-2.0,
+            upper=0.7,
+            effort=250,
+            velocity=6,
+        ),
+        Joint(
+            p + "knee",
+            "revolute",
+            p + "thigh_link",
+            p + "shin_link",
+            (0, 0, -0.30),
+            axis=(0, 1, 0),
+            lower=0.0,
+            upper=2.4,
+            effort=350,
+            velocity=6,
+        ),
+        Joint(
+            p + "ankle_pitch",
+            "revolute",
+            p + "shin_link",
+            p + "ankle_pitch_link",
+            (0, 0, -0.30),
+            axis=(0, 1, 0),
+            lower=-1.3,
+            upper=0.8,
+            effort=200,
+            velocity=6,
+        ),
+        Joint(
+            p + "ankle_roll",
+            "revolute",
+            p + "ankle_pitch_link",
+            p + "ankle_roll_link",
+            (0, 0, 0),
+            axis=(1, 0, 0),
+            lower=-0.5,
+            upper=0.5,
+            effort=150,
+            velocity=6,
+        ),
         Joint(p + "ankle_ft_mount", "fixed", p + "ankle_roll_link", p + "foot_link", (0, 0, -0.06)),
         Joint(p + "sole_frame", "fixed", p + "foot_link", p + "foot", SOLE_FROM_ANKLE_FT),
         Joint(p + "ankle_ft_frame", "fixed", p + "foot_link", p + "ankle_ft", (0, 0, 0)),
@@ -171,49 +245,173 @@ def leg(side: str, sign: float) -> tuple[list[Link], list[Joint]]:
 def arm(side: str, sign: float) -> tuple[list[Link], list[Joint]]:
     """7-dof arm: shoulder pitch/roll/yaw, elbow, wrist yaw/pitch/roll, wrist F/T, 2-jaw hand."""
     p = f"{side}_"
-    palm = Shape("box", tuple(2 * h for h in PALM_HALF), (0, 0, PALM_CENTER_Z), collision=True, color="dark")
+    palm = Shape(
+        "box", tuple(2 * h for h in PALM_HALF), (0, 0, PALM_CENTER_Z), collision=True, color="dark"
+    )
     jaw = (0, 0, -FINGER_LENGTH / 2)
     links = [
-        Link(p + "shoulder_pitch_link", 0.7, [Shape("cylinder", (0.045, 0.08), (0, 0, 0), ROT_X90)]),
+        Link(
+            p + "shoulder_pitch_link", 0.7, [Shape("cylinder", (0.045, 0.08), (0, 0, 0), ROT_X90)]
+        ),
         Link(p + "shoulder_roll_link", 0.6, [Shape("cylinder", (0.04, 0.07), (0, 0, 0), ROT_Y90)]),
         Link(p + "upper_arm_link", 1.9, [Shape("box", (0.08, 0.08, 0.21), (0, 0, -0.125))]),
-        Link(p + "forearm_link", 1.3, [Shape("box", (0.07, 0.07, 0.19), (0, 0, -0.11), collision=True)]),
+        Link(
+            p + "forearm_link",
+            1.3,
+            [Shape("box", (0.07, 0.07, 0.19), (0, 0, -0.11), collision=True)],
+        ),
         Link(p + "wrist_yaw_link", 0.25, [Shape("cylinder", (0.03, 0.03), (0, 0, -0.015))]),
         Link(p + "wrist_pitch_link", 0.25, [Shape("cylinder", (0.028, 0.05), (0, 0, 0), ROT_X90)]),
         Link(p + "wrist_roll_link", 0.2, [Shape("cylinder", (0.03, 0.03), (0, 0, -0.015))]),
         Link(p + "hand_link", 0.45, [palm]),
-        Link(p + "thumb_link", 0.08,
-             [Shape("cylinder", (FINGER_RADIUS, FINGER_LENGTH), jaw, collision=True, color="dark")]),
-        Link(p + "fingers_link", 0.14,
-             [Shape("cylinder", (FINGER_RADIUS, FINGER_LENGTH), (0, FINGER_PAIR_Y, jaw[2]), collision=True, color="dark"),
-              Shape("cylinder", (FINGER_RADIUS, FINGER_LENGTH), (0, -FINGER_PAIR_Y, jaw[2]), collision=True, color="dark")]),
+        Link(
+            p + "thumb_link",
+            0.08,
+            [Shape("cylinder", (FINGER_RADIUS, FINGER_LENGTH), jaw, collision=True, color="dark")],
+        ),
+        Link(
+            p + "fingers_link",
+            0.14,
+            [
+                Shape(
+                    "cylinder",
+                    (FINGER_RADIUS, FINGER_LENGTH),
+                    (0, FINGER_PAIR_Y, jaw[2]),
+                    collision=True,
+                    color="dark",
+                ),
+                Shape(
+                    "cylinder",
+                    (FINGER_RADIUS, FINGER_LENGTH),
+                    (0, -FINGER_PAIR_Y, jaw[2]),
+                    collision=True,
+                    color="dark",
+                ),
+            ],
+        ),
         Link(p + "hand"),
         Link(p + "wrist_ft"),
     ]
     roll_lo, roll_hi = (-0.3, 1.8) if sign > 0 else (-1.8, 0.3)
     joints = [
-        Joint(p + "shoulder_pitch", "revolute", "chest_link", p + "shoulder_pitch_link", (0, sign * 0.20, 0.27),
-              axis=(0, 1, 0), lower=-3.1, upper=1.0, effort=80, velocity=5),
-        Joint(p + "shoulder_roll", "revolute", p + "shoulder_pitch_link", p + "shoulder_roll_link", (0, 0, 0),
-              axis=(1, 0, 0), lower=roll_lo, upper=roll_hi, effort=80, velocity=5),
-        Joint(p + "shoulder_yaw", "revolute", p + "shoulder_roll_link", p + "upper_arm_link", (0, 0, 0),
-              axis=(0, 0, 1), lower=-1.7, upper=1.7, effort=60, velocity=5),
-        Joint(p + "elbow", "revolute", p + "upper_arm_link", p + "forearm_link", (0, 0, -0.25),
-              axis=(0, 1, 0), lower=-2.4, upper=0.05, effort=60, velocity=5),
-        Joint(p + "wrist_yaw", "revolute", p + "forearm_link", p + "wrist_yaw_link", (0, 0, -0.22),
-              axis=(0, 0, 1), lower=-1.7, upper=1.7, effort=25, velocity=5),
-        Joint(p + "wrist_pitch", "revolute", p + "wrist_yaw_link", p + "wrist_pitch_link", (0, 0, -0.03),
-              axis=(0, 1, 0), lower=-1.3, upper=1.3, effort=25, velocity=5),
-        Joint(p + "wrist_roll", "revolute", p + "wrist_pitch_link", p + "wrist_roll_link", (0, 0, 0),
-              axis=(1, 0, 0), lower=-1.3, upper=1.3, effort=25, velocity=5),
+        Joint(
+            p + "shoulder_pitch",
+            "revolute",
+            "chest_link",
+            p + "shoulder_pitch_link",
+            (0, sign * 0.20, 0.27),
+            axis=(0, 1, 0),
+            lower=-3.1,
+            upper=1.0,
+            effort=80,
+            velocity=5,
+        ),
+        Joint(
+            p + "shoulder_roll",
+            "revolute",
+            p + "shoulder_pitch_link",
+            p + "shoulder_roll_link",
+            (0, 0, 0),
+            axis=(1, 0, 0),
+            lower=roll_lo,
+            upper=roll_hi,
+            effort=80,
+            velocity=5,
+        ),
+        Joint(
+            p + "shoulder_yaw",
+            "revolute",
+            p + "shoulder_roll_link",
+            p + "upper_arm_link",
+            (0, 0, 0),
+            axis=(0, 0, 1),
+            lower=-1.7,
+            upper=1.7,
+            effort=60,
+            velocity=5,
+        ),
+        Joint(
+            p + "elbow",
+            "revolute",
+            p + "upper_arm_link",
+            p + "forearm_link",
+            (0, 0, -0.25),
+            axis=(0, 1, 0),
+            lower=-2.4,
+            upper=0.05,
+            effort=60,
+            velocity=5,
+        ),
+        Joint(
+            p + "wrist_yaw",
+            "revolute",
+            p + "forearm_link",
+            p + "wrist_yaw_link",
+            (0, 0, -0.22),
+            axis=(0, 0, 1),
+            lower=-1.7,
+            upper=1.7,
+            effort=25,
+            velocity=5,
+        ),
+        Joint(
+            p + "wrist_pitch",
+            "revolute",
+            p + "wrist_yaw_link",
+            p + "wrist_pitch_link",
+            (0, 0, -0.03),
+            axis=(0, 1, 0),
+            lower=-1.3,
+            upper=1.3,
+            effort=25,
+            velocity=5,
+        ),
+        Joint(
+            p + "wrist_roll",
+            "revolute",
+            p + "wrist_pitch_link",
+            p + "wrist_roll_link",
+            (0, 0, 0),
+            axis=(1, 0, 0),
+            lower=-1.3,
+            upper=1.3,
+            effort=25,
+            velocity=5,
+        ),
         Joint(p + "wrist_ft_mount", "fixed", p + "wrist_roll_link", p + "hand_link", (0, 0, -0.03)),
-        Joint(p + "thumb", "revolute", p + "hand_link", p + "thumb_link", (FINGER_HINGE_X, 0, HINGE_Z),
-              axis=(0, 1, 0), lower=-0.3, upper=1.3, effort=1.5, velocity=4),
-        Joint(p + "fingers", "revolute", p + "hand_link", p + "fingers_link", (-FINGER_HINGE_X, 0, HINGE_Z),
-              axis=(0, -1, 0), lower=-0.3, upper=1.3, effort=1.5, velocity=4),
+        Joint(
+            p + "thumb",
+            "revolute",
+            p + "hand_link",
+            p + "thumb_link",
+            (FINGER_HINGE_X, 0, HINGE_Z),
+            axis=(0, 1, 0),
+            lower=-0.3,
+            upper=1.3,
+            effort=1.5,
+            velocity=4,
+        ),
+        Joint(
+            p + "fingers",
+            "revolute",
+            p + "hand_link",
+            p + "fingers_link",
+            (-FINGER_HINGE_X, 0, HINGE_Z),
+            axis=(0, -1, 0),
+            lower=-0.3,
+            upper=1.3,
+            effort=1.5,
+            velocity=4,
+        ),
         # grasp frame: x = approach (palm -> fingertips), y = handle axis, z = toward the thumb
-        Joint(p + "grasp_frame", "fixed", p + "hand_link", p + "hand", (0, 0, HINGE_Z - GRASP_DEPTH),
-              rpy=(0.0, math.pi / 2, 0.0)),
+        Joint(
+            p + "grasp_frame",
+            "fixed",
+            p + "hand_link",
+            p + "hand",
+            (0, 0, HINGE_Z - GRASP_DEPTH),
+            rpy=(0.0, math.pi / 2, 0.0),
+        ),
         Joint(p + "wrist_ft_frame", "fixed", p + "hand_link", p + "wrist_ft", (0, 0, 0)),
     ]
     return links, joints
@@ -224,15 +422,41 @@ def body() -> tuple[list[Link], list[Joint]]:
         Link("trunk", 8.5, [Shape("box", (0.20, 0.24, 0.14))]),
         Link("chest_yaw_link", 1.0, [Shape("cylinder", (0.06, 0.06), (0, 0, 0.03))]),
         Link("chest_link", 12.0, [Shape("box", (0.22, 0.30, 0.30), (0, 0, 0.17))]),
-        Link("head_link", 3.2, [Shape("cylinder", (0.03, 0.04), (0, 0, 0.02)),
-                                Shape("box", (0.16, 0.14, 0.16), (0, 0, 0.12))]),
+        Link(
+            "head_link",
+            3.2,
+            [
+                Shape("cylinder", (0.03, 0.04), (0, 0, 0.02)),
+                Shape("box", (0.16, 0.14, 0.16), (0, 0, 0.12)),
+            ],
+        ),
         Link("imu"),
     ]
     joints = [
-        Joint("chest_yaw", "revolute", "trunk", "chest_yaw_link", (0, 0, 0.07),
-              axis=(0, 0, 1), lower=-0.8, upper=0.8, effort=150, velocity=4),
-        Joint("chest_pitch", "revolute", "chest_yaw_link", "chest_link", (0, 0, 0.08),
-              axis=(0, 1, 0), lower=-0.2, upper=0.8, effort=200, velocity=4),
+        Joint(
+            "chest_yaw",
+            "revolute",
+            "trunk",
+            "chest_yaw_link",
+            (0, 0, 0.07),
+            axis=(0, 0, 1),
+            lower=-0.8,
+            upper=0.8,
+            effort=150,
+            velocity=4,
+        ),
+        Joint(
+            "chest_pitch",
+            "revolute",
+            "chest_yaw_link",
+            "chest_link",
+            (0, 0, 0.08),
+            axis=(0, 1, 0),
+            lower=-0.2,
+            upper=0.8,
+            effort=200,
+            velocity=4,
+        ),
         Joint("head_mount", "fixed", "chest_link", "head_link", (0, 0, 0.32)),
         Joint("imu_mount", "fixed", "trunk", "imu", (0, 0, 0)),
     ]
@@ -263,8 +487,10 @@ def link_xml(link: Link) -> str:
             "    <inertial>",
             f'      <origin xyz="{fmt(com)}" rpy="0 0 0"/>',
             f'      <mass value="{link.mass:.6g}"/>',
-            f'      <inertia ixx="{i[0,0]:.6g}" ixy="{i[0,1]:.6g}" ixz="{i[0,2]:.6g}" '
-            f'iyy="{i[1,1]:.6g}" iyz="{i[1,2]:.6g}" izz="{i[2,2]:.6g}"/>',
+            (
+                f'      <inertia ixx="{i[0, 0]:.6g}" ixy="{i[0, 1]:.6g}" ixz="{i[0, 2]:.6g}" '
+                f'iyy="{i[1, 1]:.6g}" iyz="{i[1, 2]:.6g}" izz="{i[2, 2]:.6g}"/>'
+            ),
             "    </inertial>",
         ]
     for s in link.shapes:
@@ -277,15 +503,19 @@ def link_xml(link: Link) -> str:
             "    </visual>",
         ]
         if s.collision:
-            out += ["    <collision>", f"      {origin}", f"      <geometry>{geometry_xml(s)}</geometry>",
-                    "    </collision>"]
+            out += [
+                "    <collision>",
+                f"      {origin}",
+                f"      <geometry>{geometry_xml(s)}</geometry>",
+                "    </collision>",
+            ]
     out.append("  </link>")
     return "\n".join(out)
 
 
 def joint_xml(j: Joint) -> str:
     out = [
-        f"  <joint name={quoteattr(j.name)} type=\"{j.kind}\">",
+        f'  <joint name={quoteattr(j.name)} type="{j.kind}">',
         f'    <parent link="{j.parent}"/>',
         f'    <child link="{j.child}"/>',
         f'    <origin xyz="{fmt(j.xyz)}" rpy="{fmt(j.rpy)}"/>',
@@ -293,8 +523,10 @@ def joint_xml(j: Joint) -> str:
     if j.kind == "revolute":
         out += [
             f'    <axis xyz="{fmt(j.axis)}"/>',
-            f'    <limit lower="{j.lower:.6g}" upper="{j.upper:.6g}" effort="{j.effort:.6g}" '
-            f'velocity="{j.velocity:.6g}"/>',
+            (
+                f'    <limit lower="{j.lower:.6g}" upper="{j.upper:.6g}" effort="{j.effort:.6g}" '
+                f'velocity="{j.velocity:.6g}"/>'
+            ),
         ]
     out.append("  </joint>")
     return "\n".join(out)
@@ -313,9 +545,10 @@ def build() -> str:
         "     Apache-2.0. GENERATED by tools/build_hrp2box_urdf.py: edit that file, not this one.",
         f"     Total mass {total:.3f} kg. Inertias computed from the solid shapes. -->",
         '<robot name="hrp2box">',
-        "  <!-- read by MuJoCo only (ignored by pinocchio/PlaCo): keep fixed-joint frames and visuals -->",
+        "  <!-- read by MuJoCo only (pinocchio/PlaCo ignore it): keep fixed frames and visuals -->",
         "  <mujoco>",
-        '    <compiler fusestatic="false" discardvisual="false" balanceinertia="false" angle="radian"/>',
+        '    <compiler fusestatic="false" discardvisual="false" balanceinertia="false"',
+        '              angle="radian"/>',
         "  </mujoco>",
     ]
     body_xml = [link_xml(link) for link in links] + [joint_xml(j) for j in joints]

@@ -14,15 +14,15 @@ from pathlib import Path
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
-import matplotlib  # noqa: E402
+import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import mujoco  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import mujoco
+import numpy as np
 
-from csgc.robots import load_robot  # noqa: E402
-from csgc.sim.robot import build_robot_only_model, set_initial_posture  # noqa: E402
+from csgc.robots import load_robot
+from csgc.sim.robot import build_robot_only_model, set_initial_posture
 
 OUTPUT = Path(__file__).resolve().parent.parent / "robots" / "hrp2box" / "hrp2box.png"
 

@@ -19,7 +19,13 @@ import numpy as np
 from csgc.robots import HAND_NAMES, WRENCH_SENSOR_NAMES
 from csgc.sim.sensors import SensorFrame
 
-CHANNELS = ("q", "dq", *(f"hand_q:{h}" for h in HAND_NAMES), *(f"wrench:{k}" for k in WRENCH_SENSOR_NAMES), "imu")
+CHANNELS = (
+    "q",
+    "dq",
+    *(f"hand_q:{h}" for h in HAND_NAMES),
+    *(f"wrench:{k}" for k in WRENCH_SENSOR_NAMES),
+    "imu",
+)
 
 
 @dataclass(frozen=True)
@@ -55,12 +61,14 @@ def _rotvec_quat(v: np.ndarray) -> np.ndarray:
 def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     w1, x1, y1, z1 = a
     w2, x2, y2, z2 = b
-    return np.array([
-        w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
-        w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-        w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
-        w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
-    ])
+    return np.array(
+        [
+            w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
+            w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
+        ]
+    )
 
 
 class SensorNoise:
@@ -99,21 +107,39 @@ class SensorNoise:
         q = self._channel("q", t, lambda: self._gauss(frame.q, c.q_std))
         dq = self._channel("dq", t, lambda: self._gauss(frame.dq, c.dq_std))
         hand_q = {
-            h: self._channel(f"hand_q:{h}", t, lambda h=h: self._gauss(frame.hand_q[h], c.hand_q_std))
+            h: self._channel(
+                f"hand_q:{h}", t, lambda h=h: self._gauss(frame.hand_q[h], c.hand_q_std)
+            )
             for h in frame.hand_q
         }
 
         def noisy_wrench(w: np.ndarray) -> np.ndarray:
-            return np.concatenate([self._gauss(w[:3], c.force_std), self._gauss(w[3:], c.torque_std)])
+            return np.concatenate(
+                [self._gauss(w[:3], c.force_std), self._gauss(w[3:], c.torque_std)]
+            )
 
-        wrench = {k: self._channel(f"wrench:{k}", t, lambda k=k: noisy_wrench(frame.wrench[k])) for k in frame.wrench}
+        wrench = {
+            k: self._channel(f"wrench:{k}", t, lambda k=k: noisy_wrench(frame.wrench[k]))
+            for k in frame.wrench
+        }
 
         def noisy_imu():
             tilt = self._rng.normal(0.0, c.attitude_std, 3) if c.attitude_std > 0 else np.zeros(3)
             quat = _quat_mul(frame.imu_quat_wxyz, _rotvec_quat(tilt))
-            return quat / np.linalg.norm(quat), self._gauss(frame.imu_gyro, c.gyro_std), self._gauss(
-                frame.imu_acc, c.acc_std
+            return (
+                quat / np.linalg.norm(quat),
+                self._gauss(frame.imu_gyro, c.gyro_std),
+                self._gauss(frame.imu_acc, c.acc_std),
             )
 
         quat, gyro, acc = self._channel("imu", t, noisy_imu)
-        return replace(frame, q=q, dq=dq, hand_q=hand_q, wrench=wrench, imu_quat_wxyz=quat, imu_gyro=gyro, imu_acc=acc)
+        return replace(
+            frame,
+            q=q,
+            dq=dq,
+            hand_q=hand_q,
+            wrench=wrench,
+            imu_quat_wxyz=quat,
+            imu_gyro=gyro,
+            imu_acc=acc,
+        )

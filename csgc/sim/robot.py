@@ -89,7 +89,9 @@ class RobotHandles:
     dq_sensor_idx: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
     hand_q_sensor_idx: dict[str, np.ndarray] = field(default_factory=dict)
     wrench_keys: tuple[str, ...] = ()
-    wrench_sensor_idx: np.ndarray = field(default_factory=lambda: np.zeros((0, 6), int))  # [key, f+t]
+    wrench_sensor_idx: np.ndarray = field(
+        default_factory=lambda: np.zeros((0, 6), int)
+    )  # [key, f+t]
     wrench_site_idx: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
     wrench_body_idx: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
     imu_sensor_idx: tuple[np.ndarray, np.ndarray, np.ndarray] = ()
@@ -98,7 +100,7 @@ class RobotHandles:
         """The element's name in the compiled model (prefix applied)."""
         return self.prefix + element
 
-    def bind(self, model: mujoco.MjModel) -> "RobotHandles":
+    def bind(self, model: mujoco.MjModel) -> RobotHandles:
         """Resolve every name to ids/addresses in ``model``; returns self."""
 
         def jid(n: str) -> int:
@@ -110,13 +112,20 @@ class RobotHandles:
                 raise KeyError(f"{kind.name} {n!r} not in the compiled model")
             return i
 
-        for n in self.joints + tuple(j for js in self.hand_joints.values() for j in js) + (self.free_joint,):
+        for n in (
+            self.joints
+            + tuple(j for js in self.hand_joints.values() for j in js)
+            + (self.free_joint,)
+        ):
             check(mujoco.mjtObj.mjOBJ_JOINT, n)
         self.qpos_adr = np.array([model.jnt_qposadr[jid(n)] for n in self.joints], dtype=int)
         self.dof_adr = np.array([model.jnt_dofadr[jid(n)] for n in self.joints], dtype=int)
-        self.actuator_ids = np.array([check(mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in self.actuators], dtype=int)
+        self.actuator_ids = np.array(
+            [check(mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in self.actuators], dtype=int
+        )
         self.hand_qpos_adr = {
-            h: np.array([model.jnt_qposadr[jid(n)] for n in js], dtype=int) for h, js in self.hand_joints.items()
+            h: np.array([model.jnt_qposadr[jid(n)] for n in js], dtype=int)
+            for h, js in self.hand_joints.items()
         }
         self.hand_actuator_ids = {
             h: np.array([check(mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in acts], dtype=int)
@@ -126,26 +135,39 @@ class RobotHandles:
         self.free_qpos_adr = int(model.jnt_qposadr[free])
         self.free_dof_adr = int(model.jnt_dofadr[free])
         self.root_body_id = check(mujoco.mjtObj.mjOBJ_BODY, self.root_body)
-        self.site_ids = {s: check(mujoco.mjtObj.mjOBJ_SITE, s) for s in (*self.wrench_sites.values(), self.imu_site)}
-        self.body_ids = {key: int(model.site_bodyid[self.site_ids[s]]) for key, s in self.wrench_sites.items()}
+        self.site_ids = {
+            s: check(mujoco.mjtObj.mjOBJ_SITE, s)
+            for s in (*self.wrench_sites.values(), self.imu_site)
+        }
+        self.body_ids = {
+            key: int(model.site_bodyid[self.site_ids[s]]) for key, s in self.wrench_sites.items()
+        }
         sensors = [s for pair in self.wrench_sensors.values() for s in pair]
         sensors += [*self.imu_sensors, *self.jointpos_sensors, *self.jointvel_sensors]
         sensors += [s for ss in self.hand_jointpos_sensors.values() for s in ss]
-        self.sensor_adr = {s: int(model.sensor_adr[check(mujoco.mjtObj.mjOBJ_SENSOR, s)]) for s in sensors}
+        self.sensor_adr = {
+            s: int(model.sensor_adr[check(mujoco.mjtObj.mjOBJ_SENSOR, s)]) for s in sensors
+        }
 
         def span(name: str, n: int) -> np.ndarray:
             return np.arange(self.sensor_adr[name], self.sensor_adr[name] + n)
 
         self.q_sensor_idx = np.array([self.sensor_adr[s] for s in self.jointpos_sensors], dtype=int)
-        self.dq_sensor_idx = np.array([self.sensor_adr[s] for s in self.jointvel_sensors], dtype=int)
+        self.dq_sensor_idx = np.array(
+            [self.sensor_adr[s] for s in self.jointvel_sensors], dtype=int
+        )
         self.hand_q_sensor_idx = {
-            h: np.array([self.sensor_adr[s] for s in ss], dtype=int) for h, ss in self.hand_jointpos_sensors.items()
+            h: np.array([self.sensor_adr[s] for s in ss], dtype=int)
+            for h, ss in self.hand_jointpos_sensors.items()
         }
         self.wrench_keys = tuple(self.wrench_sensors)
         self.wrench_sensor_idx = np.array(
-            [np.concatenate([span(f, 3), span(t, 3)]) for f, t in self.wrench_sensors.values()], dtype=int
+            [np.concatenate([span(f, 3), span(t, 3)]) for f, t in self.wrench_sensors.values()],
+            dtype=int,
         )
-        self.wrench_site_idx = np.array([self.site_ids[self.wrench_sites[k]] for k in self.wrench_keys], dtype=int)
+        self.wrench_site_idx = np.array(
+            [self.site_ids[self.wrench_sites[k]] for k in self.wrench_keys], dtype=int
+        )
         self.wrench_body_idx = np.array([self.body_ids[k] for k in self.wrench_keys], dtype=int)
         quat_s, gyro_s, acc_s = self.imu_sensors
         self.imu_sensor_idx = (span(quat_s, 4), span(gyro_s, 3), span(acc_s, 3))
@@ -208,7 +230,9 @@ def _frame_pose_in(spec: mujoco.MjSpec, desc: RobotDescription, frame: str, body
         return [0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]
     child = spec.body(frame)
     if child is None or child.parent.name != body.name or child.joints:
-        raise KeyError(f"{desc.urdf_path}: sensor frame {frame!r} must be {body.name!r} or a fixed child of it")
+        raise KeyError(
+            f"{desc.urdf_path}: sensor frame {frame!r} must be {body.name!r} or a fixed child of it"
+        )
     return list(child.pos), list(child.quat)
 
 
@@ -245,7 +269,9 @@ def add_robot(
     for jname in all_joints:
         joint = spec.joint(p(jname))
         if joint is None:
-            raise KeyError(f"{desc.urdf_path}: joint {jname!r} named in robot.yaml is not in the URDF")
+            raise KeyError(
+                f"{desc.urdf_path}: joint {jname!r} named in robot.yaml is not in the URDF"
+            )
         gains = desc.gains_for(jname)
         joint.armature = gains.armature
         joint.damping[0] = gains.damping  # MuJoCo 4: damping polynomial, [0] = linear term
@@ -256,10 +282,18 @@ def add_robot(
         act.ctrlrange = np.array(joint.range, dtype=float)
         act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
         act.forcerange = np.array([-effort, effort])
-        spec.add_sensor(name=p(jname + "_pos"), type=mujoco.mjtSensor.mjSENS_JOINTPOS,
-                        objtype=mujoco.mjtObj.mjOBJ_JOINT, objname=p(jname))
-        spec.add_sensor(name=p(jname + "_vel"), type=mujoco.mjtSensor.mjSENS_JOINTVEL,
-                        objtype=mujoco.mjtObj.mjOBJ_JOINT, objname=p(jname))
+        spec.add_sensor(
+            name=p(jname + "_pos"),
+            type=mujoco.mjtSensor.mjSENS_JOINTPOS,
+            objtype=mujoco.mjtObj.mjOBJ_JOINT,
+            objname=p(jname),
+        )
+        spec.add_sensor(
+            name=p(jname + "_vel"),
+            type=mujoco.mjtSensor.mjSENS_JOINTVEL,
+            objtype=mujoco.mjtObj.mjOBJ_JOINT,
+            objname=p(jname),
+        )
 
     wrench_sites: dict[str, str] = {}
     wrench_sensors: dict[str, tuple[str, str]] = {}
@@ -269,23 +303,47 @@ def add_robot(
         if body is None:
             raise KeyError(f"{desc.urdf_path}: sensor body {sensor.body!r} is not in the URDF")
         pos, quat = _frame_pose_in(spec, desc, p(sensor.frame), body)
-        site = body.add_site(name=p(sensor.frame + "_site"), pos=pos, quat=quat, size=[0.01, 0.01, 0.01], group=3)
-        force = spec.add_sensor(name=p(key + "_force"), type=mujoco.mjtSensor.mjSENS_FORCE,
-                                objtype=mujoco.mjtObj.mjOBJ_SITE, objname=site.name)
-        torque = spec.add_sensor(name=p(key + "_torque"), type=mujoco.mjtSensor.mjSENS_TORQUE,
-                                 objtype=mujoco.mjtObj.mjOBJ_SITE, objname=site.name)
+        site = body.add_site(
+            name=p(sensor.frame + "_site"), pos=pos, quat=quat, size=[0.01, 0.01, 0.01], group=3
+        )
+        force = spec.add_sensor(
+            name=p(key + "_force"),
+            type=mujoco.mjtSensor.mjSENS_FORCE,
+            objtype=mujoco.mjtObj.mjOBJ_SITE,
+            objname=site.name,
+        )
+        torque = spec.add_sensor(
+            name=p(key + "_torque"),
+            type=mujoco.mjtSensor.mjSENS_TORQUE,
+            objtype=mujoco.mjtObj.mjOBJ_SITE,
+            objname=site.name,
+        )
         wrench_sites[key] = site.name
         wrench_sensors[key] = (force.name, torque.name)
 
     imu_body = spec.body(p(desc.sensors.imu.body))
     pos, quat = _frame_pose_in(spec, desc, p(desc.sensors.imu.frame), imu_body)
-    imu_site = imu_body.add_site(name=p("imu_site"), pos=pos, quat=quat, size=[0.01, 0.01, 0.01], group=3)
-    quat = spec.add_sensor(name=p("imu_quat"), type=mujoco.mjtSensor.mjSENS_FRAMEQUAT,
-                           objtype=mujoco.mjtObj.mjOBJ_SITE, objname=imu_site.name)
-    gyro = spec.add_sensor(name=p("imu_gyro"), type=mujoco.mjtSensor.mjSENS_GYRO,
-                           objtype=mujoco.mjtObj.mjOBJ_SITE, objname=imu_site.name)
-    acc = spec.add_sensor(name=p("imu_acc"), type=mujoco.mjtSensor.mjSENS_ACCELEROMETER,
-                          objtype=mujoco.mjtObj.mjOBJ_SITE, objname=imu_site.name)
+    imu_site = imu_body.add_site(
+        name=p("imu_site"), pos=pos, quat=quat, size=[0.01, 0.01, 0.01], group=3
+    )
+    quat = spec.add_sensor(
+        name=p("imu_quat"),
+        type=mujoco.mjtSensor.mjSENS_FRAMEQUAT,
+        objtype=mujoco.mjtObj.mjOBJ_SITE,
+        objname=imu_site.name,
+    )
+    gyro = spec.add_sensor(
+        name=p("imu_gyro"),
+        type=mujoco.mjtSensor.mjSENS_GYRO,
+        objtype=mujoco.mjtObj.mjOBJ_SITE,
+        objname=imu_site.name,
+    )
+    acc = spec.add_sensor(
+        name=p("imu_acc"),
+        type=mujoco.mjtSensor.mjSENS_ACCELEROMETER,
+        objtype=mujoco.mjtObj.mjOBJ_SITE,
+        objname=imu_site.name,
+    )
 
     return RobotHandles(
         desc=desc,
@@ -302,14 +360,21 @@ def add_robot(
         imu_sensors=(quat.name, gyro.name, acc.name),
         jointpos_sensors=tuple(p(j + "_pos") for j in desc.joint_names),
         jointvel_sensors=tuple(p(j + "_vel") for j in desc.joint_names),
-        hand_jointpos_sensors={h: tuple(p(j + "_pos") for j in desc.hands[h].joints) for h in HAND_NAMES},
+        hand_jointpos_sensors={
+            h: tuple(p(j + "_pos") for j in desc.hands[h].joints) for h in HAND_NAMES
+        },
     )
 
 
 def add_floor(spec: mujoco.MjSpec, friction: float = 1.0) -> None:
     """A plane at z = 0 (contype/conaffinity 1) and a light; for robot-only models and tests."""
-    spec.worldbody.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05],
-                            friction=[friction, 0.005, 0.0001], rgba=[0.8, 0.8, 0.8, 1])
+    spec.worldbody.add_geom(
+        name="floor",
+        type=mujoco.mjtGeom.mjGEOM_PLANE,
+        size=[0, 0, 0.05],
+        friction=[friction, 0.005, 0.0001],
+        rgba=[0.8, 0.8, 0.8, 1],
+    )
     spec.worldbody.add_light(pos=[0, 0, 3], dir=[0, 0, -1])
 
 
@@ -339,11 +404,15 @@ def apply_joint_targets(data: mujoco.MjData, handles: RobotHandles, q_target) ->
     handles.require_bound()
     q_target = np.asarray(q_target, dtype=float)
     if q_target.shape != (len(handles.joints),):
-        raise ValueError(f"q_target must have {len(handles.joints)} entries, got shape {q_target.shape}")
+        raise ValueError(
+            f"q_target must have {len(handles.joints)} entries, got shape {q_target.shape}"
+        )
     data.ctrl[handles.actuator_ids] = q_target
 
 
-def apply_hand_targets(data: mujoco.MjData, handles: RobotHandles, hand: str, finger_targets) -> None:
+def apply_hand_targets(
+    data: mujoco.MjData, handles: RobotHandles, hand: str, finger_targets
+) -> None:
     """Write finger position targets (rad, ``hands[hand].joints`` order) to one hand's servos."""
     handles.require_bound()
     data.ctrl[handles.hand_actuator_ids[hand]] = np.asarray(finger_targets, dtype=float)
@@ -355,7 +424,9 @@ def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return out
 
 
-def set_initial_posture(model: mujoco.MjModel, data: mujoco.MjData, handles: RobotHandles, q=None) -> None:
+def set_initial_posture(
+    model: mujoco.MjModel, data: mujoco.MjData, handles: RobotHandles, q=None
+) -> None:
     """Put the robot in joint posture ``q`` (default: robot.yaml standing posture) on the floor.
 
     Keeps the current base x, y and heading; tilts the base so the left sole is level and
@@ -372,15 +443,21 @@ def set_initial_posture(model: mujoco.MjModel, data: mujoco.MjData, handles: Rob
         data.qpos[handles.hand_qpos_adr[hand]] = desc.hands[hand].open
         data.ctrl[handles.hand_actuator_ids[hand]] = desc.hands[hand].open
     base_quat = data.qpos[fa + 3 : fa + 7].copy()
-    yaw = math.atan2(2 * (base_quat[0] * base_quat[3] + base_quat[1] * base_quat[2]),
-                     1 - 2 * (base_quat[2] ** 2 + base_quat[3] ** 2))
+    yaw = math.atan2(
+        2 * (base_quat[0] * base_quat[3] + base_quat[1] * base_quat[2]),
+        1 - 2 * (base_quat[2] ** 2 + base_quat[3] ** 2),
+    )
     # foot orientation relative to the base, with the base at identity
     data.qpos[fa + 3 : fa + 7] = [1, 0, 0, 0]
     mujoco.mj_kinematics(model, data)
-    foot_body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, handles.name(desc.frames.left_foot))
+    foot_body = mujoco.mj_name2id(
+        model, mujoco.mjtObj.mjOBJ_BODY, handles.name(desc.frames.left_foot)
+    )
     foot_quat = data.xquat[foot_body].copy()
-    fyaw = math.atan2(2 * (foot_quat[0] * foot_quat[3] + foot_quat[1] * foot_quat[2]),
-                      1 - 2 * (foot_quat[2] ** 2 + foot_quat[3] ** 2))
+    fyaw = math.atan2(
+        2 * (foot_quat[0] * foot_quat[3] + foot_quat[1] * foot_quat[2]),
+        1 - 2 * (foot_quat[2] ** 2 + foot_quat[3] ** 2),
+    )
     tilt = _quat_mul(np.array(_yaw_quat(-fyaw)), foot_quat)  # foot tilt relative to base
     tilt_inv = np.array([tilt[0], -tilt[1], -tilt[2], -tilt[3]])
     data.qpos[fa + 3 : fa + 7] = _quat_mul(np.array(_yaw_quat(yaw)), tilt_inv)
@@ -395,7 +472,9 @@ def set_initial_posture(model: mujoco.MjModel, data: mujoco.MjData, handles: Rob
 
 
 def feet_body_ids(model: mujoco.MjModel, handles: RobotHandles) -> dict[str, int]:
-    """Body ids of the sole frames (``left_foot``, ``right_foot``)."""
-    frames = {"left_foot": handles.desc.frames.left_foot, "right_foot": handles.desc.frames.right_foot}
-    assert set(frames) == set(FOOT_NAMES)
-    return {k: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, handles.name(v)) for k, v in frames.items()}
+    """Body ids of the sole frames, keyed ``left_foot`` / ``right_foot`` (``FOOT_NAMES``)."""
+    frames = handles.desc.frames
+    return {
+        k: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, handles.name(getattr(frames, k)))
+        for k in FOOT_NAMES
+    }

@@ -51,7 +51,9 @@ class SensorFrame:
     imu_acc: np.ndarray
 
 
-def environment_wrenches(model: mujoco.MjModel, data: mujoco.MjData, handles: RobotHandles) -> np.ndarray:
+def environment_wrenches(
+    model: mujoco.MjModel, data: mujoco.MjData, handles: RobotHandles
+) -> np.ndarray:
     """Wrenches the environment applies beyond each F/T sensor, shape (4, 6), in sensor frames.
 
     Rows follow ``handles.wrench_keys``; columns [fx, fy, fz, tx, ty, tz] (N, N m), torque
@@ -70,12 +72,16 @@ def environment_wrenches(model: mujoco.MjModel, data: mujoco.MjData, handles: Ro
     return -raw - np.concatenate([weight_s, weight_torque_s], axis=1)
 
 
-def environment_wrench(model: mujoco.MjModel, data: mujoco.MjData, handles: RobotHandles, key: str) -> np.ndarray:
+def environment_wrench(
+    model: mujoco.MjModel, data: mujoco.MjData, handles: RobotHandles, key: str
+) -> np.ndarray:
     """One row of ``environment_wrenches``: the wrench beyond sensor ``key`` (N, N m)."""
     return environment_wrenches(model, data, handles)[handles.wrench_keys.index(key)]
 
 
-def read_sensors(model: mujoco.MjModel, data: mujoco.MjData, handles: RobotHandles, noise=None) -> SensorFrame:
+def read_sensors(
+    model: mujoco.MjModel, data: mujoco.MjData, handles: RobotHandles, noise=None
+) -> SensorFrame:
     """Read every robot sensor after ``mj_step``/``mj_forward``; optionally pass through noise.
 
     ``noise`` is a ``csgc.sim.noise.SensorNoise`` (seeded Gaussian noise and dropout) or None.

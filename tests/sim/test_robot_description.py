@@ -39,11 +39,33 @@ def test_list_and_load(desc):
 
 def test_joint_groups(desc):
     names = desc.joint_names
-    assert len([n for n in names if n.startswith("left_") and any(k in n for k in ("hip", "knee", "ankle"))]) == 6
-    assert len([n for n in names if n.startswith("right_") and any(k in n for k in ("hip", "knee", "ankle"))]) == 6
+    assert (
+        len(
+            [
+                n
+                for n in names
+                if n.startswith("left_") and any(k in n for k in ("hip", "knee", "ankle"))
+            ]
+        )
+        == 6
+    )
+    assert (
+        len(
+            [
+                n
+                for n in names
+                if n.startswith("right_") and any(k in n for k in ("hip", "knee", "ankle"))
+            ]
+        )
+        == 6
+    )
     assert [n for n in names if n.startswith("chest_")] == ["chest_yaw", "chest_pitch"]
     for side in ("left", "right"):
-        arm = [n for n in names if n.startswith(side) and any(k in n for k in ("shoulder", "elbow", "wrist"))]
+        arm = [
+            n
+            for n in names
+            if n.startswith(side) and any(k in n for k in ("shoulder", "elbow", "wrist"))
+        ]
         assert len(arm) == 7
     for hand in HAND_NAMES:
         assert len(desc.hands[hand].joints) >= 2
@@ -77,7 +99,9 @@ def test_grasp_references_follow_from_hand_geometry(desc):
         assert refs["fail1"] == pytest.approx(desc.hands[hand].closed)
         # open < caught on the edge < on the handle < closed on air, for every finger
         for i in range(2):
-            assert desc.hands[hand].open[i] < refs["fail2"][i] < refs["success"][i] < refs["fail1"][i]
+            assert (
+                desc.hands[hand].open[i] < refs["fail2"][i] < refs["success"][i] < refs["fail1"][i]
+            )
 
 
 def test_contact_angle_geometry_by_brute_force(desc):
@@ -85,7 +109,7 @@ def test_contact_angle_geometry_by_brute_force(desc):
     g = desc.hand_geometry
     r = desc.handle_diameter_m / 2
     d, a, rho = g.hinge_offset_m, g.hinge_to_grasp_m, r + g.finger_radius_m
-    for theta in [i * 1e-4 for i in range(0, 15000)]:
+    for theta in [i * 1e-4 for i in range(15000)]:
         # distance from C=(a, 0) to the jaw segment H + s u, s in [0, L]
         ux, uy = math.cos(theta), -math.sin(theta)
         s = min(max(a * ux + (0 - d) * uy, 0.0), g.finger_length_m)
@@ -101,9 +125,15 @@ def test_hand_geometry_matches_urdf(desc, urdf_joints):
     g = desc.hand_geometry
     for side in ("left", "right"):
         thumb = [float(v) for v in urdf_joints[f"{side}_thumb"].find("origin").get("xyz").split()]
-        fingers = [float(v) for v in urdf_joints[f"{side}_fingers"].find("origin").get("xyz").split()]
-        grasp = [float(v) for v in urdf_joints[f"{side}_grasp_frame"].find("origin").get("xyz").split()]
-        assert thumb[0] == pytest.approx(g.hinge_offset_m) and fingers[0] == pytest.approx(-g.hinge_offset_m)
+        fingers = [
+            float(v) for v in urdf_joints[f"{side}_fingers"].find("origin").get("xyz").split()
+        ]
+        grasp = [
+            float(v) for v in urdf_joints[f"{side}_grasp_frame"].find("origin").get("xyz").split()
+        ]
+        assert thumb[0] == pytest.approx(g.hinge_offset_m) and fingers[0] == pytest.approx(
+            -g.hinge_offset_m
+        )
         assert thumb[2] - grasp[2] == pytest.approx(g.hinge_to_grasp_m)
     root = ET.parse(desc.urdf_path).getroot()
     thumb_link = next(link for link in root.iter("link") if link.get("name") == "left_thumb_link")
@@ -175,5 +205,7 @@ def test_robots_path_override_and_pure_python(tmp_path, monkeypatch, desc):
     monkeypatch.setenv("CSGC_ROBOTS_PATH", str(tmp_path))
     assert list_robots() == ["mybot"]
     assert load_robot("mybot").urdf_path == (tmp_path / "mybot" / "hrp2box.urdf").resolve()
-    code = "import sys, csgc.robots; sys.exit(int('mujoco' in sys.modules or 'placo' in sys.modules))"
+    code = (
+        "import sys, csgc.robots; sys.exit(int('mujoco' in sys.modules or 'placo' in sys.modules))"
+    )
     assert subprocess.run([sys.executable, "-c", code], check=False).returncode == 0

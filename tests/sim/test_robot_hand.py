@@ -57,7 +57,9 @@ def _world_with_handles(desc, depth_offset: float, geom_type):
         centre = pos + rot[:, 0] * depth_offset
         axis = rot[:, 1]
         spec.worldbody.add_geom(
-            name=f"{hand}_handle", type=geom_type, size=[radius, 0.06, 0],
+            name=f"{hand}_handle",
+            type=geom_type,
+            size=[radius, 0.06, 0],
             fromto=np.concatenate([centre - 0.06 * axis, centre + 0.06 * axis]),
         )
     model = compile_spec(spec)
@@ -81,12 +83,16 @@ def _nearest(desc, hand, angles) -> str:
     return min(refs, key=lambda name: np.linalg.norm(np.asarray(refs[name]) - angles))
 
 
-@pytest.mark.parametrize("geom_type", [mujoco.mjtGeom.mjGEOM_CYLINDER, mujoco.mjtGeom.mjGEOM_CAPSULE])
+@pytest.mark.parametrize(
+    "geom_type", [mujoco.mjtGeom.mjGEOM_CYLINDER, mujoco.mjtGeom.mjGEOM_CAPSULE]
+)
 def test_fingers_stop_on_handle_at_success(desc, geom_type):
     model, handles = _world_with_handles(desc, 0.0, geom_type)
     frame = _close_hands(model, handles, desc)
     for hand in HAND_NAMES:
-        assert frame.hand_q[hand] == pytest.approx(desc.grasp_references[hand]["success"], abs=TOL_RAD)
+        assert frame.hand_q[hand] == pytest.approx(
+            desc.grasp_references[hand]["success"], abs=TOL_RAD
+        )
         assert _nearest(desc, hand, frame.hand_q[hand]) == "success"
         # the squeeze is balanced across the jaws (sensor x = closing direction at zero pose),
         # while the tilted jaws draw the handle into the palm: the fixed handle pulls the
@@ -101,11 +107,17 @@ def test_fingers_on_handle_edge_stop_at_fail2(desc):
     g = desc.hand_geometry
     theta = desc.grasp_references["left_hand"]["fail2"][0]
     rho = desc.handle_diameter_m / 2 + g.finger_radius_m
-    depth = g.finger_length_m * np.cos(theta) - rho * np.sin(theta)  # handle centre beyond the hinges
-    model, handles = _world_with_handles(desc, depth - g.hinge_to_grasp_m, mujoco.mjtGeom.mjGEOM_CYLINDER)
+    depth = g.finger_length_m * np.cos(theta) - rho * np.sin(
+        theta
+    )  # handle centre beyond the hinges
+    model, handles = _world_with_handles(
+        desc, depth - g.hinge_to_grasp_m, mujoco.mjtGeom.mjGEOM_CYLINDER
+    )
     frame = _close_hands(model, handles, desc)
     for hand in HAND_NAMES:
-        assert frame.hand_q[hand] == pytest.approx(desc.grasp_references[hand]["fail2"], abs=TOL_RAD)
+        assert frame.hand_q[hand] == pytest.approx(
+            desc.grasp_references[hand]["fail2"], abs=TOL_RAD
+        )
         assert _nearest(desc, hand, frame.hand_q[hand]) == "fail2"
 
 
@@ -117,5 +129,7 @@ def test_fingers_close_on_air_at_fail1(desc):
     handles.bind(model)
     frame = _close_hands(model, handles, desc)
     for hand in HAND_NAMES:
-        assert frame.hand_q[hand] == pytest.approx(desc.grasp_references[hand]["fail1"], abs=TOL_RAD)
+        assert frame.hand_q[hand] == pytest.approx(
+            desc.grasp_references[hand]["fail1"], abs=TOL_RAD
+        )
         assert _nearest(desc, hand, frame.hand_q[hand]) == "fail1"

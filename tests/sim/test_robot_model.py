@@ -42,7 +42,9 @@ def test_mass_equal_in_both_and_in_range(placo_robot, mj):
     mj_mass = float(model.body_subtreemass[mj[2].root_body_id])
     assert 55.0 <= placo_robot.total_mass() <= 60.0
     assert mj_mass == pytest.approx(placo_robot.total_mass(), abs=1e-6)
-    assert float(model.body_subtreemass[0]) == pytest.approx(mj_mass, abs=1e-9)  # robot is all there is
+    assert float(model.body_subtreemass[0]) == pytest.approx(
+        mj_mass, abs=1e-9
+    )  # robot is all there is
 
 
 def test_inertias_equal_in_both(placo_robot, mj):
@@ -54,7 +56,9 @@ def test_inertias_equal_in_both(placo_robot, mj):
         body = model.body(link).id
         assert inertia.mass == pytest.approx(model.body_mass[body], rel=1e-9)
         # MuJoCo stores the principal moments: compare the trace, invariant under rotation
-        assert float(np.trace(inertia.inertia)) == pytest.approx(float(model.body_inertia[body].sum()), rel=1e-6)
+        assert float(np.trace(inertia.inertia)) == pytest.approx(
+            float(model.body_inertia[body].sum()), rel=1e-6
+        )
 
 
 def test_joint_counts_and_limits(placo_robot, mj, desc):
@@ -74,7 +78,9 @@ def test_joint_counts_and_limits(placo_robot, mj, desc):
         assert placo_robot.model.upperPositionLimit[qi] == pytest.approx(hi)
         assert 0 < placo_robot.model.effortLimit[placo_robot.model.joints[pin_id].idx_v] < 1e3
         act = model.actuator(name)
-        assert act.forcerange[1] == pytest.approx(placo_robot.model.effortLimit[placo_robot.model.joints[pin_id].idx_v])
+        assert act.forcerange[1] == pytest.approx(
+            placo_robot.model.effortLimit[placo_robot.model.joints[pin_id].idx_v]
+        )
         assert np.allclose(act.ctrlrange, j.range)
     assert model.jnt_type[model.joint(handles.free_joint).id] == mujoco.mjtJoint.mjJNT_FREE
 
@@ -131,7 +137,9 @@ def test_standing_posture_geometry(mj, desc):
         body = model.body(foot).id
         assert data.xpos[body][2] == pytest.approx(0.0, abs=1e-9)
         assert data.xmat[body].reshape(3, 3)[2, 2] == pytest.approx(1.0, abs=1e-9)
-    assert data.xpos[handles.root_body_id][2] == pytest.approx(desc.standing.trunk_height_m, abs=5e-4)
+    assert data.xpos[handles.root_body_id][2] == pytest.approx(
+        desc.standing.trunk_height_m, abs=5e-4
+    )
     # top of the highest geom
     tops = []
     for g in range(model.ngeom):
@@ -141,8 +149,11 @@ def test_standing_posture_geometry(mj, desc):
     height = max(tops)
     assert 1.45 <= height <= 1.55
     # the sole box is 0.24 x 0.14 and its bottom face is at the sole frame
-    sole = [g for g in range(model.ngeom) if model.geom_bodyid[g] == model.body("left_foot_link").id
-            and model.geom_contype[g]]
+    sole = [
+        g
+        for g in range(model.ngeom)
+        if model.geom_bodyid[g] == model.body("left_foot_link").id and model.geom_contype[g]
+    ]
     assert len(sole) == 1
     assert np.allclose(2 * model.geom_size[sole[0]][:2], [desc.foot.length_m, desc.foot.width_m])
     assert data.geom_xpos[sole[0]][2] - model.geom_size[sole[0]][2] == pytest.approx(0.0, abs=1e-9)
@@ -151,10 +162,21 @@ def test_standing_posture_geometry(mj, desc):
 def test_collision_filtering(mj):
     """Robot collision geoms collide with the world (contype bit 0) but not with each other."""
     model = mj[0]
-    robot = [g for g in range(model.ngeom) if model.geom_bodyid[g] != 0 and (model.geom_contype[g] or model.geom_conaffinity[g])]
+    robot = [
+        g
+        for g in range(model.ngeom)
+        if model.geom_bodyid[g] != 0 and (model.geom_contype[g] or model.geom_conaffinity[g])
+    ]
     bodies = {model.body(model.geom_bodyid[g]).name for g in robot}
-    assert {"left_foot_link", "right_foot_link", "left_hand_link", "left_thumb_link", "left_fingers_link",
-            "left_forearm_link", "right_forearm_link"} <= bodies
+    assert {
+        "left_foot_link",
+        "right_foot_link",
+        "left_hand_link",
+        "left_thumb_link",
+        "left_fingers_link",
+        "left_forearm_link",
+        "right_forearm_link",
+    } <= bodies
     assert not any("thigh" in b or "shin" in b for b in bodies)
     for g1 in robot:
         for g2 in robot:
@@ -173,14 +195,20 @@ def test_com_height_matches_description(placo_robot, mj, desc):
     com_p = placo_robot.com_world() - placo_robot.get_T_world_frame(desc.frames.left_foot)[:3, 3]
     assert com_p[2] == pytest.approx(desc.standing.com_height_m, abs=5e-4)
     # the COM stands over the middle of the support polygon (feet side by side)
-    assert abs(com[0] - data.xpos[model.body(desc.frames.left_foot).id][0]) < 0.02 and abs(com[1]) < 1e-6
+    assert (
+        abs(com[0] - data.xpos[model.body(desc.frames.left_foot).id][0]) < 0.02
+        and abs(com[1]) < 1e-6
+    )
 
 
 def test_placo_whole_body_ik_uses_the_frames(desc):
     """PlaCo's kinematics solver holds both soles and moves the COM down: frames are usable."""
     robot = placo.HumanoidRobot(str(desc.urdf_path))
     _placo_pose(robot, desc, desc.standing_q())
-    feet = {f: robot.get_T_world_frame(f).copy() for f in (desc.frames.left_foot, desc.frames.right_foot)}
+    feet = {
+        f: robot.get_T_world_frame(f).copy()
+        for f in (desc.frames.left_foot, desc.frames.right_foot)
+    }
     solver = placo.KinematicsSolver(robot)
     solver.mask_fbase(False)
     solver.enable_joint_limits(True)
@@ -195,7 +223,9 @@ def test_placo_whole_body_ik_uses_the_frames(desc):
     assert np.linalg.norm(robot.com_world() - target) < 0.005
     for name, pose in feet.items():
         assert np.allclose(robot.get_T_world_frame(name), pose, atol=1e-5)
-    assert robot.get_joint("left_knee") > desc.standing.posture["left_knee"]  # crouched to lower the COM
+    assert (
+        robot.get_joint("left_knee") > desc.standing.posture["left_knee"]
+    )  # crouched to lower the COM
 
 
 def test_two_prefixed_robots_in_one_world(desc):
@@ -206,7 +236,13 @@ def test_two_prefixed_robots_in_one_world(desc):
     spec = mujoco.MjSpec()
     add_floor(spec)
     a = add_robot(spec, desc, prefix="a/")
-    b = add_robot(spec, desc, base_xyz=(0.0, 1.0, desc.standing.trunk_height_m), base_yaw=np.pi / 2, prefix="b/")
+    b = add_robot(
+        spec,
+        desc,
+        base_xyz=(0.0, 1.0, desc.standing.trunk_height_m),
+        base_yaw=np.pi / 2,
+        prefix="b/",
+    )
     model = compile_spec(spec)
     a.bind(model)
     b.bind(model)
@@ -223,4 +259,6 @@ def test_two_prefixed_robots_in_one_world(desc):
     weight = float(model.body_subtreemass[a.root_body_id]) * 9.81
     for h in (a, b):
         frame = read_sensors(model, data, h)
-        assert frame.wrench["left_foot"][2] + frame.wrench["right_foot"][2] == pytest.approx(weight, rel=0.03)
+        assert frame.wrench["left_foot"][2] + frame.wrench["right_foot"][2] == pytest.approx(
+            weight, rel=0.03
+        )

@@ -15,7 +15,9 @@ def _frame(t: float, value: float = 0.0) -> SensorFrame:
         q=np.full(28, value),
         dq=np.zeros(28),
         hand_q={"left_hand": np.full(2, value), "right_hand": np.zeros(2)},
-        wrench={k: np.full(6, value) for k in ("left_hand", "right_hand", "left_foot", "right_foot")},
+        wrench={
+            k: np.full(6, value) for k in ("left_hand", "right_hand", "left_foot", "right_foot")
+        },
         imu_quat_wxyz=np.array([1.0, 0.0, 0.0, 0.0]),
         imu_gyro=np.zeros(3),
         imu_acc=np.array([0.0, 0.0, 9.81]),
@@ -23,7 +25,10 @@ def _frame(t: float, value: float = 0.0) -> SensorFrame:
 
 
 def test_gaussian_statistics_per_channel():
-    noise = SensorNoise(NoiseConfig(q_std=0.01, force_std=2.0, torque_std=0.1, acc_std=0.05, attitude_std=0.01), seed=3)
+    noise = SensorNoise(
+        NoiseConfig(q_std=0.01, force_std=2.0, torque_std=0.1, acc_std=0.05, attitude_std=0.01),
+        seed=3,
+    )
     frames = [noise.apply(_frame(i * 0.002)) for i in range(2000)]
     q = np.array([f.q for f in frames])
     force = np.array([f.wrench["left_foot"][:3] for f in frames])

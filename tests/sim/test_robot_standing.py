@@ -85,7 +85,16 @@ def test_imu_reads_upright_and_gravity(stood, model_handles):
 def test_sensor_frame_has_no_ground_truth(stood, model_handles, desc):
     model, handles = model_handles
     frame = read_sensors(model, stood[0], handles)
-    assert set(vars(frame)) == {"t", "q", "dq", "hand_q", "wrench", "imu_quat_wxyz", "imu_gyro", "imu_acc"}
+    assert set(vars(frame)) == {
+        "t",
+        "q",
+        "dq",
+        "hand_q",
+        "wrench",
+        "imu_quat_wxyz",
+        "imu_gyro",
+        "imu_acc",
+    }
     assert frame.q.shape == (len(desc.joint_names),)  # body joints only, no free-joint pose
     assert np.allclose(frame.q, desc.standing_q(), atol=0.02)
     assert set(frame.hand_q) == {"left_hand", "right_hand"}
@@ -117,9 +126,10 @@ def test_wrist_sensor_reads_external_force_in_its_frame(model_handles, desc, han
     assert np.linalg.norm(measured_world - force) < 0.03 * np.linalg.norm(force)
     # torque about the sensor origin: the force acts at the hand body's COM
     lever = data.xipos[body] - data.site_xpos[site]
-    assert np.linalg.norm(rot @ frame.wrench[hand][3:] - np.cross(lever, force)) < 0.03 * np.linalg.norm(
-        np.cross(lever, force)
-    ) + 0.02
+    assert (
+        np.linalg.norm(rot @ frame.wrench[hand][3:] - np.cross(lever, force))
+        < 0.03 * np.linalg.norm(np.cross(lever, force)) + 0.02
+    )
 
 
 @pytest.fixture(scope="module")
@@ -130,15 +140,25 @@ def hung(desc):
     spec = mujoco.MjSpec()
     add_floor(spec)
     handles = add_robot(spec, desc, base_xyz=(0.0, 0.0, 1.5), base_yaw=0.6)
-    spec.add_equality(type=mujoco.mjtEq.mjEQ_WELD, objtype=mujoco.mjtObj.mjOBJ_BODY, name1=handles.root_body,
-                      solref=[0.004, 1.0])  # stiff, critically damped hanger
+    spec.add_equality(
+        type=mujoco.mjtEq.mjEQ_WELD,
+        objtype=mujoco.mjtObj.mjOBJ_BODY,
+        name1=handles.root_body,
+        solref=[0.004, 1.0],
+    )  # stiff, critically damped hanger
     model = compile_spec(spec)
     handles.bind(model)
     data = mujoco.MjData(model)
     q = np.array(desc.standing_q())
-    for name, value in {"left_ankle_pitch": 0.5, "left_ankle_roll": 0.3, "right_ankle_roll": -0.4,
-                        "left_wrist_pitch": 0.8, "right_wrist_yaw": 1.0, "right_wrist_roll": -0.7,
-                        "right_shoulder_pitch": -1.2}.items():
+    for name, value in {
+        "left_ankle_pitch": 0.5,
+        "left_ankle_roll": 0.3,
+        "right_ankle_roll": -0.4,
+        "left_wrist_pitch": 0.8,
+        "right_wrist_yaw": 1.0,
+        "right_wrist_roll": -0.7,
+        "right_shoulder_pitch": -1.2,
+    }.items():
         q[desc.joint_names.index(name)] = value
     data.qpos[handles.qpos_adr] = q
     for _ in range(int(2.0 / model.opt.timestep)):
@@ -166,14 +186,22 @@ def test_ankle_sensor_reads_a_push_on_the_sole(hung):
     for _ in range(int(0.5 / model.opt.timestep)):
         data.xfrc_applied[foot, :3] = force
         # xfrc_applied acts at the body COM: add the moment that moves it to the sole centre
-        data.xfrc_applied[foot, 3:] = np.cross(data.xpos[model.body("left_foot").id] - data.xipos[foot], force)
+        data.xfrc_applied[foot, 3:] = np.cross(
+            data.xpos[model.body("left_foot").id] - data.xipos[foot], force
+        )
         mujoco.mj_step(model, data)
     mujoco.mj_forward(model, data)
     frame = read_sensors(model, data, handles)
     site = handles.site_ids[handles.wrench_sites["left_foot"]]
     rot = data.site_xmat[site].reshape(3, 3)
-    assert np.linalg.norm(rot @ frame.wrench["left_foot"][:3] - force) < 0.03 * np.linalg.norm(force)
+    assert np.linalg.norm(rot @ frame.wrench["left_foot"][:3] - force) < 0.03 * np.linalg.norm(
+        force
+    )
     lever = data.xpos[model.body("left_foot").id] - data.site_xpos[site]
     expected_torque = np.cross(lever, force)
-    assert np.linalg.norm(rot @ frame.wrench["left_foot"][3:] - expected_torque) < 0.03 * np.linalg.norm(expected_torque)
-    assert np.linalg.norm(sole - data.xpos[model.body("left_foot").id]) < 0.04  # the stiff leg servos held it
+    assert np.linalg.norm(
+        rot @ frame.wrench["left_foot"][3:] - expected_torque
+    ) < 0.03 * np.linalg.norm(expected_torque)
+    assert (
+        np.linalg.norm(sole - data.xpos[model.body("left_foot").id]) < 0.04
+    )  # the stiff leg servos held it
