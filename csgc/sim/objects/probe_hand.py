@@ -65,6 +65,7 @@ def add_probe_hand(spec: mujoco.MjSpec, hand: ProbeHandSpec) -> HandDescriptor:
     fingers = []
     for label, sy in (("upper", 1), ("lower", -1)):
         finger = palm.add_body(name=f"{n}/finger_{label}", explicitinertial=True, mass=0.1,
+                               gravcomp=1.0,
                                inertia=[1e-4, 1e-4, 1e-4],
                                pos=[GRASP_DEPTH_M, 0, sy * (OPEN_GAP_M / 2 + PAD_HALF_M[2])])
         finger.add_joint(name=f"{n}/finger_{label}", type=mujoco.mjtJoint.mjJNT_SLIDE,
