@@ -42,7 +42,7 @@ class ProbeHandSpec:
     name: str
     xyz: tuple[float, float, float]
     quat: tuple[float, float, float, float] = (1.0, 0.0, 0.0, 0.0)
-    kp: float = 400.0
+    kp: float = 2000.0
     max_force_n: float = 20.0
     palm_mass_kg: float = 0.5
 
