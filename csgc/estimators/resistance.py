@@ -2,25 +2,36 @@
 
 While pushing an object over the floor in quasi-steady motion, the hands' horizontal
 forces balance the floor's resistance (friction, rolling resistance). With the object's
-planar motion observed through the hands (no hand-object slip: the object moves as the
-hands' midpoint ``o`` and turns as the hand-to-hand heading ``psi``)::
+planar motion observed through the hands (no hand-object slip: the object's reference
+point moves rigidly with the hands, and it turns as the hand-to-hand heading ``psi``)::
 
-    f_par = (sum_i f_i) . v_hat   = F_r + m a_par        (along the motion direction)
-    m_z   = sum_i ((p_i - o) x f_i + n_i) . up  = M_r + I psi_ddot
+    f_par = (sum_i f_i) . v_hat   = F_r + m a_par                     (along the motion)
+    m_z   = sum_i ((p_i - c) x f_i + n_i) . up
+          = M_r + I psi_ddot                 ("steady" moment model)
+          = M_r sign(psi_dot) + I psi_ddot   ("coulomb" moment model, while turning)
 
 ``F_r`` (N) is the resistance force magnitude and ``M_r`` (N m) the resistance moment
-about the vertical axis through ``o`` (or through ``p_world_ref`` when given). The
-object's velocity and acceleration come from a local quadratic fit of the hand
-trajectory over a sliding window (``window_s``); the force and moment of the window's
-centre sample are paired with them. Samples with a speed below ``min_speed_m_s`` are
-excluded (static friction, start and stop transients). The inertial terms ``m`` and
-``I`` are fitted jointly (with a weak ridge towards 0, so steady-only data reduce to the
-mean), which removes the acceleration transients' bias.
+about the vertical axis through the reference point ``c``: ``p_world_ref`` when given (it
+must move rigidly with the object, e.g. the cart's deck centre placed from the grasp
+and the object model), else the hands' midpoint. The reference point's velocity and
+acceleration and the heading's rates come from a local quadratic fit over a sliding
+window (``window_s``); the force and moment of the window's centre sample are paired
+with them. Force (and "steady" moment) samples need a speed of at least
+``min_speed_m_s`` (excluding static friction, start and stop); "coulomb" moment samples
+need a turn rate of at least ``min_turn_rate_rad_s``. The inertial terms ``m`` and ``I``
+are fitted jointly (a weak ridge pulls them to 0 when the data do not excite them),
+which removes the acceleration transients' bias.
+
+Which moment model: the paper reports the steady moment the hands apply while pushing
+(``"steady"``); a Coulomb resistance to turning (as the simulated cart's yaw joint has)
+is only observable while the object turns (``"coulomb"``). ``"auto"`` (default) reports
+the Coulomb fit once it has ``min_samples`` turning samples, else the steady one, and
+says which in ``resistance_moment_model``.
 
 Signs: ``resistance_force_n`` is the magnitude (>= 0 when the hands push against the
-resistance). ``resistance_moment_nm`` is the steady vertical moment (world ``up``) that
-the hands apply about the reference axis to keep the motion, i.e. minus the moment of
-the environment's resistance about that axis. ``resistance_force_world_n`` is the
+resistance). ``resistance_moment_nm`` is the moment (about world ``up``) the hands apply
+about the reference axis to overcome the resistance: for "steady", signed; for
+"coulomb", the magnitude of the turning resistance. ``resistance_force_world_n`` is the
 environment's resistance force vector (horizontal, world), i.e. minus the hands' steady
 force.
 
@@ -41,7 +52,7 @@ from .registry import register
 
 
 class _LinearFit2:
-    """Running least squares of y = b0 + b1 x with a ridge on b1, and standard errors."""
+    """Running least squares of y = b0 a0 + b1 x with a ridge on b1, and standard errors."""
 
     def __init__(self, ridge: float) -> None:
         self.ridge = float(ridge)
@@ -50,8 +61,8 @@ class _LinearFit2:
         self.btb = 0.0
         self.n = 0
 
-    def add(self, x: float, y: float) -> None:
-        a = np.array([1.0, x])
+    def add(self, x: float, y: float, a0: float = 1.0) -> None:
+        a = np.array([a0, x])
         self.AtA += np.outer(a, a)
         self.Atb += a * y
         self.btb += y * y
@@ -83,6 +94,8 @@ class ResistanceEstimator(Estimator):
         fit_inertia: fit ``F = F_r + m a`` (True) or average the gated samples (False).
         accel_ridge: ridge on the inertial coefficient, (m/s^2)^2 per sample; the fitted
             mass shrinks to 0 when the acceleration varies much less than sqrt(ridge).
+        moment_model: ``"steady"``, ``"coulomb"`` or ``"auto"`` (module docstring).
+        min_turn_rate_rad_s: turning samples for the Coulomb moment need this rate, rad/s.
         up: world vertical.
     """
 
@@ -93,6 +106,8 @@ class ResistanceEstimator(Estimator):
         min_samples: int = 50,
         fit_inertia: bool = True,
         accel_ridge: float = 1e-6,
+        moment_model: str = "auto",
+        min_turn_rate_rad_s: float = 0.02,
         up=(0.0, 0.0, 1.0),
     ) -> None:
         super().__init__()
@@ -103,6 +118,10 @@ class ResistanceEstimator(Estimator):
         self.min_samples = int(min_samples)
         self.fit_inertia = bool(fit_inertia)
         self.accel_ridge = float(accel_ridge) if fit_inertia else 1e12
+        if moment_model not in ("steady", "coulomb", "auto"):
+            raise ValueError(f"moment_model must be 'steady', 'coulomb' or 'auto', got {moment_model!r}")
+        self.moment_model = moment_model
+        self.min_turn_rate_rad_s = float(min_turn_rate_rad_s)
         self.up = unit(up, "up")
         ref = np.array([1.0, 0.0, 0.0]) if abs(self.up[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
         self._e1 = unit(ref - (ref @ self.up) * self.up)  # horizontal basis for the heading
@@ -111,10 +130,11 @@ class ResistanceEstimator(Estimator):
 
     def reset(self) -> None:
         super().reset()
-        # columns: midpoint position (3), heading psi, horizontal hands' force (3), moment m_z
+        # columns: reference point (3), heading psi, horizontal hands' force (3), moment m_z
         self._buf = SlidingWindow(8)
         self._force_fit = _LinearFit2(self.accel_ridge)
         self._moment_fit = _LinearFit2(self.accel_ridge)
+        self._coulomb_fit = _LinearFit2(self.accel_ridge)
         self._sum_F_h = np.zeros(3)
         self._sum_a_h = np.zeros(3)
         self._psi_unwrapped: float | None = None
@@ -143,7 +163,7 @@ class ResistanceEstimator(Estimator):
             f_world_on_object: (k, 3) forces the hands apply to the object, N, world.
             n_world_on_object: (k, 3) moments about the sensor points, N m, world (None: 0).
             p_world_ref: (3,) point of the object's vertical axis for the moment, m,
-                world; None: the hands' midpoint.
+                world, moving rigidly with the object; None: the hands' midpoint.
         """
         self._advance_time(t)
         p = as_hand_array(p_world_hands, (3,), "p_world_hands")
@@ -155,7 +175,7 @@ class ResistanceEstimator(Estimator):
         ref = o if p_world_ref is None else np.asarray(p_world_ref, dtype=float).reshape(3)
         F_h = self._horizontal(f.sum(axis=0))
         m_z = float((cross_rows(p - ref, f).sum(axis=0) + n.sum(axis=0)) @ self.up)
-        self._buf.append(float(t), np.concatenate([o, [self._heading(p)], F_h, [m_z]]))
+        self._buf.append(float(t), np.concatenate([ref, [self._heading(p)], F_h, [m_z]]))
         ts = self._buf.t
         n_old = int(np.searchsorted(ts, float(t) - self.window_s, side="left"))
         if n_old:
@@ -167,16 +187,18 @@ class ResistanceEstimator(Estimator):
         t_c = ts[i_c]
         X = self._buf.x
         _, d1, d2 = polyfit_derivatives(ts, X[:, :4], t_c, degree=2)
-        v, a, psi_dd = d1[:3], d2[:3], d2[3]
+        v, a, psi_d, psi_dd = d1[:3], d2[:3], float(d1[3]), float(d2[3])
         v_h, a_h = self._horizontal(v), self._horizontal(a)
         speed = float(np.linalg.norm(v_h))
         self.last_speed_m_s = speed
+        F_c, m_c = X[i_c, 4:7], float(X[i_c, 7])
+        if abs(psi_d) >= self.min_turn_rate_rad_s:
+            self._coulomb_fit.add(psi_dd, m_c, a0=math.copysign(1.0, psi_d))
         if speed < self.min_speed_m_s:
             return
         v_hat = v_h / speed
-        F_c, m_c = X[i_c, 4:7], float(X[i_c, 7])
         self._force_fit.add(float(a_h @ v_hat), float(F_c @ v_hat))
-        self._moment_fit.add(float(psi_dd), m_c)
+        self._moment_fit.add(psi_dd, m_c)
         self._sum_F_h += F_c
         self._sum_a_h += a_h
 
@@ -186,14 +208,24 @@ class ResistanceEstimator(Estimator):
 
     @property
     def ready(self) -> bool:
-        return self._force_fit.n >= self.min_samples
+        """Enough samples for the force and for the selected moment model."""
+        return self._force_fit.n >= self.min_samples and self._moment_fit_used()[0] is not None
+
+    def _moment_fit_used(self) -> tuple[str | None, _LinearFit2]:
+        if self.moment_model == "steady":
+            return ("steady" if self._moment_fit.n >= self.min_samples else None), self._moment_fit
+        if self.moment_model == "coulomb" or self._coulomb_fit.n >= self.min_samples:
+            return ("coulomb" if self._coulomb_fit.n >= self.min_samples else None), self._coulomb_fit
+        return ("steady" if self._moment_fit.n >= self.min_samples else None), self._moment_fit
 
     def estimate(self) -> dict[str, Any]:
         """Keys: ``resistance_force_n``, ``resistance_force_se_n``, ``resistance_moment_nm``,
-        ``resistance_moment_se_nm``, ``resistance_force_world_n``, ``object_mass_fit_kg``,
-        ``object_inertia_fit_kgm2``, ``n_samples``."""
+        ``resistance_moment_se_nm``, ``resistance_moment_model`` ("steady", "coulomb" or None
+        while too few samples), ``resistance_force_world_n``, ``object_mass_fit_kg``,
+        ``object_inertia_fit_kgm2``, ``n_samples``, ``n_turning_samples``."""
         (F_r, m_fit), (F_se, _) = self._force_fit.solve()
-        (M_r, I_fit), (M_se, _) = self._moment_fit.solve()
+        model, fit = self._moment_fit_used()
+        (M_r, I_fit), (M_se, _) = fit.solve()
         n = self._force_fit.n
         if n:
             F_world = -(self._sum_F_h - m_fit * self._sum_a_h) / n
@@ -204,8 +236,10 @@ class ResistanceEstimator(Estimator):
             "resistance_force_se_n": finite_or_none(F_se),
             "resistance_moment_nm": finite_or_none(M_r),
             "resistance_moment_se_nm": finite_or_none(M_se),
+            "resistance_moment_model": model,
             "resistance_force_world_n": [finite_or_none(x) for x in F_world],
             "object_mass_fit_kg": finite_or_none(m_fit),
             "object_inertia_fit_kgm2": finite_or_none(I_fit),
             "n_samples": n,
+            "n_turning_samples": self._coulomb_fit.n,
         }

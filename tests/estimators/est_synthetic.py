@@ -137,11 +137,13 @@ def push_dataset(
     moment_noise_nm: float = 0.05,
     position_noise_m: float = 1e-4,
     rate_hz: float = 250.0,
+    moment_model: str = "steady",
 ):
     """Dual-hand pushing: rest, accelerate, cruise with a gentle weave, decelerate, rest.
 
     Generating model (the object's reference point is the hands' midpoint ``o``):
-    hands' force = F_r v_hat + m a, hands' vertical moment about o = M_r + I psi_ddot.
+    hands' force = F_r v_hat + m a, hands' vertical moment about o = M_r + I psi_ddot
+    ("steady") or M_r sign(psi_dot) + I psi_ddot ("coulomb" turning resistance).
     """
     dt = 1.0 / rate_hz
     T_acc = cruise_speed_m_s / accel_m_s2
@@ -167,13 +169,18 @@ def push_dataset(
     for t in ts:
         v, a_t = speed(t)
         moving = v > 0
-        psi_dot = turn_rate_amp_rad_s * math.sin(w_weave * t) if moving else 0.0
-        psi_dd = turn_rate_amp_rad_s * w_weave * math.cos(w_weave * t) if moving else 0.0
+        # weave scaled by the speed, so the turn rate is continuous (no infinite psi_ddot)
+        env, env_d = v / cruise_speed_m_s, a_t / cruise_speed_m_s
+        psi_dot = turn_rate_amp_rad_s * math.sin(w_weave * t) * env
+        psi_dd = turn_rate_amp_rad_s * (w_weave * math.cos(w_weave * t) * env + math.sin(w_weave * t) * env_d)
         v_hat = np.array([math.cos(psi), math.sin(psi), 0.0])
         n_hat = np.array([-math.sin(psi), math.cos(psi), 0.0])
         a = a_t * v_hat + v * psi_dot * n_hat
         F = (resistance_n * v_hat if moving else np.zeros(3)) + mass_kg * a
-        M = (moment_nm if moving else 0.0) + inertia_kgm2 * psi_dd
+        if moment_model == "coulomb":
+            M = moment_nm * float(np.sign(psi_dot)) + inertia_kgm2 * psi_dd
+        else:
+            M = (moment_nm if moving else 0.0) + inertia_kgm2 * psi_dd
         r = 0.25 * n_hat  # left hand offset from o
         p = np.array([o + r, o - r])
         # split: f_L = F/2 + d v_hat, f_R = F/2 - d v_hat, moment 2 (r x d v_hat)_z = M

@@ -22,8 +22,8 @@ def run(samples, **kw):
 )
 def test_recovers_generating_values_within_two_percent_with_noise(force, moment, heading_deg):
     data = push_dataset(force, moment, np.random.default_rng(11), heading_rad=math.radians(heading_deg))
-    est, e = run(data)
-    assert est.ready
+    est, e = run(data, moment_model="steady")
+    assert est.ready and e["resistance_moment_model"] == "steady"
     assert abs(e["resistance_force_n"] - force) / force < 0.02
     assert abs(e["resistance_moment_nm"] - moment) < 0.02 * abs(moment)
     # standard errors are positive, small and consistent with the error
@@ -40,15 +40,15 @@ def test_acceleration_transients_bias_a_plain_average_but_not_the_fit():
     force, moment = 7.5, 0.79
     data = push_dataset(force, moment, np.random.default_rng(12), accel_m_s2=0.05, cruise_s=2.0, mass_kg=60.0)
     data = [s for s in data if s["t"] < 0.5 + 4.0 + 2.0]  # read before the deceleration
-    _, fit = run(data)
-    _, avg = run(data, fit_inertia=False)
+    _, fit = run(data, moment_model="steady")
+    _, avg = run(data, fit_inertia=False, moment_model="steady")
     assert abs(fit["resistance_force_n"] - force) / force < 0.02
     assert abs(avg["resistance_force_n"] - force) / force > 0.05
 
 
 def test_no_estimate_without_motion_and_running_estimate_improves():
     data = push_dataset(7.5, 0.79, np.random.default_rng(13))
-    est = ResistanceEstimator()
+    est = ResistanceEstimator(moment_model="steady")
     errs = []
     for i, s in enumerate(data):
         est.update(s["t"], s["p"], s["f"], s["n"])
@@ -64,7 +64,7 @@ def test_moment_about_a_given_reference_point():
     """The moment about another vertical axis adds the lever arm of the hands' force."""
     force, moment = 7.5, 0.79
     data = push_dataset(force, moment, np.random.default_rng(14), turn_rate_amp_rad_s=0.0, heading_rad=0.0)
-    est = ResistanceEstimator()
+    est = ResistanceEstimator(moment_model="steady")
     offset = np.array([0.0, 0.3, 0.0])  # reference 0.3 m to the left of the hands' midpoint
     for s in data:
         est.update(s["t"], s["p"], s["f"], s["n"], p_world_ref=s["p"].mean(axis=0) + offset)
@@ -72,3 +72,22 @@ def test_moment_about_a_given_reference_point():
     # pushing along +x with F_r from an axis 0.3 m to the left: extra moment -(0.3 * F_r)... r x F
     expected = moment + float(np.cross(-offset, [force, 0.0, 0.0])[2])
     assert e["resistance_moment_nm"] == pytest.approx(expected, abs=0.03)
+
+
+@pytest.mark.parametrize("moment", [0.8, 3.0])
+def test_coulomb_turning_resistance_is_fitted_while_the_object_turns(moment):
+    """A Coulomb yaw resistance (like the simulated cart's hinge) only shows while turning."""
+    data = push_dataset(7.5, moment, np.random.default_rng(15), moment_model="coulomb", turn_rate_amp_rad_s=0.1)
+    est, e = run(data)  # "auto" picks the Coulomb model once it has enough turning samples
+    assert est.ready and e["resistance_moment_model"] == "coulomb"
+    assert e["resistance_moment_nm"] == pytest.approx(moment, rel=0.03)
+    assert e["resistance_force_n"] == pytest.approx(7.5, rel=0.02)
+    assert e["object_inertia_fit_kgm2"] == pytest.approx(2.0, rel=0.2)
+
+
+def test_coulomb_moment_needs_turning():
+    data = push_dataset(7.5, 0.8, np.random.default_rng(16), moment_model="coulomb", turn_rate_amp_rad_s=0.0)
+    est, e = run(data, moment_model="coulomb")
+    assert e["n_turning_samples"] == 0 and e["resistance_moment_model"] is None
+    assert e["resistance_moment_nm"] is None and not est.ready
+    assert e["resistance_force_n"] == pytest.approx(7.5, rel=0.02)
