@@ -69,9 +69,15 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--json", action="store_true", help="one JSON object per size")
     args = ap.parse_args(argv)
 
-    from csgc.compiler import CompileContext, compile_file
+    import dataclasses
 
-    ctx = CompileContext.default()
+    from csgc.compiler import CompileContext, compile_file
+    from csgc.spec.yaml_source import YamlLimits
+
+    # The default YAML caps (2 MiB, 50,000 nodes) protect the CLI from hostile input;
+    # the largest generated files here exceed them, so the benchmark raises them.
+    ctx = dataclasses.replace(CompileContext.default(),
+                              yaml_limits=YamlLimits(max_bytes=64 << 20, max_nodes=2_000_000))
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for n in args.sizes:

@@ -29,6 +29,7 @@ from csgc.graph.primitives import PrimitiveLibrary
 from csgc.plan import ArcPlan, PhasePlan, Plan, SimulationSetup, TaskPlan
 from csgc.spec.diagnostics import Diagnostic, SpecError
 from csgc.spec.loader import LoadedTaskFile, load_task_file
+from csgc.spec.yaml_source import YamlLimits
 from csgc.spec.references import check_references
 from csgc.strategies import REGISTRY, StrategyRegistry, StrategyRegistryError
 
@@ -42,6 +43,7 @@ class CompileContext:
     library: PrimitiveLibrary
     registry: StrategyRegistry
     known_robots: Sequence[str]
+    yaml_limits: YamlLimits = YamlLimits()
 
     @classmethod
     def default(cls) -> "CompileContext":
@@ -55,7 +57,7 @@ def load_checked(path: str | Path, overrides: Sequence[str] = (),
                  ctx: CompileContext | None = None) -> LoadedTaskFile:
     """Load a task file and check its references (robot, primitives, arms)."""
     ctx = ctx or CompileContext.default()
-    loaded = load_task_file(path, overrides)
+    loaded = load_task_file(path, overrides, limits=ctx.yaml_limits)
     diags = check_references(loaded, ctx.library.allowed_arms(), ctx.known_robots)
     if any(d.level == "error" for d in diags):
         raise SpecError(diags)
@@ -74,11 +76,12 @@ def compile_loaded(loaded: LoadedTaskFile, ctx: CompileContext) -> Plan:
     model = loaded.model
     diags: list[Diagnostic] = []
     tasks: list[TaskPlan] = []
+    resolved: dict = {}
     for ti, task in enumerate(model.tasks):
         requests = _requests(task)
         graph = build_csg(task.name, requests, ctx.library)
         where = ("tasks", ti, "primitives")
-        phases = _bind(loaded, graph, ctx.registry, where, diags)
+        phases = _bind(loaded, graph, ctx.registry, where, diags, resolved)
         diags.extend(_check_arcs(loaded, graph, phases, where))
         diags.extend(_check_connectivity(loaded, graph, where))
         arcs = tuple(
@@ -110,27 +113,27 @@ def compile_loaded(loaded: LoadedTaskFile, ctx: CompileContext) -> Plan:
 
 
 def _requests(task: Any) -> list[PrimitiveRequest]:
-    """The task's primitives as graph requests, priority order (ties: file order)."""
-    indexed = list(enumerate(task.primitives))
-    default = {id(p): i + 1 for i, p in indexed}
-    ordered = sorted(indexed, key=lambda ip: (ip[1].priority if ip[1].priority is not None
-                                              else default[id(ip[1])], ip[0]))
+    """The task's primitives as graph requests, in the order they are tried."""
     return [
         PrimitiveRequest(type=p.type, arms=p.arms, hand=p.hand,
                          priority=p.priority if p.priority is not None else i + 1)
-        for i, p in ordered
+        for i, p in enumerate(task.ordered_primitives())
     ]
 
 
 def _bind(loaded: LoadedTaskFile, graph: nx.MultiDiGraph, registry: StrategyRegistry,
-          where: tuple, diags: list[Diagnostic]) -> dict[str, PhasePlan]:
+          where: tuple, diags: list[Diagnostic], resolved: dict) -> dict[str, PhasePlan]:
+    """PhasePlans with their strategies; ``resolved`` caches resolution across tasks by
+    the attributes phase patterns read (key, primitive, role)."""
     phases: dict[str, PhasePlan] = {}
     for name, attrs in graph.nodes(data=True):
         node = {**attrs, "name": name}
         strategy = None
         if node.get("kind") in _BOUND_KINDS:
+            cache_key = (node.get("key"), node.get("primitive"), node.get("role"))
             try:
-                strategy = registry.resolve(node)
+                strategy = resolved.get(cache_key) or registry.resolve(node)
+                resolved[cache_key] = strategy
             except StrategyRegistryError as exc:
                 diags.append(_diag(loaded, where, str(exc),
                                    "add a strategy serving this phase (see `csgc strategies`)"))
