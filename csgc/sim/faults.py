@@ -126,6 +126,8 @@ def sensor_noise(world: World, sensor: str, std: float, duration_s: float | None
 def sensor_dropout(world: World, sensor: str, duration_s: float) -> dict:
     """Make ``sensor`` hold its last value for ``duration_s`` (s) from now on."""
     channel = world.sensor_faults.channel_for(sensor, world)
+    if world.robot is not None:
+        world.sensors()  # the value to hold is the reading at the fault's start
     t_end = world.time + duration_s
     world.sensor_faults.dropout_windows.append((channel, world.time, t_end))
     return {"fault": "sensor-dropout", "t": world.time, "sensor": sensor, "channel": channel,
@@ -207,12 +209,15 @@ class SensorFaults:
         return replace(frame, **{channel: value})
 
     def apply(self, frame):
-        """The frame with the active noise and dropout windows applied (a new frame)."""
-        if not self.noise_windows and not self.dropout_windows:
-            return frame
+        """The frame with the active noise and dropout windows applied (a new frame).
+
+        Every delivered value is remembered, so a dropout that starts now holds the last
+        reading the controller got.
+        """
         t = frame.t
-        channels = {c for c, *_ in self.noise_windows} | {c for c, *_ in self.dropout_windows}
-        for channel in sorted(channels):
+        active = {c for c, t0, t1, _ in self.noise_windows if t >= t0 and (t1 is None or t < t1)}
+        active |= {c for c, t0, t1 in self.dropout_windows if t0 <= t < t1}
+        for channel in sorted(active):
             value = self._get(frame, channel)
             std = sum(s for c, t0, t1, s in self.noise_windows
                       if c == channel and t >= t0 and (t1 is None or t < t1))
@@ -223,7 +228,11 @@ class SensorFaults:
             dropped = any(c == channel and t0 <= t < t1 for c, t0, t1 in self.dropout_windows)
             if dropped and channel in self._last:
                 value = self._last[channel]
-            else:
-                self._last[channel] = value
             frame = self._set(frame, channel, value)
+        self._remember(frame)
         return frame
+
+    def _remember(self, frame) -> None:
+        self._last = {"q": frame.q, "dq": frame.dq, "imu": (frame.imu_gyro, frame.imu_acc),
+                      **{f"wrench:{k}": v for k, v in frame.wrench.items()},
+                      **{f"hand_q:{h}": v for h, v in frame.hand_q.items()}}
