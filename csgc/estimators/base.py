@@ -49,6 +49,8 @@ class Estimator(abc.ABC):
     """
 
     name: ClassVar[str] = ""
+    provides: ClassVar[tuple[str, ...]] = ()
+    """The keys of :meth:`estimate` shared with the simulator truth / ``summary.json``."""
 
     def __init__(self) -> None:
         self._last_t: float | None = None

@@ -70,6 +70,8 @@ class GraspStateEstimator(Estimator):
         success_label: the label meaning a successful grasp.
     """
 
+    provides = ("grasp_state",)
+
     def __init__(
         self,
         references: Mapping[str, Any],

@@ -38,6 +38,8 @@ class InclinationEstimator(Estimator):
         up: world vertical.
     """
 
+    provides = ("inclination_deg", "tumbling_time_s")
+
     def __init__(
         self,
         threshold_deg: float = 5.0,

@@ -65,6 +65,8 @@ class MassComEstimator(Estimator):
         regressor_filter_tau_s: low-pass time constant of the force in the regressor, s.
     """
 
+    provides = ("mass_kg", "com_m", "com_world_m")
+
     def __init__(
         self,
         gravity_m_s2: float = DEFAULT_GRAVITY_M_S2,

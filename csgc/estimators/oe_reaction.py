@@ -12,7 +12,7 @@ and the hands still rising, persistently for ``min_duration_s`` (a running candi
 cancelled only if ``k`` climbs back above ``release_ratio * k_peak``: hysteresis).
 
 The weight is unknown before the object is lifted: ``weight_n`` becomes the mean lifting
-force over the first ``weight_window_s`` after the rising onset (or ``weight_hint_n``, e.g.
+force from the rising onset to ``weight_window_s`` after it (or ``weight_hint_n``, e.g.
 from the mass estimator, via :meth:`set_weight_hint`). ``oe_reaction_force_n = W - L`` is
 reported once ``W`` is known (None before).
 
@@ -61,6 +61,8 @@ class OEReactionEstimator(Estimator):
         up: world vertical.
     """
 
+    provides = ("oe_reaction_force_n", "rising_time_s", "landing_time_s")
+
     def __init__(
         self,
         filter_tau_s: float = 0.03,
@@ -107,6 +109,8 @@ class OEReactionEstimator(Estimator):
         self._landing: PersistentThreshold | None = None
         self._weight_sum = 0.0
         self._weight_count = 0
+        self._cand_sum = 0.0  # lifting force summed over the running rising candidate
+        self._cand_count = 0
         self._measured_weight_n = math.nan
 
     def set_weight_hint(self, weight_n: float | None) -> None:
@@ -183,6 +187,14 @@ class OEReactionEstimator(Estimator):
             )
             if self._rising.update(float(t), slope if math.isfinite(slope) else math.inf, enabled):
                 self._landing = None
+                # the candidate's samples (from the onset) start the weight average
+                self._weight_sum, self._weight_count = self._cand_sum + L, self._cand_count + 1
+                self._measured_weight_n = self._weight_sum / self._weight_count
+            elif self._rising.candidate_t is not None:
+                self._cand_sum += L
+                self._cand_count += 1
+            else:
+                self._cand_sum, self._cand_count = 0.0, 0
             return
 
         # lifted: measure the weight shortly after the onset, then watch for landing

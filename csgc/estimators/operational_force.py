@@ -42,6 +42,8 @@ class OperationalForceEstimator(Estimator):
         converged_tol_n, converged_duration_s: convergence test for ``ready``.
     """
 
+    provides = ("operational_force_n",)
+
     def __init__(
         self,
         initial_force_n: float = 0.0,

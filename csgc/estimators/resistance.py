@@ -99,6 +99,8 @@ class ResistanceEstimator(Estimator):
         up: world vertical.
     """
 
+    provides = ("resistance_force_n", "resistance_moment_nm")
+
     def __init__(
         self,
         window_s: float = 0.4,

@@ -53,7 +53,7 @@ def carry_dataset(
     tilt_deg: float = 15.0,
     Q_world_scene: np.ndarray | None = None,
     p_world_scene=(0.0, 0.0, 0.0),
-    rate_hz: float = 200.0,
+    rate_hz: float = 100.0,
     include_transport: bool = True,
 ):
     """A dual-hand hold of an object: level hold, slow pitch tilt and back, a fast transport.
@@ -131,7 +131,7 @@ def push_dataset(
     heading_rad: float = math.radians(30.0),
     cruise_speed_m_s: float = 0.2,
     accel_m_s2: float = 0.25,
-    cruise_s: float = 8.0,
+    cruise_s: float = 6.0,
     turn_rate_amp_rad_s: float = 0.05,
     force_noise_n: float = 0.5,
     moment_noise_nm: float = 0.05,

@@ -111,3 +111,11 @@ def test_layering_estimators_import_numpy_and_stdlib_only():
                 continue
             for mod in mods:
                 assert mod.split(".")[0] in allowed, f"{path.name} imports {mod}"
+
+
+def test_every_estimator_reports_the_keys_it_provides():
+    for name in EXPECTED:
+        cls = estimators.get(name)
+        assert cls.provides, name
+        kwargs = {"references": {"success": [0.0], "fail1": [1.0]}} if name == "grasp_state" else {}
+        assert set(cls.provides) <= set(estimators.create(name, **kwargs).estimate()), name
