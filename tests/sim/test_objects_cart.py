@@ -1,6 +1,5 @@
 """Cart: its resistance force and moment are exact (planar joints with Coulomb friction)."""
 
-import mujoco
 import numpy as np
 import pytest
 from pydantic import TypeAdapter
@@ -28,7 +27,7 @@ def _run(world, seconds, force=(0, 0, 0), torque=(0, 0, 0)):
 
 
 def _planar(world):
-    x, y, z, yaw = world.truth()["cart"]["pose_xyz_yaw"]
+    x, y, _, yaw = world.truth()["cart"]["pose_xyz_yaw"]
     return np.array([x, y]), yaw
 
 
@@ -98,3 +97,19 @@ def test_cart_never_touches_the_floor_and_resistance_follows_the_task_file():
         assert not (floor in (c.geom1, c.geom2) and cart in bodies)
     assert world.truth()["cart"]["resistance_force_n"] == 11.5
     assert world.model.body_mass[cart] == MASS
+
+
+def test_the_deck_carries_a_basket_along():
+    cart = {"kind": "cart", "pose": {"xyz": [1.0, 0.0, 0.0]}}
+    basket = {"kind": "basket", "pose": {"xyz": [1.0, 0.0, 0.75]}, "sim": {"mass_kg": 7.7}}
+    adapter = TypeAdapter(TaskObject)
+    world = build_world({"cart": adapter.validate_python(cart, strict=False),
+                         "basket": adapter.validate_python(basket, strict=False)}, None)
+    world.step(n_substeps=250)
+    assert world.truth()["basket"]["pose_xyz_yaw"][2] == pytest.approx(0.75, abs=1e-3)
+    _run(world, 1.0, force=(RESISTANCE_N + 0.2 * (MASS + 7.7), 0.0, 0.0))  # ~0.2 m/s^2
+    _run(world, 0.5)  # coast to a stop on the resistance
+    cart_x = world.truth()["cart"]["pose_xyz_yaw"][0]
+    basket_x = world.truth()["basket"]["pose_xyz_yaw"][0]
+    assert cart_x - 1.0 > 0.05
+    assert basket_x - 1.0 == pytest.approx(cart_x - 1.0, abs=5e-3)  # rode on the deck

@@ -28,7 +28,7 @@ def _world(*overrides):
 def test_truth_keys_are_the_documented_ones():
     world = _world()
     truth = world.truth()
-    documented = set(re.findall(r"^``(\w+)``", truth_module.__doc__, flags=re.M))
+    documented = set(re.findall(r"^``(\w+)``", truth_module.__doc__, flags=re.MULTILINE))
     for name, built in world.objects.items():
         assert set(truth[name]) == TRUTH_KEYS[built.kind]
         assert set(truth[name]) <= documented

@@ -6,13 +6,13 @@ import mujoco
 import numpy as np
 import pytest
 
+from csgc.paths import tasks_dir
 from csgc.sim import faults
 from csgc.sim.grasp import weld_name
 from csgc.sim.objects.base import BuiltObject, Handle, ObjectKind, add_cylinder
 from csgc.sim.objects.registry import known_object_kinds, register_object_kind
 from csgc.sim.world import build_world
 from csgc.spec.loader import load_task_file
-from csgc.paths import tasks_dir
 
 HANDLE_D = 0.032
 

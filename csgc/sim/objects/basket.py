@@ -89,7 +89,7 @@ class BasketKind(ObjectKind):
         )
         body.add_freejoint(name=f"{name}/free")
         colour = (0.75, 0.55, 0.3, 1.0)
-        kw = dict(rgba=colour, friction=[p.friction, 0.005, 0.0001])
+        kw = {"rgba": colour, "friction": [p.friction, 0.005, 0.0001]}
         add_box(body, f"{name}/bottom", (hl, hw, t / 2), (0, 0, t / 2), **kw)
         for sx in (-1, 1):
             add_box(body, f"{name}/wall_x{sx:+d}", (t / 2, hw, h / 2),

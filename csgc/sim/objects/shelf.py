@@ -91,8 +91,8 @@ class ShelfKind(ObjectKind):
         )
         body.add_freejoint(name=f"{name}/free")
         wood = (0.55, 0.4, 0.25, 1.0)
-        kw = dict(rgba=wood, friction=[p.friction, 0.005, 0.0001],
-                  priority=SHELF_CONTACT_PRIORITY)
+        kw = {"rgba": wood, "friction": [p.friction, 0.005, 0.0001],
+              "priority": SHELF_CONTACT_PRIORITY}
         add_box(body, f"{name}/base", (hd, hw, t / 2), (0, 0, t / 2), **kw)
         add_box(body, f"{name}/top", (hd, hw, t / 2), (0, 0, h - t / 2), **kw)
         inner = (h - 2 * t) / 2
