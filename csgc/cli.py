@@ -300,6 +300,67 @@ def strategies(
     _guarded(body)
 
 
+@app.command()
+def run(
+    file: Path = typer.Argument(..., help="Task file."),
+    out_dir: Optional[Path] = typer.Option(
+        None, "--out", help="Run directory (default: runs/<file>-<time>)."),
+    seed: Optional[int] = typer.Option(None, "--seed", help="Seed (default: the file's run.seed)."),
+    sets: Optional[List[str]] = SetOption,
+    task: Optional[List[str]] = typer.Option(None, "--task", help="Run only this task; repeatable."),
+    viewer: bool = typer.Option(False, "--viewer", help="Open MuJoCo's interactive viewer."),
+    as_json: bool = typer.Option(False, "--json",
+                                 help="Machine output: progress and summary as JSON lines."),
+    noise: bool = typer.Option(False, "--noise", help="Add the default sensor noise model."),
+) -> None:
+    """Execute the task file on the simulated humanoid (MuJoCo + PlaCo)."""
+
+    def body() -> int:
+        import os
+        import time as _time
+
+        from csgc.compiler import CompileContext, compile_loaded, load_checked
+
+        ctx = CompileContext.default()
+        loaded = load_checked(file, sets or (), ctx)
+        plan = compile_loaded(loaded, ctx)
+        names = [t.name for t in plan.tasks]
+        for name in task or ():
+            if name not in names:
+                import difflib
+
+                close = difflib.get_close_matches(name, names, n=1)
+                _usage_error(f"no task '{name}' in {file}",
+                             (f"did you mean '{close[0]}'? " if close else "")
+                             + f"tasks: {', '.join(names)}")
+        if viewer and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+            _usage_error("--viewer needs a display, and none was found (DISPLAY and "
+                         "WAYLAND_DISPLAY are unset)",
+                         "run without --viewer (the run directory has everything), or "
+                         "under a virtual display: xvfb-run csgc run ... --viewer")
+        from csgc.runtime.progress_display import make_progress
+        from csgc.runtime.runner import Runner, RunOptions
+
+        run_seed = seed if seed is not None else int(plan.settings.get("seed", 0))
+        target = out_dir or Path("runs") / f"{file.stem}-{_time.strftime('%Y%m%d-%H%M%S')}"
+        display = make_progress(as_json=as_json, console=err)
+        options = RunOptions(out_dir=target, seed=run_seed, tasks=task or None,
+                             sensor_noise=noise)
+        with display:
+            runner = Runner(plan, loaded.model, options, on_progress=display.update,
+                            viewer=viewer)
+            summary = runner.run()
+        display.finish(summary, target)
+        if summary["interrupted"]:
+            return 130
+        ok = summary["tasks"] and all(t["success"] for t in summary["tasks"]) \
+            and len(summary["tasks"]) == len(task or names)
+        return EXIT_OK if ok else EXIT_TASK_FAILED
+
+    code = _guarded(body)
+    raise typer.Exit(code)
+
+
 def main() -> None:  # pragma: no cover - console entry point
     app()
 

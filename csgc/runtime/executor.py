@@ -84,7 +84,7 @@ class TaskExecutor:
         make_strategy: builds the strategy instance for a phase (called on every entry,
             so a re-entered phase starts fresh).
         ctx: the object handed to the strategies (the runtime's phase context); the
-            executor sets ``ctx.phase`` before ``enter``.
+            executor sets ``ctx.phase`` and ``ctx.phase_t0`` (s) before ``enter``.
         emit: ``emit(t, type, **fields)`` for the run log.
         limits: time limits and retry budget.
         fell: ``fell() -> bool`` checked every tick.
@@ -168,6 +168,7 @@ class TaskExecutor:
         self._emit(t, "phase_entered", task=self.task.name, phase=name,
                    strategy=phase.strategy)
         self._ctx.phase = phase
+        self._ctx.phase_t0 = t
         self._strategy = self._make(phase)
         self._strategy.enter(self._ctx)
 

@@ -1,0 +1,312 @@
+"""``csgc run``: execute a compiled task file on the simulated humanoid.
+
+One world (MuJoCo) and one Contact-force Controller for the whole file; the tasks run in
+file order and the world carries over between them. Each control tick:
+
+1. read the sensors (:meth:`World.sensors`: readings only);
+2. the executor ticks the current phase's strategy (estimators, Motion Generator,
+   Transition Condition; Sec. V-A);
+3. the controller turns its inputs into joint and finger targets;
+4. the world steps the physics ``substeps`` times.
+
+The run directory (events, time series, summary) is written as it goes (see
+:mod:`csgc.runtime.run_log`). Ground truth is read here only for the summary's
+``truth`` entries and the evaluation series, never handed to a strategy.
+"""
+
+from __future__ import annotations
+
+import math
+import signal
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Sequence
+
+import numpy as np
+
+from csgc.plan import Plan, TaskPlan
+from csgc.runtime.context import PhaseContext
+from csgc.runtime.executor import ExecutorLimits, TaskExecutor, TaskResult
+from csgc.runtime.fault_schedule import FaultSchedule
+from csgc.runtime.run_log import RunLog
+
+FALL_TILT_DEG = 40.0
+"""A trunk tilt beyond this (from the IMU) is a fall."""
+
+
+@dataclass
+class RunOptions:
+    """Options of one run.
+
+    Attributes:
+        out_dir: run directory.
+        seed: seed of the sensor noise and anything random in the world.
+        tasks: run only these tasks (by name), default all.
+        limits: executor limits (time limits, retry budget).
+        log_every_s: sampling period of ``timeseries.npz`` (s of sim time).
+        sensor_noise: add the robot's default sensor noise model.
+    """
+
+    out_dir: Path
+    seed: int = 0
+    tasks: Sequence[str] | None = None
+    limits: ExecutorLimits = field(default_factory=ExecutorLimits)
+    log_every_s: float = 0.02
+    sensor_noise: bool = False
+
+
+@dataclass
+class Progress:
+    """What the progress display shows (updated every tick)."""
+
+    task: str = ""
+    task_index: int = 0
+    n_tasks: int = 0
+    phase: str = ""
+    sim_time_s: float = 0.0
+    wall_time_s: float = 0.0
+
+    @property
+    def rtf(self) -> float:
+        return self.sim_time_s / self.wall_time_s if self.wall_time_s > 0 else 0.0
+
+
+class Interrupted(Exception):
+    """Raised inside the loop when SIGINT/SIGTERM arrives."""
+
+
+def imu_tilt_deg(quat_wxyz: np.ndarray) -> float:
+    """Angle between the trunk z axis and the world vertical (deg), from the IMU."""
+    w, x, y, z = quat_wxyz
+    up_z = 1.0 - 2.0 * (x * x + y * y)
+    return math.degrees(math.acos(max(-1.0, min(1.0, up_z))))
+
+
+class Runner:
+    """Builds the world and the controller for a plan and runs its tasks."""
+
+    def __init__(self, plan: Plan, loaded_model: Any, options: RunOptions,
+                 on_progress: Callable[[Progress], None] | None = None,
+                 viewer: bool = False) -> None:
+        from csgc.control.controller import ContactForceController
+        from csgc.robots import load_robot
+        from csgc.sim.world import build_world
+        from csgc.strategies import REGISTRY
+
+        self.plan = plan
+        self.model = loaded_model
+        self.opts = options
+        self.on_progress = on_progress or (lambda p: None)
+        self.registry = REGISTRY
+        settings = plan.settings or {}
+        self.control_dt = 1.0 / float(settings.get("control_hz", 500.0))
+        physics_dt = float(settings.get("physics_dt_s", 0.002))
+        self.substeps = max(1, int(round(self.control_dt / physics_dt)))
+        self.robot = load_robot(plan.robot)
+        noise = None
+        if options.sensor_noise:
+            from csgc.sim.noise import NoiseConfig, SensorNoise
+
+            noise = SensorNoise(NoiseConfig(), options.seed)
+        self.world = build_world(loaded_model.objects, self.robot, room=loaded_model.room,
+                                 physics_dt=physics_dt, seed=options.seed, noise=noise)
+        self.controller = ContactForceController(self.robot, self.control_dt)
+        self.log = RunLog(options.out_dir)
+        self.faults = FaultSchedule(loaded_model.faults, self.world,
+                                    {t.name: (t.object, _grasping_hands(t)) for t in plan.tasks},
+                                    self._emit)
+        self.progress = Progress(n_tasks=len(self._selected_tasks()))
+        self.results: list[TaskResult] = []
+        self.task_estimates: dict[str, dict] = {}
+        self.fell = False
+        self.interrupted = False
+        self._wall0 = time.monotonic()
+        self._next_log_t = 0.0
+        self.viewer = None
+        self._viewer_last = 0.0
+        if viewer:
+            import mujoco.viewer
+
+            self.viewer = mujoco.viewer.launch_passive(self.world.model, self.world.data)
+
+    def _selected_tasks(self) -> list[TaskPlan]:
+        if not self.opts.tasks:
+            return list(self.plan.tasks)
+        return [t for t in self.plan.tasks if t.name in set(self.opts.tasks)]
+
+    # ------------------------------------------------------------------ the run
+    def run(self) -> dict[str, Any]:
+        """Run every selected task; returns the summary (also in summary.json)."""
+        previous = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
+
+        def stop(signum, frame):  # noqa: ARG001
+            raise Interrupted(signal.Signals(signum).name)
+
+        for s in previous:
+            signal.signal(s, stop)
+        try:
+            self._settle()
+            self.log.write_summary(self._summary(status="running"))
+            for i, task in enumerate(self._selected_tasks()):
+                self.progress.task, self.progress.task_index = task.name, i + 1
+                result = self._run_task(task)
+                self.results.append(result)
+                self.log.write_summary(self._summary(status="running"))
+                if self.fell:
+                    break
+        except Interrupted as exc:
+            self.interrupted = True
+            self.log.event(self.world.time, "interrupted", signal=str(exc))
+        finally:
+            for s, h in previous.items():
+                signal.signal(s, h)
+            summary = self._summary(status="interrupted" if self.interrupted else "finished")
+            self.log.write_summary(summary)
+            self.log.close()
+            if self.viewer is not None:
+                self.viewer.close()
+        return summary
+
+    def _settle(self, seconds: float = 0.3) -> None:
+        """Let the robot settle under its standing targets, then reset the controller."""
+        n = int(round(seconds / (self.control_dt)))
+        for _ in range(n):
+            self.world.step(None, None, self.substeps)
+        frame = self.world.sensors()
+        q_servo = self.world.data.ctrl[self.world.robot.actuator_ids].copy()  # commands
+        self.controller.reset(frame, start_pose=(0.0, 0.0, 0.0), q_servo=q_servo)
+        self.log.event(self.world.time, "run_started", file=self.plan.source,
+                       robot=self.plan.robot, seed=self.opts.seed)
+
+    def _run_task(self, task: TaskPlan) -> TaskResult:
+        objects = {name: self.model.objects[name].known_model() for name in self.model.objects}
+        objective = next(t for t in self.model.tasks if t.name == task.name).objective
+        ctx = PhaseContext(task=task, robot=self.robot, controller=self.controller,
+                           objects=objects, objective=objective, emit=self._emit)
+        ctx.t, ctx.frame = self.world.time, self.world.sensors()
+        executor = TaskExecutor(task, self._make_strategy, ctx, self._emit, self.opts.limits,
+                                fell=lambda: self._check_fall(ctx.frame))
+        executor.start(ctx.t)
+        result = None
+        while result is None:
+            ctx.t, ctx.frame = self.world.time, self.world.sensors()
+            self.faults.tick(ctx.t, task.name, executor.current_phase)
+            result = executor.tick(ctx.t)
+            q = self.controller.step(ctx.frame)
+            events = self.world.step(q, self.controller.finger_targets(), self.substeps)
+            for ev in events:
+                self._emit(self.world.time, "grasp_" + ev.kind, **ev.as_dict())
+            self._log_sample(ctx, task)
+            self._report_progress(executor.current_phase or "")
+            self._sync_viewer()
+        self.task_estimates[task.name] = dict(ctx.estimates)
+        return result
+
+    def _make_strategy(self, phase):
+        return self.registry.get(phase.strategy)()
+
+    def _check_fall(self, frame) -> bool:
+        if imu_tilt_deg(np.asarray(frame.imu_quat_wxyz)) > FALL_TILT_DEG:
+            self.fell = True
+        return self.fell
+
+    def _emit(self, t: float, type_: str, **fields: Any) -> None:
+        self.log.event(t, type_, **fields)
+
+    def _log_sample(self, ctx: PhaseContext, task: TaskPlan) -> None:
+        t = self.world.time
+        if t + 1e-9 < self._next_log_t:
+            return
+        self._next_log_t = t + self.opts.log_every_s
+        f = ctx.frame
+        for key, w in f.wrench.items():
+            self.log.sample(f"wrench_{key}", t, w)
+        for hand, q in f.hand_q.items():
+            self.log.sample(f"fingers_{hand}", t, q)
+        self.log.sample("imu_tilt_deg", t, [imu_tilt_deg(np.asarray(f.imu_quat_wxyz))])
+        status = self.controller.status
+        self.log.sample("com_ref", t, status.com_ref)
+        self.log.sample("com_meas", t, status.com_meas)
+        if status.zmp_meas is not None:
+            self.log.sample("zmp_meas", t, status.zmp_meas)
+        phase_index = next((i for i, p in enumerate(task.phases) if ctx.phase is not None
+                            and p.name == ctx.phase.name), -1)
+        self.log.sample(f"phase_index/{task.name}", t, [phase_index])
+        for key, value in ctx.estimates.items():
+            if isinstance(value, (int, float)) and not isinstance(value, bool):
+                self.log.sample(f"estimate/{task.name}/{key}", t, [value])
+        truth = self.world.truth().get(task.object, {})
+        for key in ("pose_xyz_yaw", "hinge_deg", "tilt_deg"):
+            if key in truth and truth[key] is not None:
+                self.log.sample(f"truth/{task.object}/{key}", t, truth[key])
+
+    def _sync_viewer(self) -> None:
+        if self.viewer is None:
+            return
+        now = time.monotonic()
+        if now - self._viewer_last > 1.0 / 30.0:
+            self.viewer.sync()
+            self._viewer_last = now
+
+    def _report_progress(self, phase: str) -> None:
+        p = self.progress
+        p.phase, p.sim_time_s = phase, self.world.time
+        p.wall_time_s = time.monotonic() - self._wall0
+        self.on_progress(p)
+
+    # ------------------------------------------------------------------ summary
+    def _summary(self, status: str) -> dict[str, Any]:
+        truth_now = self.world.truth()
+        tasks = []
+        for r in self.results:
+            task = self.plan.task(r.name)
+            estimates = self.task_estimates.get(r.name, {})
+            truth = truth_now.get(task.object, {})
+            tasks.append({
+                "name": r.name,
+                "object": task.object,
+                "success": r.success,
+                "reason": r.reason,
+                "phases": [{"phase": p.phase, "t_start": p.t_start, "t_end": p.t_end,
+                            "outcome": p.outcome} for p in r.phases],
+                "estimates": estimates,
+                "truth": {k: truth[k] for k in truth},
+                "errors": _estimate_errors(estimates, truth),
+            })
+        wall = time.monotonic() - self._wall0
+        return {
+            "file": self.plan.source,
+            "robot": self.plan.robot,
+            "seed": self.opts.seed,
+            "status": status,
+            "interrupted": self.interrupted,
+            "sim_time_s": self.world.time,
+            "wall_time_s": wall,
+            "rtf": self.world.time / wall if wall > 0 else None,
+            "fell": self.fell,
+            "tasks": tasks,
+        }
+
+
+def _grasping_hands(task: TaskPlan) -> tuple[str, ...]:
+    """Hands of the task's first primitive (the ones an early-grasp fault closes)."""
+    first = task.primitives[0]
+    if first["arms"] == "dual":
+        return ("left_hand", "right_hand")
+    return (f"{first['hand']}_hand",)
+
+
+def _estimate_errors(estimates: dict, truth: dict) -> dict[str, Any]:
+    """Absolute and relative error of every estimate that has a truth under its key."""
+    out = {}
+    for key, est in estimates.items():
+        if key not in truth or truth[key] is None or isinstance(est, (str, bool)) or est is None:
+            continue
+        e, tr = np.asarray(est, dtype=float), np.asarray(truth[key], dtype=float)
+        if e.shape != tr.shape:
+            continue
+        abs_err = float(np.linalg.norm(e - tr))
+        norm = float(np.linalg.norm(tr))
+        out[key] = {"abs": abs_err, "rel": abs_err / norm if norm > 1e-12 else None}
+    return out
