@@ -33,7 +33,7 @@ from csgc.control.footsteps import (
 from csgc.control.hand_impedance import HandAdmittance, ImpedanceGains
 from csgc.control.inputs import ControllerInputs, HandTarget, WalkCommand
 from csgc.control.payload import Payload
-from csgc.control.stabilizer import StabilizerGains, WalkingStabilizer
+from csgc.control.stabilizer import FootDampingControl, StabilizerGains, TiltDamper, WalkingStabilizer
 from csgc.control.state_estimation import KinematicStateEstimator, rot_z, yaw_of
 from csgc.control.walking_schedule import GaitTiming, WalkingSchedule
 from csgc.control.whole_body import WholeBodySolver, WholeBodyTargets, WholeBodyWeights
@@ -56,6 +56,8 @@ class ControllerConfig:
     limits: StepLimits = StepLimits()
     weights: WholeBodyWeights = WholeBodyWeights()
     hand_force_in_zmp: bool = True  # Harada term on/off (off only for comparisons)
+    tilt_damping_s: float = 0.1  # sole tilt per trunk angular velocity (s); 0 disables
+    foot_damping_gain: float = 2.0  # ankle damping control (rad/s per m of CoP error); 0 disables
 
 
 @dataclass
@@ -148,6 +150,10 @@ class ContactForceController:
             fs = _planar(Tw, side)
             feet[side] = fs
         self.feet = feet  # last placed feet (planar)
+        spacing = float(np.linalg.norm(feet[LEFT].xy - feet[RIGHT].xy))
+        if abs(spacing - self.cfg.limits.foot_spacing_m) > 1e-3:
+            from dataclasses import replace as _replace
+            self.cfg = _replace(self.cfg, limits=_replace(self.cfg.limits, foot_spacing_m=spacing))
         self.schedule: WalkingSchedule | None = None
         self._schedule_orig: WalkingSchedule | None = None
         self._pending_walks: list[WalkCommand] = []
@@ -165,7 +171,12 @@ class ContactForceController:
             self._gains = compute_preview_gains(self.dt, self.com_height, self.cfg.preview_time_s)
         self.preview = ZmpPreviewController(self._gains, com[:2])
         self.stabilizer = WalkingStabilizer(self.dt, self.com_height, self.cfg.stabilizer)
+        self.tilt_damper = TiltDamper(self.dt, self.cfg.tilt_damping_s)
+        self._sole_tilt = {LEFT: np.zeros(2), RIGHT: np.zeros(2)}
+        self.foot_damping = {s_: FootDampingControl(self.dt, self.cfg.foot_damping_gain) for s_ in (LEFT, RIGHT)}
+        self._tilt_alpha = 1.0 - np.exp(-2 * np.pi * 10.0 * self.dt)
         Tw = walk_frame(feet[LEFT].T_world_sole(), feet[RIGHT].T_world_sole())
+        self._com_in_walk = Tw[:2, :2].T @ (com[:2] - Tw[:2, 3])
         self.default_hands = {h: np.linalg.inv(Tw) @ self.wb.T_world(self.frames[h]) for h in HANDS}
         for a in self.admittance.values():
             a.reset()
@@ -287,11 +298,20 @@ class ContactForceController:
             return T_walk @ self.default_hands[h]
         return ht.T if ht.frame == "world" else T_walk @ ht.T
 
-    def _targets(self, feet_T, com_xy, disp) -> WholeBodyTargets:
+    def _hand_frame(self, feet_T, com_ref_xy) -> np.ndarray:
+        """The frame the "walk" hand targets ride on: heading of the feet, origin moving
+        with the preview COM reference (smooth, unlike the mid-feet point, which moves
+        only in single support and would swing the arms' mass against the ZMP)."""
+        T = walk_frame(feet_T[LEFT], feet_T[RIGHT])
+        T[:2, 3] = np.asarray(com_ref_xy)[:2] - T[:2, :2] @ self._com_in_walk
+        return T
+
+    def _targets(self, feet_T, com_xy, disp, com_ref_xy=None) -> WholeBodyTargets:
         T_walk = walk_frame(feet_T[LEFT], feet_T[RIGHT])
+        T_hands = self._hand_frame(feet_T, com_xy if com_ref_xy is None else com_ref_xy)
         hands = {}
         for h in HANDS:
-            T = self._hand_nominal(h, T_walk).copy()
+            T = self._hand_nominal(h, T_hands).copy()
             T[:3, 3] += disp[h]
             hands[h] = T
         return WholeBodyTargets(
@@ -373,8 +393,38 @@ class ContactForceController:
             min_normal_force_n=cfg.contact_force_n)
         offset = self.stabilizer.update(com_ref, self.preview.com_vel, zmp_now, est.com[:2], zmp_meas)
         com_cmd = com_ref + offset
+        # ---- ankle damping of the rocking mode (IMU gyro), on the feet carrying weight
+        R_world_imu = est.T_world_trunk[:3, :3] @ self.est.R_imu_trunk.T
+        tilt = self.tilt_damper.update(R_world_imu @ np.asarray(frame.imu_gyro, dtype=float))
+        fz_tot = max(fz[LEFT], 0.0) + max(fz[RIGHT], 0.0)
+        if self.cfg.tilt_damping_s > 0:
+            feet_T = dict(feet_T)
+            for s_ in (LEFT, RIGHT):
+                share = max(fz[s_], 0.0) / fz_tot if (s_ != swing and fz_tot > cfg.contact_force_n) else 0.0
+                goal = share * tilt
+                # each sole's tilt is smoothed (10 Hz) so load transfers do not jerk the ankles
+                self._sole_tilt[s_] += self._tilt_alpha * (goal - self._sole_tilt[s_])
+                feet_T[s_] = TiltDamper.tilt_sole(feet_T[s_], self._sole_tilt[s_], 1.0)
+        if self.cfg.foot_damping_gain > 0:
+            feet_T = dict(feet_T)
+            for s_, key in ((LEFT, "left_foot"), (RIGHT, "right_foot")):
+                T_s = est.frames[self.sensor_frames[key]]
+                cop, fzs = zmp_from_foot_wrenches([w[key]], [T_s], min_normal_force_n=cfg.contact_force_n)
+                if cop is None or s_ == swing:
+                    desired = None
+                else:
+                    centre = np.array([placed[s_].x, placed[s_].y])
+                    if swing is None:
+                        desired = centre
+                    else:  # single support: the stance sole carries the whole reference ZMP
+                        half = np.array([self.desc.foot.length_m, self.desc.foot.width_m]) / 2 - 0.02
+                        desired = centre + np.clip(zmp_now - centre, -half, half)
+                    # CoP measured on the estimated sole; compare in the same frame
+                    cop = cop - (est.frames[self.frames[key]][:2, 3] - centre)
+                tilt_fd = self.foot_damping[s_].update(cop, desired)
+                feet_T[s_] = TiltDamper.tilt_sole(feet_T[s_], tilt_fd, 1.0)
         # ---- whole body
-        targets = self._targets(feet_T, com_cmd, disp)
+        targets = self._targets(feet_T, com_cmd, disp, com_ref)
         self.q_cmd = self.wb.solve(targets, t)
         # ---- end of walk
         if sch is not None and sch.finished(t):
@@ -411,6 +461,8 @@ class ContactForceController:
         fm, _ = self.schedule.feet_at(t)
         fo, _ = self._schedule_orig.feet_at(t)
         Wm, Wo = walk_frame(fm[LEFT], fm[RIGHT]), walk_frame(fo[LEFT], fo[RIGHT])
+        # the hands ride on the COM reference, which lags the feet; the feet-based frames
+        # give the same total shift once the COM has caught up
         for h in HANDS:
             delta = self._hand_nominal(h, Wm)[:3, 3] - self._hand_nominal(h, Wo)[:3, 3]
             self.admittance[h].shift(delta - self._hand_shift_prev[h])

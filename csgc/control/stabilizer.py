@@ -29,6 +29,56 @@ import numpy as np
 from csgc.control.zmp import GRAVITY
 
 
+def rotation_from_vector(r: np.ndarray) -> np.ndarray:
+    """Rodrigues: the rotation matrix of rotation vector ``r`` (rad)."""
+    r = np.asarray(r, dtype=float)
+    th = float(np.linalg.norm(r))
+    if th < 1e-12:
+        return np.eye(3)
+    k = r / th
+    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    return np.eye(3) + np.sin(th) * K + (1 - np.cos(th)) * K @ K
+
+
+class TiltDamper:
+    """Damps the body's rocking on the stiff ankle servos with the IMU rate gyro.
+
+    A position-servoed humanoid rocks on its ankles (servo compliance) with little
+    damping. The soles in contact are given a target tilt ``delta = k * omega_xy`` (rad;
+    ``omega`` the trunk's horizontal angular velocity in the world, rad/s, low-passed):
+    the IK turns it into ankle targets whose servo torque opposes the rocking, i.e. extra
+    ankle damping of about ``kp_ankle * k`` N m s/rad.
+
+    Args:
+        dt: period (s); gain_s: k (s); max_tilt_rad: clip; cutoff_hz: gyro low-pass.
+    """
+
+    def __init__(self, dt: float, gain_s: float = 0.1, max_tilt_rad: float = 0.08,
+                 cutoff_hz: float = 20.0) -> None:
+        self.gain_s = gain_s
+        self.max_tilt_rad = max_tilt_rad
+        self._alpha = 1.0 - np.exp(-2 * np.pi * cutoff_hz * dt)
+        self._omega = np.zeros(2)
+        self.tilt = np.zeros(2)
+
+    def reset(self) -> None:
+        self._omega[:] = 0.0
+        self.tilt = np.zeros(2)
+
+    def update(self, omega_world: np.ndarray) -> np.ndarray:
+        """Returns the sole tilt (rotation vector x, y components, rad, world)."""
+        self._omega += self._alpha * (np.asarray(omega_world, dtype=float)[:2] - self._omega)
+        self.tilt = np.clip(self.gain_s * self._omega, -self.max_tilt_rad, self.max_tilt_rad)
+        return self.tilt.copy()
+
+    @staticmethod
+    def tilt_sole(T_world_sole: np.ndarray, tilt_xy: np.ndarray, weight: float) -> np.ndarray:
+        """The sole target turned by ``weight * tilt`` about world x, y (4x4)."""
+        T = T_world_sole.copy()
+        T[:3, :3] = rotation_from_vector([weight * tilt_xy[0], weight * tilt_xy[1], 0.0]) @ T[:3, :3]
+        return T
+
+
 @dataclass(frozen=True)
 class StabilizerGains:
     """Gains of :class:`WalkingStabilizer`.
@@ -114,3 +164,34 @@ class WalkingStabilizer:
         self._offset_rate = self._offset_rate + self.dt * acc
         self.offset = self.offset + self.dt * self._offset_rate
         return self.offset.copy()
+
+
+class FootDampingControl:
+    """Ankle damping control (Kajita et al.): the sole complies to its centre of pressure error.
+
+    For one foot in contact with measured centre of pressure ``cop`` and desired ``cop_d``
+    (world xy, m), the sole target tilt ``(roll, pitch)`` (rad, world axes) evolves as
+
+        d/dt roll  = +gain * (cop_y - cop_d_y) - roll / leak_s
+        d/dt pitch = -gain * (cop_x - cop_d_x) - pitch / leak_s
+
+    Too much pressure at the toe (cop ahead) lifts the toe target, so the ankle servo
+    eases that pressure instead of tipping the robot over the toe. A foot off the ground
+    relaxes to zero with the leak. Clipped to ``max_tilt_rad``.
+    """
+
+    def __init__(self, dt: float, gain: float = 2.0, leak_s: float = 0.5,
+                 max_tilt_rad: float = 0.1) -> None:
+        self.dt, self.gain, self.leak_s, self.max_tilt_rad = dt, gain, leak_s, max_tilt_rad
+        self.tilt = np.zeros(2)
+
+    def reset(self) -> None:
+        self.tilt = np.zeros(2)
+
+    def update(self, cop_xy: np.ndarray | None, cop_desired_xy: np.ndarray | None) -> np.ndarray:
+        rate = -self.tilt / self.leak_s
+        if cop_xy is not None and cop_desired_xy is not None:
+            e = np.asarray(cop_xy, dtype=float) - np.asarray(cop_desired_xy, dtype=float)
+            rate = rate + self.gain * np.array([e[1], -e[0]])
+        self.tilt = np.clip(self.tilt + self.dt * rate, -self.max_tilt_rad, self.max_tilt_rad)
+        return self.tilt.copy()

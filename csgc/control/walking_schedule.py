@@ -2,7 +2,7 @@
 
 A walk from standing feet through footsteps ``s_1..s_n`` is the phase sequence
 
-    DS_0 (ZMP: feet middle -> stance foot of step 1), SS_1 (swing s_1), DS_1, SS_2, ...,
+    wait (ZMP still), DS_0 (ZMP: feet middle -> stance foot of step 1), SS_1 (swing s_1), DS_1, SS_2, ...,
     SS_n, DS_end (ZMP -> middle of the final feet)
 
 with the ZMP reference at the stance sole centre during single support and moving
@@ -24,6 +24,7 @@ class GaitTiming:
 
     single_support_s: float = 0.6
     double_support_s: float = 0.2
+    start_delay_s: float = 1.0  # ZMP held still first, so the preview sees the first shift
     start_shift_s: float = 0.6
     end_shift_s: float = 0.8
     swing_height_m: float = 0.05
@@ -87,6 +88,8 @@ class WalkingSchedule:
             self.t_end = t
             return
         zmp = mid if self.zmp_start is None else self.zmp_start
+        self.phases.append(Phase(t, t + tm.start_delay_s, zmp, zmp))
+        t += tm.start_delay_s
         for i, step in enumerate(self.steps):
             stance = RIGHT if step.side == LEFT else LEFT
             stance_xy = feet[stance].xy

@@ -74,6 +74,8 @@ class ClosedLoop:
             raise ValueError(f"control_dt {control_dt} is not a multiple of the physics step "
                              f"{model.opt.timestep}")
         self.noise = noise
+        # a foot pressing the floor with more than this is part of the support polygon
+        self.contact_threshold_n = 10.0
         self.controller = ContactForceController(desc, control_dt, config)
         self.record = LoopRecord()
         self._site_ids = {k: handles.site_ids[handles.wrench_sites[k]] for k in FOOT_KEYS}
@@ -114,7 +116,7 @@ class ClosedLoop:
         if zmp is None:
             return None, float("nan")
         for k in FOOT_KEYS:
-            if frame.wrench[k][2] > self.controller.cfg.contact_force_n:
+            if frame.wrench[k][2] > self.contact_threshold_n:
                 b = self._foot_body[k]
                 Tf = np.eye(4)
                 Tf[:3, :3] = d.xmat[b].reshape(3, 3)

@@ -49,13 +49,13 @@ def test_plan_by_velocity():
     assert mid_feet_pose(feet[LEFT], feet[RIGHT])[0] == pytest.approx(6 * LIM.forward_m)
 
 
-def test_schedule_zmp_and_swing():
+def test_schedule_zmp_and_swing():  # noqa: D103
     steps = plan_to_pose(L0, R0, np.array([0.6, 0.0, 0.0]), LIM)
     tm = GaitTiming()
     sch = WalkingSchedule(L0, R0, steps, t0=1.0, timing=tm)
     # before the walk: ZMP at the middle; in the first single support, on the stance foot
     assert np.allclose(sch.zmp_reference([0.5])[0], [0.0, 0.0])
-    t_ss = 1.0 + tm.start_shift_s + 0.3
+    t_ss = 1.0 + tm.start_delay_s + tm.start_shift_s + 0.3
     stance = R0 if steps[0].side == LEFT else L0
     np.testing.assert_allclose(sch.zmp_reference([t_ss])[0], stance.xy)
     feet, swing = sch.feet_at(t_ss)
@@ -81,7 +81,9 @@ def test_modifier_shifts_future_steps_with_the_hands():
     moved = transform_footsteps(steps, np.array([-0.05, 0.0]), 0.0, pivot)
     np.testing.assert_allclose([s.x for s in moved], [s.x - 0.05 for s in steps])
     sch = WalkingSchedule(L0, R0, steps, t0=0.0)
-    first = sch.first_future_step(1.0)
-    sch.replace_future_steps(1.0, transform_footsteps(sch.steps[first:], [0.1, 0], 0.0, pivot))
+    t_now = sch.timing.start_delay_s + sch.timing.start_shift_s + 0.1  # during the first swing
+    first = sch.first_future_step(t_now)
+    assert first == 1
+    sch.replace_future_steps(t_now, transform_footsteps(sch.steps[first:], [0.1, 0], 0.0, pivot))
     assert sch.steps[first].x == pytest.approx(steps[first].x + 0.1)
     assert sch.steps[0].x == pytest.approx(steps[0].x)
