@@ -7,9 +7,12 @@ the environment's reaction is ``R_oe = W - L`` with ``W`` the object's weight. A
 rising. The detector therefore watches the *slope* ``k = dL/dh`` of the filtered lifting
 force against the hands' height ``h`` (independent of the lifting speed): while loading,
 ``k`` is the grasp/impedance stiffness (its peak ``k_peak`` is recorded); rising is
-detected when ``k < saturation_ratio * k_peak`` with ``L`` above ``min_lifting_force_n``
-and the hands still rising, persistently for ``min_duration_s`` (a running candidate is
-cancelled only if ``k`` climbs back above ``release_ratio * k_peak``: hysteresis).
+detected when ``k < max(saturation_ratio * k_peak, saturation_slope_floor_n_m)`` with
+``L`` above ``min_lifting_force_n`` and the hands still rising, persistently for
+``min_duration_s`` (a running candidate is cancelled only if ``k`` climbs back above
+``max(release_ratio * k_peak, 2 * saturation_slope_floor_n_m)``: hysteresis). The floor
+covers a grasp that already carries the weight before the hands rise (a stiff grasp
+on an object resting lightly): then the force is saturated from the start.
 
 The weight is unknown before the object is lifted: ``weight_n`` becomes the mean lifting
 force from the rising onset to ``weight_window_s`` after it (or ``weight_hint_n``, e.g.
@@ -48,8 +51,9 @@ class OEReactionEstimator(Estimator):
         slope_window_m: hand travel over which the force/height slope is fitted, m.
         slope_horizon_s: the slope window never reaches further back than this, s.
         min_lifting_force_n: rising needs at least this lifting force, N.
-        min_loading_slope_n_m: the loading slope must have exceeded this, N/m, before a
-            saturation can be detected (the hands did load the object).
+        saturation_slope_floor_n_m: slopes below this always count as saturated, N/m
+            (must exceed the slope noise: about 30 N/m for 0.7 N force noise and the
+            default window).
         saturation_ratio: saturation when slope < ratio * peak loading slope.
         release_ratio: a saturation candidate is cancelled above ratio * peak slope.
         min_rise_speed_m_s: hands count as rising above this vertical speed, m/s.
@@ -69,7 +73,7 @@ class OEReactionEstimator(Estimator):
         slope_window_m: float = 0.008,
         slope_horizon_s: float = 2.0,
         min_lifting_force_n: float = 5.0,
-        min_loading_slope_n_m: float = 100.0,
+        saturation_slope_floor_n_m: float = 100.0,
         saturation_ratio: float = 0.15,
         release_ratio: float = 0.35,
         min_rise_speed_m_s: float = 0.003,
@@ -85,7 +89,7 @@ class OEReactionEstimator(Estimator):
         self.slope_window_m = float(slope_window_m)
         self.slope_horizon_s = float(slope_horizon_s)
         self.min_lifting_force_n = float(min_lifting_force_n)
-        self.min_loading_slope_n_m = float(min_loading_slope_n_m)
+        self.saturation_slope_floor_n_m = float(saturation_slope_floor_n_m)
         self.saturation_ratio = float(saturation_ratio)
         self.release_ratio = float(release_ratio)
         self.min_rise_speed_m_s = float(min_rise_speed_m_s)
@@ -177,14 +181,10 @@ class OEReactionEstimator(Estimator):
             hands_rising = math.isfinite(rise_speed) and rise_speed > self.min_rise_speed_m_s
             if math.isfinite(slope) and hands_rising and L > 0:
                 self.peak_slope_n_m = max(self.peak_slope_n_m, slope)
-            self._rising.on_threshold = self.saturation_ratio * self.peak_slope_n_m
-            self._rising.off_threshold = self.release_ratio * self.peak_slope_n_m
-            enabled = (
-                hands_rising
-                and math.isfinite(slope)
-                and L >= self.min_lifting_force_n
-                and self.peak_slope_n_m >= self.min_loading_slope_n_m
-            )
+            floor = self.saturation_slope_floor_n_m
+            self._rising.on_threshold = max(self.saturation_ratio * self.peak_slope_n_m, floor)
+            self._rising.off_threshold = max(self.release_ratio * self.peak_slope_n_m, 2.0 * floor)
+            enabled = hands_rising and math.isfinite(slope) and L >= self.min_lifting_force_n
             if self._rising.update(float(t), slope if math.isfinite(slope) else math.inf, enabled):
                 self._landing = None
                 # the candidate's samples (from the onset) start the weight average

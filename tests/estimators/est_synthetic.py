@@ -210,6 +210,7 @@ def lift_dataset(
     hold_s: float = 2.0,
     rate_hz: float = 250.0,
     rise_travel_m: float | None = None,
+    preloaded: bool = False,
 ):
     """Lift then put down: the hands rise at ``speed_m_s``, hold, descend back to the start.
 
@@ -244,6 +245,9 @@ def lift_dataset(
     h = np.convolve(np.pad(h, (k_smooth // 2, k_smooth - 1 - k_smooth // 2), mode="edge"), np.ones(k_smooth) / k_smooth, mode="valid")
     L = np.minimum(stiffness_n_m * np.maximum(h, 0.0), weight_n)
     lifted = h > h_lift
+    if preloaded:  # the grasp already carries the weight: lift-off as soon as the hands rise
+        L = np.full_like(h, weight_n)
+        lifted = h > 1e-4
     acc = np.gradient(np.gradient(h, dt), dt)
     L = L + np.where(lifted, m * acc, 0.0)
     t_lift = float(ts[np.argmax(lifted)])

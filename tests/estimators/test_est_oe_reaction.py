@@ -87,3 +87,17 @@ def test_weight_hint_gives_the_oe_reaction_during_loading():
             mid = est.estimate()["oe_reaction_force_n"]
     assert mid == pytest.approx(W / 2, abs=2.0)
     assert est.ready
+
+
+def test_grasp_already_carrying_the_weight_rises_as_soon_as_the_hands_rise():
+    """A stiff grasp may take the whole weight before the lift: saturated from the start."""
+    W = 7.7 * G
+    data, t_lift, t_touch = lift_dataset(W, np.random.default_rng(26), preloaded=True)
+    est, _ = run(data)
+    e = est.estimate()
+    assert e["rising"]
+    assert t_lift <= e["rising_time_s"] <= t_lift + tolerance_s(0.02)
+    assert e["weight_n"] == pytest.approx(W, rel=0.02)
+    # a static hold with the weight in the hands (hands not rising) is not rising
+    static = [s for s in data if s["t"] < t_lift]
+    assert not run(static)[0].estimate()["rising"]
