@@ -12,9 +12,11 @@ The model
   (:func:`add_grasp_welds`). Finger friction alone lets heavy objects slip in MuJoCo,
   so the weld carries the load once the hand physically holds the handle.
 * :class:`GraspSupervisor` switches a weld on only when the hand is commanded closed
-  **and** two of its fingers press on that object's handle geoms from opposing sides
-  (push directions more than 120 deg apart, each with at least ``min_force_n`` normal
-  force), read from ``data.contact``. It freezes the current hand-object pose into the
+  **and** two of its fingers press on that object's handle geoms from opposing sides,
+  read from ``data.contact``: in the hand's grasp frame (x approach, z closing), one
+  finger pushes the handle along +z and another along -z (each push direction within
+  60 deg of the closing axis, with at least ``min_force_n`` normal force), and neither
+  pushes it out of the hand (x component of the push direction at most 0.5). It freezes the current hand-object pose into the
   weld, so switching on moves nothing. The weld stays on only while the hand stays
   closed and in physical contact with the handle: it is switched off when the hand is
   commanded open, or when no finger has touched the handle for more than
@@ -37,6 +39,11 @@ from csgc.sim.objects.base import BuiltObject
 
 #: Commanded closure (0 open .. 1 closed) at or above which a hand counts as closing.
 CLOSING_THRESHOLD = 0.5
+#: A finger's unit push direction (grasp frame) must have |z| >= this: within 60 deg of
+#: the closing axis.
+MIN_CLOSING_ALIGNMENT = 0.5
+#: ... and x <= this: a finger pushing the handle away from the palm does not hold it.
+MAX_OUTWARD_PUSH = 0.5
 
 
 @dataclass(frozen=True)
@@ -56,11 +63,17 @@ class FingerDescriptor:
 
 @dataclass(frozen=True)
 class HandDescriptor:
-    """A hand the supervisor manages: the body a firm grasp welds, and its fingers."""
+    """A hand the supervisor manages: the body a firm grasp welds, and its fingers.
+
+    ``grasp_frame_body`` is a body whose frame is the hand's grasp frame (x approach,
+    palm to fingertips; z the closing direction), used to tell an enclosing grasp from
+    a push; empty means ``body``.
+    """
 
     name: str
     body: str
     fingers: tuple[FingerDescriptor, ...]
+    grasp_frame_body: str = ""
 
 
 def weld_name(hand: str, obj: str) -> str:
@@ -89,6 +102,7 @@ def add_grasp_welds(spec: mujoco.MjSpec, hands: Sequence[HandDescriptor],
 class _HandState:
     desc: HandDescriptor
     body_id: int
+    frame_id: int
     actuator_ids: np.ndarray
     open_ctrl: np.ndarray
     closed_ctrl: np.ndarray
@@ -132,6 +146,7 @@ class GraspSupervisor:
         for hand in self.hands:
             self._hands[hand.name] = _HandState(
                 desc=hand, body_id=m.body(hand.body).id,
+                frame_id=m.body(hand.grasp_frame_body or hand.body).id,
                 actuator_ids=np.array([m.actuator(f.actuator).id for f in hand.fingers]),
                 open_ctrl=np.array([f.open_ctrl for f in hand.fingers], dtype=float),
                 closed_ctrl=np.array([f.closed_ctrl for f in hand.fingers], dtype=float),
@@ -206,8 +221,10 @@ class GraspSupervisor:
         """For each (hand, object) in touch: (fingers pressing its handles, enclosing?).
 
         A finger presses when one of its geoms touches a handle geom with at least
-        ``min_force_n`` normal force. The grasp *encloses* the handle when two fingers
-        push it in directions more than 120 deg apart (from opposing sides).
+        ``min_force_n`` normal force. The grasp *encloses* the handle when, in the grasp
+        frame, one finger pushes it along +z and another along -z (|z| of the unit push
+        direction >= ``MIN_CLOSING_ALIGNMENT``), neither pushing it out of the hand
+        (x <= ``MAX_OUTWARD_PUSH``).
         """
         pushes: dict[tuple[str, str], dict[int, list[np.ndarray]]] = {}
         force = np.zeros(6)
@@ -229,9 +246,12 @@ class GraspSupervisor:
             pushes.setdefault((finger[0], obj), {}).setdefault(finger[1], []).append(direction)
         result = {}
         for key, by_finger in pushes.items():
-            dirs = [np.mean(v, axis=0) for v in by_finger.values()]
+            rot = data.xmat[self._hands[key[0]].frame_id].reshape(3, 3)  # world <- grasp
+            dirs = [rot.T @ np.mean(v, axis=0) for v in by_finger.values()]
             dirs = [d / max(np.linalg.norm(d), 1e-12) for d in dirs]
-            enclosing = any(float(np.dot(a, b)) < -0.5 for a in dirs for b in dirs)
+            holding = [d for d in dirs if d[0] <= MAX_OUTWARD_PUSH]
+            enclosing = (any(d[2] >= MIN_CLOSING_ALIGNMENT for d in holding)
+                         and any(d[2] <= -MIN_CLOSING_ALIGNMENT for d in holding))
             result[key] = (len(dirs), enclosing)
         return result
 

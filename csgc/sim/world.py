@@ -241,7 +241,8 @@ def _robot_hands(spec: mujoco.MjSpec, handles: Any) -> dict[str, HandDescriptor]
     """Grasp descriptors of the robot's hands; names the robot's finger geoms for contacts.
 
     The hand body (the one a firm grasp welds) is the body beyond the wrist F/T sensor;
-    a finger's contact geoms are all solid geoms of its joint's body and descendants.
+    the grasp frame is robot.yaml's ``frames.<hand>``; a finger's contact geoms are all
+    solid geoms of its joint's body and descendants.
     """
     desc = handles.desc
     out = {}
@@ -263,7 +264,8 @@ def _robot_hands(spec: mujoco.MjSpec, handles: Any) -> dict[str, HandDescriptor]
             ))
         out[hand] = HandDescriptor(name=hand,
                                    body=handles.name(desc.sensors.wrench[hand].body),
-                                   fingers=tuple(fingers))
+                                   fingers=tuple(fingers),
+                                   grasp_frame_body=handles.name(getattr(desc.frames, hand)))
     return out
 
 
