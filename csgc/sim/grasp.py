@@ -142,7 +142,11 @@ class GraspSupervisor:
     def __post_init__(self) -> None:
         m = self.model
         self._hands: dict[str, _HandState] = {}
-        self._finger_geom: dict[int, tuple[str, int]] = {}
+        # geom id -> index into self._fingers / self._objects, or -1
+        self._finger_of_geom = np.full(m.ngeom, -1, dtype=int)
+        self._handle_of_geom = np.full(m.ngeom, -1, dtype=int)
+        self._fingers: list[tuple[str, int]] = []
+        self._objects: list[str] = []
         for hand in self.hands:
             self._hands[hand.name] = _HandState(
                 desc=hand, body_id=m.body(hand.body).id,
@@ -152,18 +156,19 @@ class GraspSupervisor:
                 closed_ctrl=np.array([f.closed_ctrl for f in hand.fingers], dtype=float),
             )
             for k, finger in enumerate(hand.fingers):
+                self._fingers.append((hand.name, k))
                 for g in finger.geoms:
-                    self._finger_geom[m.geom(g).id] = (hand.name, k)
-        self._handle_geom: dict[int, str] = {}
+                    self._finger_of_geom[m.geom(g).id] = len(self._fingers) - 1
         self._weld: dict[tuple[str, str], int] = {}
         self._grasp_body: dict[str, int] = {}
         for obj in self.objects.values():
             if not obj.handles:
                 continue
+            self._objects.append(obj.name)
             self._grasp_body[obj.name] = m.body(obj.grasp_body).id
             for handle in obj.handles.values():
                 for g in handle.geoms:
-                    self._handle_geom[m.geom(g).id] = obj.name
+                    self._handle_of_geom[m.geom(g).id] = len(self._objects) - 1
             for hand in self.hands:
                 self._weld[(hand.name, obj.name)] = m.equality(weld_name(hand.name, obj.name)).id
 
@@ -227,22 +232,27 @@ class GraspSupervisor:
         (x <= ``MAX_OUTWARD_PUSH``).
         """
         pushes: dict[tuple[str, str], dict[int, list[np.ndarray]]] = {}
+        ncon = data.ncon
+        if ncon == 0:
+            return {}
+        geoms = data.contact.geom[:ncon]
+        finger1 = self._finger_of_geom[geoms[:, 0]]
+        finger2 = self._finger_of_geom[geoms[:, 1]]
+        handle1 = self._handle_of_geom[geoms[:, 0]]
+        handle2 = self._handle_of_geom[geoms[:, 1]]
+        hits = np.flatnonzero(((finger1 >= 0) & (handle2 >= 0)) | ((finger2 >= 0) & (handle1 >= 0)))
         force = np.zeros(6)
-        for i in range(data.ncon):
-            con = data.contact[i]
-            g1, g2 = int(con.geom1), int(con.geom2)
-            if g1 in self._finger_geom and g2 in self._handle_geom:
-                finger, obj, sign = self._finger_geom[g1], self._handle_geom[g2], 1.0
-            elif g2 in self._finger_geom and g1 in self._handle_geom:
-                finger, obj, sign = self._finger_geom[g2], self._handle_geom[g1], -1.0
+        for i in hits:
+            if finger1[i] >= 0:
+                finger, obj, sign = self._fingers[finger1[i]], self._objects[handle2[i]], 1.0
             else:
-                continue
-            mujoco.mj_contactForce(self.model, data, i, force)
+                finger, obj, sign = self._fingers[finger2[i]], self._objects[handle1[i]], -1.0
+            mujoco.mj_contactForce(self.model, data, int(i), force)
             if force[0] < self.min_force_n:
                 continue
             # The contact frame's first row points from geom1 to geom2: orient it as the
             # direction in which the finger pushes the handle.
-            direction = sign * np.asarray(con.frame[:3])
+            direction = sign * np.asarray(data.contact.frame[i, :3])
             pushes.setdefault((finger[0], obj), {}).setdefault(finger[1], []).append(direction)
         result = {}
         for key, by_finger in pushes.items():
@@ -262,8 +272,11 @@ class GraspSupervisor:
         is commanded open, or no finger has pressed on the held object's handles for
         more than ``grace_steps`` steps (the hand slipped off or was pulled away).
         """
-        contacts = self.finger_contacts(data)
         changes: list[GraspEvent] = []
+        if not any(st.held is not None or self.effective_closure(name) >= CLOSING_THRESHOLD
+                   for name, st in self._hands.items()):
+            return changes  # every hand open and empty: nothing to switch
+        contacts = self.finger_contacts(data)
         for name, st in self._hands.items():
             closing = self.effective_closure(name) >= CLOSING_THRESHOLD
             if st.held is not None:

@@ -91,9 +91,11 @@ class BasketKind(ObjectKind):
         colour = (0.75, 0.55, 0.3, 1.0)
         kw = {"rgba": colour, "friction": [p.friction, 0.005, 0.0001]}
         add_box(body, f"{name}/bottom", (hl, hw, t / 2), (0, 0, t / 2), **kw)
+        # Walls stand on the bottom plate (only the plate touches the floor: 4 contacts).
+        wall_half, wall_z = (h - t) / 2, t + (h - t) / 2
         for sx in (-1, 1):
-            add_box(body, f"{name}/wall_x{sx:+d}", (t / 2, hw, h / 2),
-                    (sx * (hl - t / 2), 0, h / 2), **kw)
+            add_box(body, f"{name}/wall_x{sx:+d}", (t / 2, hw, wall_half),
+                    (sx * (hl - t / 2), 0, wall_z), **kw)
         # Side walls (+/-y) have a notch under each handle so the fingers can wrap the bar.
         notch_half, notch_bottom = p.handle_length_m / 2, p.handle_height_m - p.notch_depth_m
         radius = p.handle_diameter_m / 2
@@ -104,10 +106,10 @@ class BasketKind(ObjectKind):
             y_wall = sy * (hw - t / 2)
             for sx in (-1, 1):
                 seg_half = (hl - t - notch_half) / 2
-                add_box(body, f"{name}/wall_{side}{sx:+d}", (seg_half, t / 2, h / 2),
-                        (sx * (notch_half + seg_half), y_wall, h / 2), **kw)
-            add_box(body, f"{name}/wall_{side}_under", (notch_half, t / 2, notch_bottom / 2),
-                    (0, y_wall, notch_bottom / 2), **kw)
+                add_box(body, f"{name}/wall_{side}{sx:+d}", (seg_half, t / 2, wall_half),
+                        (sx * (notch_half + seg_half), y_wall, wall_z), **kw)
+            add_box(body, f"{name}/wall_{side}_under", (notch_half, t / 2, (notch_bottom - t) / 2),
+                    (0, y_wall, (notch_bottom + t) / 2), **kw)
             y_bar = sy * p.handle_spacing_m / 2
             bar = add_cylinder(body, f"{name}/handle_{side}", radius, bar_half,
                                (0, y_bar, p.handle_height_m), "x", rgba=(0.3, 0.2, 0.1, 1))
