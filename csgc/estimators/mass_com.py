@@ -43,7 +43,7 @@ from typing import Any
 import numpy as np
 
 from .base import DEFAULT_GRAVITY_M_S2, Estimator, EstimatorInputError, as_hand_array, finite_or_none
-from .filtering import LowPass, cross_rows, mean_rotation, project_to_rotation, rotation_angle, skew
+from .filtering import LowPass, SlidingWindow, cross_rows, mean_rotation, project_to_rotation, rotation_angle, skew
 from .registry import register
 
 
@@ -57,6 +57,8 @@ class MassComEstimator(Estimator):
             world); None: world axes.
         max_speed_m_s: quasi-static gate on the hands' midpoint speed, m/s.
         max_angular_speed_rad_s: quasi-static gate on the hands' mean angular speed, rad/s.
+        speed_window_s: the speeds are mean speeds over this time (robust to kinematic
+            noise at high rates), s.
         min_force_n: samples with a total hand force below this are ignored (not holding).
         min_samples: samples needed before ``ready``.
         observability_rel_tol: a COM direction is observable if its eigenvalue of the
@@ -71,8 +73,9 @@ class MassComEstimator(Estimator):
         self,
         gravity_m_s2: float = DEFAULT_GRAVITY_M_S2,
         R_world_axes0=None,
-        max_speed_m_s: float = 0.05,
-        max_angular_speed_rad_s: float = 0.2,
+        max_speed_m_s: float = 0.01,
+        max_angular_speed_rad_s: float = 0.03,
+        speed_window_s: float = 0.1,
         min_force_n: float = 2.0,
         min_samples: int = 20,
         observability_rel_tol: float = 1e-3,
@@ -86,6 +89,7 @@ class MassComEstimator(Estimator):
         )
         self.max_speed_m_s = float(max_speed_m_s)
         self.max_angular_speed_rad_s = float(max_angular_speed_rad_s)
+        self.speed_window_s = float(speed_window_s)
         self.min_force_n = float(min_force_n)
         self.min_samples = int(min_samples)
         self.observability_rel_tol = float(observability_rel_tol)
@@ -97,8 +101,7 @@ class MassComEstimator(Estimator):
         super().reset()
         self._R0_hands: np.ndarray | None = None
         self._F_filter = LowPass(self.regressor_filter_tau_s)
-        self._prev_o: np.ndarray | None = None
-        self._prev_R: np.ndarray | None = None
+        self._motion = SlidingWindow(12)  # hold frame origin (3) and axes (9) over speed_window_s
         self._n = 0
         self._sum_F = np.zeros(3)
         self._sum_FFt = np.zeros((3, 3))
@@ -161,12 +164,20 @@ class MassComEstimator(Estimator):
         if R_world_frame is not None:
             R_hold = np.asarray(R_world_frame, dtype=float).reshape(3, 3)
 
+        # mean speeds since the oldest sample within speed_window_s
+        self._motion.append(float(t), np.concatenate([o, R_hold.ravel()]))
+        ts = self._motion.t
+        n_old = int(np.searchsorted(ts, float(t) - self.speed_window_s, side="right")) - 1
+        if n_old > 0:
+            self._motion.pop_front(n_old)
+            ts = self._motion.t
         quasi_static = True
-        if self._prev_o is not None and dt > 0:
-            speed = float(np.linalg.norm(o - self._prev_o)) / dt
-            ang_speed = rotation_angle(R_hold @ self._prev_R.T) / dt
+        span = float(t) - float(ts[0])
+        if span > 0:
+            old = self._motion.x[0]
+            speed = float(np.linalg.norm(o - old[:3])) / span
+            ang_speed = rotation_angle(R_hold @ old[3:].reshape(3, 3).T) / span
             quasi_static = speed <= self.max_speed_m_s and ang_speed <= self.max_angular_speed_rad_s
-        self._prev_o, self._prev_R = o, R_hold
         self._last_o, self._last_R_hold = o, R_hold
 
         F = f.sum(axis=0)

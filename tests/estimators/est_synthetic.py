@@ -56,7 +56,7 @@ def carry_dataset(
     rate_hz: float = 100.0,
     include_transport: bool = True,
 ):
-    """A dual-hand hold of an object: level hold, slow pitch tilt and back, a fast transport.
+    """A dual-hand hold of an object: level hold, slow pitch tilt and back, a fast transport (sideways and up).
 
     The object frame origin is the midpoint of the two grasp points; ``com_obj_m`` is the
     COM in that frame. Forces include the object's inertia (m a), so fast phases bias a
@@ -91,7 +91,7 @@ def carry_dataset(
         x = p0.copy()
         if t >= phases_T:
             s = (t - phases_T) / max(T_transport, 1e-9)
-            x = x + Q @ np.array([0.0, 0.6 * (s - math.sin(2 * math.pi * s) / (2 * math.pi)), 0.0])
+            x = x + Q @ (np.array([0.0, 0.6, 0.3]) * (s - math.sin(2 * math.pi * s) / (2 * math.pi)))
         return x, R
 
     samples = []

@@ -54,7 +54,7 @@ def test_without_gating_the_transport_biases_the_estimate():
     data = [s for s in data if s["t"] < s["phase_T"] + 0.75]
     _, gated = run(data)
     _, ungated = run(data, max_speed_m_s=1e9, max_angular_speed_rad_s=1e9)
-    # the sideways acceleration adds m*a to the hands' force: |F|/g overestimates the mass
+    # the upward acceleration adds m*a to the hands' force: |F|/g overestimates the mass
     err_g = abs(gated["mass_kg"] - mass) / mass
     err_u = abs(ungated["mass_kg"] - mass) / mass
     assert err_g < 1e-3 and err_u > 5 * err_g
