@@ -61,6 +61,10 @@ class World:
     room: Room | None = None
     grasp_events: list[GraspEvent] = field(default_factory=list)
 
+    def __post_init__(self) -> None:
+        kinds = ((object_kind(b.kind), b) for b in self.objects.values())
+        self._before_step = [(k, b) for k, b in kinds if k.needs_before_step]
+
     @property
     def time(self) -> float:
         """Simulation time (s)."""
@@ -94,6 +98,8 @@ class World:
             self.grasp.command(self.data, hand, target)
         events: list[GraspEvent] = []
         for _ in range(int(n_substeps)):
+            for kind, built in self._before_step:
+                kind.before_step(self.model, self.data, built)
             mujoco.mj_step(self.model, self.data)
             events.extend(self.grasp.update(self.data))
         self.grasp_events.extend(events)

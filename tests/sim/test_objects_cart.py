@@ -113,3 +113,20 @@ def test_the_deck_carries_a_basket_along():
     basket_x = world.truth()["basket"]["pose_xyz_yaw"][0]
     assert cart_x - 1.0 > 0.05
     assert basket_x - 1.0 == pytest.approx(cart_x - 1.0, abs=5e-3)  # rode on the deck
+
+
+def test_turned_cart_meets_the_same_resistance_along_its_new_heading():
+    world = _cart()
+    _run(world, 0.9, torque=(0, 0, 2.0 * RESISTANCE_NM))  # turn it by about 40 deg
+    _run(world, 1.5)  # and let it stop
+    _, yaw = _planar(world)
+    assert 30.0 < yaw < 60.0
+    heading = np.array([np.cos(np.radians(yaw)), np.sin(np.radians(yaw)), 0.0])
+    force = _steady_effort(world, heading, 0.1)
+    assert force == pytest.approx(RESISTANCE_N, rel=0.02)  # a fixed box law would need ~1.4x
+    world2 = _cart()
+    _run(world2, 0.9, torque=(0, 0, 2.0 * RESISTANCE_NM))
+    _run(world2, 1.5)
+    before, _ = _planar(world2)
+    _run(world2, 1.0, force=0.97 * RESISTANCE_N * heading)
+    assert np.linalg.norm(_planar(world2)[0] - before) < 5e-4

@@ -108,6 +108,12 @@ class ObjectKind(abc.ABC):
     def settle(self, model: mujoco.MjModel, data: mujoco.MjData, built: BuiltObject) -> None:
         """Hook run once after compilation (e.g. to set solver parameters). Default: nothing."""
 
+    #: Whether :meth:`before_step` must run before every physics step.
+    needs_before_step: ClassVar[bool] = False
+
+    def before_step(self, model: mujoco.MjModel, data: mujoco.MjData, built: BuiltObject) -> None:
+        """Hook run before every physics step when ``needs_before_step``. Default: nothing."""
+
 
 # --- small helpers shared by the kinds -------------------------------------------------
 

@@ -3,15 +3,17 @@
 Kinematics and the exact resistance
 -----------------------------------
 The cart body hangs from the world by three joints, in this order: a slide along the
-cart's forward axis, a slide along its lateral axis (both axes fixed at the cart's
-initial yaw), and a hinge about the vertical axis through the deck centre. Rolling
-resistance is MuJoCo Coulomb friction on these joints (``frictionloss``, made nearly
-rigid by :func:`tight_friction_loss`): ``resistance_force_n`` (N) on each slide and
-``resistance_moment_nm`` (N m) on the hinge, with no damping. So a horizontal force on
-the cart along its (initial) forward axis moves it exactly when it exceeds
-``resistance_force_n``; a torque about the vertical turns it exactly above
-``resistance_moment_nm``. The friction law is box shaped (per axis), not a circle: a
-diagonal push meets the resistance on both axes. The cart does not touch the floor
+cart's forward axis, a slide along its lateral axis, and a hinge about the vertical
+axis through the deck centre. Rolling resistance is MuJoCo Coulomb friction on these
+joints (``frictionloss``, made nearly rigid by :func:`tight_friction_loss`):
+``resistance_force_n`` (N) on each slide and ``resistance_moment_nm`` (N m) on the
+hinge, with no damping. Before every physics step the two slide axes are turned onto
+the cart's *current* heading (:meth:`CartKind.before_step` re-expresses position and
+velocity in the new axes, so nothing moves). So a horizontal force along the cart's
+forward (or lateral) axis moves it exactly when it exceeds ``resistance_force_n``,
+whatever its heading; a torque about the vertical turns it exactly above
+``resistance_moment_nm``. The law is per axis of the cart (like wheels), not a circle:
+a push at 45 deg to the cart's axes meets the resistance on both. The cart does not touch the floor
 (wheels are visual, the lowest solid part is ``clearance_m`` above it) and has no
 vertical or tilting freedom, so a load on its deck changes nothing but the inertia.
 
@@ -136,6 +138,31 @@ class CartKind(ObjectKind):
             handles[side] = Handle(side, (bar.name,), site.name, p.handle_diameter_m)
         return BuiltObject(name=name, kind=self.kind, root_body=name, bodies=(name,),
                            handles=handles, joints=tuple(joints), params=p)
+
+    needs_before_step = True
+
+    def before_step(self, model: mujoco.MjModel, data: mujoco.MjData, built: BuiltObject) -> None:
+        """Turn the slide axes onto the cart's current heading, keeping pose and velocity.
+
+        In the body frame (the cart's initial yaw) the deck centre is at
+        ``a_f q_f + a_l q_l``; with the new axes ``(cos h, sin h)`` and
+        ``(-sin h, cos h)``, h the hinge angle, the same point and velocity are
+        re-expressed by projection.
+        """
+        fwd, lat, yaw = (model.joint(j) for j in built.joints)
+        heading = data.qpos[yaw.qposadr[0]]
+        new_f = np.array([np.cos(heading), np.sin(heading), 0.0])
+        old_f = model.jnt_axis[fwd.id]
+        if abs(new_f @ old_f - 1.0) < 1e-12:
+            return
+        new_l = np.array([-new_f[1], new_f[0], 0.0])
+        qf, ql = fwd.qposadr[0], lat.qposadr[0]
+        vf, vl = fwd.dofadr[0], lat.dofadr[0]
+        position = old_f * data.qpos[qf] + model.jnt_axis[lat.id] * data.qpos[ql]
+        velocity = old_f * data.qvel[vf] + model.jnt_axis[lat.id] * data.qvel[vl]
+        model.jnt_axis[fwd.id], model.jnt_axis[lat.id] = new_f, new_l
+        data.qpos[qf], data.qpos[ql] = position @ new_f, position @ new_l
+        data.qvel[vf], data.qvel[vl] = velocity @ new_f, velocity @ new_l
 
     def truth(self, model: mujoco.MjModel, data: mujoco.MjData, built: BuiltObject) -> dict:
         bid = model.body(built.root_body).id
