@@ -209,6 +209,11 @@ class ResistanceEstimator(Estimator):
         return self._force_fit.n
 
     @property
+    def force_ready(self) -> bool:
+        """Enough moving samples for the resistance force (the moment may still be missing)."""
+        return self._force_fit.n >= self.min_samples
+
+    @property
     def ready(self) -> bool:
         """Enough samples for the force and for the selected moment model."""
         return self._force_fit.n >= self.min_samples and self._moment_fit_used()[0] is not None

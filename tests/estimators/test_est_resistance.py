@@ -89,5 +89,5 @@ def test_coulomb_moment_needs_turning():
     data = push_dataset(7.5, 0.8, np.random.default_rng(16), moment_model="coulomb", turn_rate_amp_rad_s=0.0)
     est, e = run(data, moment_model="coulomb")
     assert e["n_turning_samples"] == 0 and e["resistance_moment_model"] is None
-    assert e["resistance_moment_nm"] is None and not est.ready
+    assert e["resistance_moment_nm"] is None and not est.ready and est.force_ready
     assert e["resistance_force_n"] == pytest.approx(7.5, rel=0.02)
