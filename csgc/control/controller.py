@@ -55,7 +55,9 @@ class ControllerConfig:
     timing: GaitTiming = GaitTiming()
     limits: StepLimits = StepLimits()
     weights: WholeBodyWeights = WholeBodyWeights()
+    zmp_hand_cutoff_hz: float = 1.0  # low-pass of the hand-wrench ZMP compensation
     hand_force_in_zmp: bool = True  # Harada term on/off (off only for comparisons)
+    payload_ramp_s: float = 1.0  # a new payload estimate is blended into the model over this
     tilt_damping_s: float = 0.1  # sole tilt per trunk angular velocity (s); 0 disables
     foot_damping_gain: float = 2.0  # ankle damping control (rad/s per m of CoP error); 0 disables
 
@@ -117,7 +119,7 @@ class ContactForceController:
         self.est = KinematicStateEstimator(
             str(desc.urdf_path), desc.joint_names, fr.trunk, fr.imu,
             {LEFT: fr.left_foot, RIGHT: fr.right_foot},
-            extra_frames=tuple(self.sensor_frames.values()))
+            extra_frames=(*self.sensor_frames.values(), fr.left_hand, fr.right_hand))
         self.admittance = {h: HandAdmittance(self.dt, self.cfg.hand_gains) for h in HANDS}
         self.modifier = FootstepModifier()
         self.inputs = ControllerInputs()
@@ -164,7 +166,10 @@ class ContactForceController:
         self.t = self.t0
         self.wb.reset(q_ref, feet[LEFT].T_world_sole())
         self.wb.set_payload(None)
-        self._payload: Payload | None = None
+        self._payload: Payload | None = None  # what the model carries now
+        self._payload_goal: Payload | None = None
+        self._payload_from: Payload | None = None
+        self._payload_alpha = 1.0
         com = self.wb.com_world()
         self.com_height = float(com[2])
         if self._gains is None or abs(self._gains.com_height_m - self.com_height) > 0.02:
@@ -182,6 +187,8 @@ class ContactForceController:
             a.reset()
         self._wrench_f = {k: np.zeros(6) for k in self.sensor_frames}
         self._alpha = 1.0 - np.exp(-2 * np.pi * self.cfg.wrench_cutoff_hz * self.dt)
+        self._comp_alpha = 1.0 - np.exp(-2 * np.pi * self.cfg.zmp_hand_cutoff_hz * self.dt)
+        self._comp_scale, self._comp_offset = 1.0, np.zeros(2)
         self.inputs = ControllerInputs()
         targets = self._targets(feet_T={s: f.T_world_sole() for s, f in feet.items()},
                                 com_xy=com[:2], disp={h: np.zeros(3) for h in HANDS})
@@ -203,11 +210,29 @@ class ContactForceController:
         if inputs.walk is not None and inputs.walk is not self._last_walk_cmd:
             self._pending_walks.append(inputs.walk)
             self._last_walk_cmd = inputs.walk
-        if inputs.payload != self._payload:
-            self.wb.set_payload(inputs.payload)
-            self.est_payload(inputs.payload)
-            self._payload = inputs.payload
+        if inputs.payload != self._payload_goal:
+            # ramp from the payload currently in the model to the new one (no COM jump)
+            self._payload_from = self._payload
+            self._payload_goal = inputs.payload
+            self._payload_alpha = 0.0
         self.inputs = inputs
+
+    def _ramp_payload(self) -> None:
+        """Blend the model's payload toward the goal over ``payload_ramp_s``."""
+        if self._payload_alpha >= 1.0:
+            return
+        self._payload_alpha = min(1.0, self._payload_alpha + self.dt / self.cfg.payload_ramp_s)
+        a = self._payload_alpha
+        m0 = self._payload_from.mass_kg if self._payload_from is not None else 0.0
+        goal = self._payload_goal
+        m1 = goal.mass_kg if goal is not None else 0.0
+        com = (goal.com_in_hands_frame if goal is not None else
+               self._payload_from.com_in_hands_frame if self._payload_from is not None else (0, 0, 0))
+        mass = (1 - a) * m0 + a * m1
+        payload = Payload(mass, tuple(com)) if mass > 0 else None
+        self.wb.set_payload(payload)
+        self.est_payload(payload)
+        self._payload = payload
 
     def est_payload(self, payload: Payload | None) -> None:
         """The estimator's model carries the same payload (measured COM includes it)."""
@@ -328,6 +353,7 @@ class ContactForceController:
         t = self.t0 + self.k * self.dt
         self.t = t
         cfg = self.cfg
+        self._ramp_payload()
         # ---- walking schedule
         if self.schedule is None and self._pending_walks:
             self._start_walk(self._pending_walks.pop(0), t)
@@ -360,8 +386,12 @@ class ContactForceController:
             wrench_world[key] = ww
         # ---- hand admittance
         disp = {}
+        # the payload in the model weighs on the hands: expected, not a force error
+        w_share = np.zeros(3)
+        if self._payload is not None:
+            w_share[2] = -0.5 * self._payload.mass_kg * GRAVITY
         for h in HANDS:
-            f_ref = np.asarray(self.inputs.hand_forces_ref.get(h, np.zeros(3)), dtype=float)
+            f_ref = np.asarray(self.inputs.hand_forces_ref.get(h, np.zeros(3)), dtype=float) + w_share
             disp[h] = self.admittance[h].update(self._wrench_f[h][:3], f_ref)
         if sch is not None and self.inputs.follow_hands:
             self._absorb_walk_frame_shift(t)
@@ -371,19 +401,28 @@ class ContactForceController:
         zmp_now, zmp_future = self._zmp_horizon(t)
         comp = HandForceZmpCompensation()
         if cfg.hand_force_in_zmp:
+            # forces at the grasp points (where the object acts), without the wrist
+            # torques: with two hands on one object the torques mostly carry the grasp's
+            # internal moments, which cancel in reality but not in a noisy measurement
             pts, fs, ts = [], [], []
             for h in HANDS:
-                pts.append(est.frames[self.sensor_frames[h]][:3, 3])
+                pts.append(est.frames[self.frames[h]][:3, 3])
                 fs.append(self._wrench_f[h][:3])
-                ts.append(self._wrench_f[h][3:])
+                ts.append(np.zeros(3))
             if self._payload is not None and self._payload.mass_kg > 0:
                 # the payload is in the model: remove its modelled weight from the hand terms
                 c_p = self._payload_com_world()
                 pts.append(c_p)
                 fs.append(np.array([0.0, 0.0, self._payload.mass_kg * GRAVITY]))
                 ts.append(np.zeros(3))
-            comp = HandForceZmpCompensation.from_hand_forces(mass, np.array(pts), np.array(fs),
-                                                            np.array(ts))
+            raw = HandForceZmpCompensation.from_hand_forces(mass, np.array(pts), np.array(fs),
+                                                           np.array(ts))
+            # the preview holds the hand wrenches constant over its horizon: feed it their
+            # slow part only (a fast loop through the COM and the arms could otherwise ring)
+            b = self._comp_alpha
+            self._comp_scale += b * (raw.scale - self._comp_scale)
+            self._comp_offset += b * (raw.offset - self._comp_offset)
+            comp = HandForceZmpCompensation(self._comp_scale, self._comp_offset.copy())
         self.preview.step(comp.apply(zmp_now), comp.apply(zmp_future))
         com_ref = self.preview.com
         # ---- stabilizer

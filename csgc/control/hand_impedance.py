@@ -35,8 +35,8 @@ class ImpedanceGains:
     """
 
     stiffness_n_per_m: tuple[float, float, float] = (1000.0, 1000.0, 1000.0)
-    damping_ratio: float = 1.0
-    virtual_mass_kg: float = 2.0
+    damping_ratio: float = 1.2
+    virtual_mass_kg: float = 8.0
     max_displacement_m: float = 0.15
 
     @staticmethod

@@ -57,7 +57,9 @@ class ControllerInputs:
 
     Attributes:
         hand_targets: hand name -> :class:`HandTarget` (None: the standing hand poses).
-        hand_forces_ref: hand name -> (3,) reference force on the hand (N, world).
+        hand_forces_ref: hand name -> (3,) reference force on the hand (N, world), beyond
+            the payload's weight (the controller adds half the modelled payload weight to
+            each hand's reference).
         hand_gains: hand name -> :class:`ImpedanceGains`.
         walk: a new :class:`WalkCommand` (started when the previous walk ends).
         payload: mass properties of the carried object, or None.
