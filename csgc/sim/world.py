@@ -152,10 +152,10 @@ class World:
         return np.concatenate([-f - rot.T @ weight, -t - rot.T @ np.cross(lever, weight)])
 
     def finger_positions(self, hand: str) -> np.ndarray:
-        """Finger joint positions of a hand (its encoders; rad or m)."""
-        return np.array([self.data.qpos[self.model.joint(self.model.actuator(f.actuator)
-                                                         .trnid[0]).qposadr[0]]
-                         for f in self.hands[hand].fingers])
+        """Finger joint positions of a hand (rad or m), as its encoders read them."""
+        m = self.model
+        joints = [m.actuator(f.actuator).trnid[0] for f in self.hands[hand].fingers]
+        return np.array([self.data.qpos[m.jnt_qposadr[j]] for j in joints])
 
 
 def build_world(
@@ -174,7 +174,7 @@ def build_world(
     """Build and compile the world.
 
     ``objects``: the task file's objects by name (``csgc.spec.models`` objects), or a
-    whole ``TaskFile`` (its ``objects`` and ``room`` are used). ``robot_desc``: a
+    whole ``TaskFile`` or ``LoadedTaskFile`` (its ``objects`` and ``room`` are used). ``robot_desc``: a
     ``csgc.robots.RobotDescription``, a robot name, or None (objects only).
     ``base_xyz``/``base_yaw`` (m, rad): the robot's initial trunk position and heading
     (default: standing height at the origin); the robot is then stood on the floor in
@@ -183,6 +183,8 @@ def build_world(
     sensor read, or None. ``probe_hands``: mocap test hands to add. ``obstacle_slots``:
     hidden boxes the ``obstacle`` fault can move in.
     """
+    if hasattr(objects, "model") and hasattr(objects.model, "tasks"):  # a LoadedTaskFile
+        objects = objects.model
     if hasattr(objects, "objects") and hasattr(objects, "tasks"):  # a whole TaskFile
         if room is None:
             room = objects.room
