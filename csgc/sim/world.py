@@ -179,8 +179,8 @@ def build_world(
     ``base_xyz``/``base_yaw`` (m, rad): the robot's initial trunk position and heading
     (default: standing height at the origin); the robot is then stood on the floor in
     its standing posture. ``room``: a :class:`Room`, a ``csgc.spec.models.Room`` or None
-    (open floor, no walls). ``noise``: a ``csgc.sim.noise.SensorNoise`` for every
-    sensor read, or None. ``probe_hands``: mocap test hands to add. ``obstacle_slots``:
+    (open floor, no walls). ``noise``: a ``csgc.sim.noise.NoiseConfig`` (seeded with
+    ``seed``) or a ready ``SensorNoise``, applied to every sensor read; None: exact. ``probe_hands``: mocap test hands to add. ``obstacle_slots``:
     hidden boxes the ``obstacle`` fault can move in.
     """
     if hasattr(objects, "model") and hasattr(objects.model, "tasks"):  # a LoadedTaskFile
@@ -191,6 +191,10 @@ def build_world(
         objects = objects.objects
     if room is not None and not isinstance(room, Room):
         room = Room.from_spec(room)
+    if noise is not None and not hasattr(noise, "apply"):  # a NoiseConfig: seed it here
+        from csgc.sim.noise import SensorNoise
+
+        noise = SensorNoise(noise, seed)
 
     spec = mujoco.MjSpec()
     spec.modelname = "csgc_world"

@@ -115,3 +115,18 @@ def test_sensor_dropout_on_a_wrist_sensor_holds_its_last_value():
     world.step(q0, n_substeps=100)
     assert abs(world.sensors().wrench["right_hand"][:3]).max() > 10.0
     assert faults.sensor_noise(world, "left_hand_fingers", 0.01)["channel"] == "hand_q:left_hand"
+
+
+def test_seeded_sensor_noise_is_reproducible_and_off_by_default():
+    from csgc.sim.noise import NoiseConfig
+
+    config = NoiseConfig(force_std=0.5, q_std=1e-3)
+    readings = []
+    for seed in (4, 4, 5):
+        world = build_world({"bar": SimpleNamespace(kind="test-bar")}, "hrp2box",
+                            noise=config, seed=seed)
+        readings.append(world.sensors().wrench["left_foot"])
+    assert np.array_equal(readings[0], readings[1])
+    assert not np.array_equal(readings[0], readings[2])
+    exact = _bar_world()
+    assert np.array_equal(exact.sensors().q, exact.sensors().q)
