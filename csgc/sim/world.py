@@ -59,7 +59,6 @@ class World:
     noise: Any = None
     sensor_faults: SensorFaults = field(default_factory=lambda: SensorFaults(0))
     room: Room | None = None
-    grasp_events: list[GraspEvent] = field(default_factory=list)
 
     def __post_init__(self) -> None:
         kinds = ((object_kind(b.kind), b) for b in self.objects.values())
@@ -102,8 +101,12 @@ class World:
                 kind.before_step(self.model, self.data, built)
             mujoco.mj_step(self.model, self.data)
             events.extend(self.grasp.update(self.data))
-        self.grasp_events.extend(events)
         return events
+
+    @property
+    def grasp_events(self) -> list[GraspEvent]:
+        """Every firm-grasp change since the world was built (simulator-side, for logs)."""
+        return self.grasp.events
 
     def sensors(self):
         """The robot's sensor readings now (with the configured noise and sensor faults)."""
