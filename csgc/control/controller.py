@@ -57,6 +57,8 @@ class ControllerConfig:
     weights: WholeBodyWeights = WholeBodyWeights()
     zmp_hand_cutoff_hz: float = 1.0  # low-pass of the hand-wrench ZMP compensation
     hand_force_in_zmp: bool = True  # Harada term on/off (off only for comparisons)
+    servo_sag_compensation: bool = True  # add gravity torque / kp to the servo targets
+    max_sag_compensation_rad: float = 0.08
     payload_ramp_s: float = 1.0  # a new payload estimate is blended into the model over this
     tilt_damping_s: float = 0.1  # sole tilt per trunk angular velocity (s); 0 disables
     foot_damping_gain: float = 2.0  # ankle damping control (rad/s per m of CoP error); 0 disables
@@ -120,6 +122,7 @@ class ContactForceController:
             str(desc.urdf_path), desc.joint_names, fr.trunk, fr.imu,
             {LEFT: fr.left_foot, RIGHT: fr.right_foot},
             extra_frames=(*self.sensor_frames.values(), fr.left_hand, fr.right_hand))
+        self._kp = np.array([desc.gains_for(j).kp for j in desc.joint_names])
         self.admittance = {h: HandAdmittance(self.dt, self.cfg.hand_gains) for h in HANDS}
         self.modifier = FootstepModifier()
         self.inputs = ControllerInputs()
@@ -138,7 +141,9 @@ class ContactForceController:
         does not jump by the servos' static deflection.
         """
         q = np.asarray(frame.q, dtype=float)
-        q_ref = q if q_servo is None else np.asarray(q_servo, dtype=float)
+        # with sag compensation the reference is the measured posture (the servo targets
+        # then come back as reference + deflection); without, the current servo targets
+        q_ref = q if (q_servo is None or self.cfg.servo_sag_compensation) else np.asarray(q_servo, dtype=float)
         probe = self.est.update(q, frame.imu_quat_wxyz, 0.0, {LEFT: np.zeros(3)}, {LEFT: 1.0})
         Tl, Tr = probe.frames[self.frames["left_foot"]], probe.frames[self.frames["right_foot"]]
         W = walk_frame(Tl, Tr)
@@ -401,20 +406,19 @@ class ContactForceController:
         zmp_now, zmp_future = self._zmp_horizon(t)
         comp = HandForceZmpCompensation()
         if cfg.hand_force_in_zmp:
-            # forces at the grasp points (where the object acts), without the wrist
-            # torques: with two hands on one object the torques mostly carry the grasp's
-            # internal moments, which cancel in reality but not in a noisy measurement
-            pts, fs, ts = [], [], []
-            for h in HANDS:
-                pts.append(est.frames[self.frames[h]][:3, 3])
-                fs.append(self._wrench_f[h][:3])
-                ts.append(np.zeros(3))
+            # Forces only, at the grasp points (where the object acts). Wrist torques are
+            # left out: with two hands on one object they mostly carry the grasp's internal
+            # moments, which cancel physically but not in the measurement.
             if self._payload is not None and self._payload.mass_kg > 0:
-                # the payload is in the model: remove its modelled weight from the hand terms
-                c_p = self._payload_com_world()
-                pts.append(c_p)
-                fs.append(np.array([0.0, 0.0, self._payload.mass_kg * GRAVITY]))
-                ts.append(np.zeros(3))
+                # the payload is in the model: only the residual net force (measured minus
+                # modelled weight) acts beyond it, applied at the payload's COM
+                residual = self._wrench_f["left_hand"][:3] + self._wrench_f["right_hand"][:3]
+                residual = residual + np.array([0.0, 0.0, self._payload.mass_kg * GRAVITY])
+                pts, fs = [self._payload_com_world()], [residual]
+            else:
+                pts = [est.frames[self.frames[h]][:3, 3] for h in HANDS]
+                fs = [self._wrench_f[h][:3] for h in HANDS]
+            ts = [np.zeros(3) for _ in pts]
             raw = HandForceZmpCompensation.from_hand_forces(mass, np.array(pts), np.array(fs),
                                                            np.array(ts))
             # the preview holds the hand wrenches constant over its horizon: feed it their
@@ -464,7 +468,19 @@ class ContactForceController:
                 feet_T[s_] = TiltDamper.tilt_sole(feet_T[s_], tilt_fd, 1.0)
         # ---- whole body
         targets = self._targets(feet_T, com_cmd, disp, com_ref)
-        self.q_cmd = self.wb.solve(targets, t)
+        self.q_ref = self.wb.solve(targets, t)
+        # ---- servo targets: the reference plus the servos' static deflection under gravity
+        self.q_cmd = self.q_ref
+        if cfg.servo_sag_compensation:
+            loads = {s_: (max(fz[s_], 0.0) if s_ != swing else 0.0) for s_ in (LEFT, RIGHT)}
+            tot = loads[LEFT] + loads[RIGHT]
+            if tot < cfg.contact_force_n:
+                loads = {s_: (0.0 if s_ == swing else 1.0) for s_ in (LEFT, RIGHT)}
+                tot = sum(loads.values())
+            shares = {self.frames[FEET[s_]]: loads[s_] / tot for s_ in (LEFT, RIGHT)}
+            sag = self.wb.gravity_torques(shares) / self._kp
+            self.q_cmd = self.q_ref + np.clip(sag, -cfg.max_sag_compensation_rad,
+                                              cfg.max_sag_compensation_rad)
         # ---- end of walk
         if sch is not None and sch.finished(t):
             self.feet = sch.final_feet

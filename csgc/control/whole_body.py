@@ -68,6 +68,7 @@ class WholeBodySolver:
         self.joint_names = tuple(joint_names)
         self.robot = placo.HumanoidRobot(str(urdf_path))
         self._q_idx = np.array([self.robot.get_joint_offset(j) for j in self.joint_names])
+        self._v_idx = np.array([self.robot.get_joint_v_offset(j) for j in self.joint_names])
         self.posture = dict(posture)
         self.t = 0.0
         r = self.robot
@@ -128,6 +129,20 @@ class WholeBodySolver:
 
     def com_world(self) -> np.ndarray:
         return np.array(self.robot.com_world())
+
+    def gravity_torques(self, support_weights: dict[str, float]) -> np.ndarray:
+        """Joint torques (N m, servo order) holding the reference posture against gravity.
+
+        ``support_weights``: sole frame name -> share of the weight it carries (sums to 1).
+        A convex combination of the single-support static equilibria is itself a static
+        equilibrium, so double support is the weighted sum. The payload in the model is
+        included.
+        """
+        tau = np.zeros(len(self.joint_names))
+        for frame, w in support_weights.items():
+            if w > 0:
+                tau += w * self.robot.static_gravity_compensation_torques(frame)[self._v_idx]
+        return tau
 
     # ------------------------------------------------------------------ solve
     def task_errors(self) -> dict[str, float]:
