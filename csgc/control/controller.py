@@ -59,6 +59,10 @@ class ControllerConfig:
     hand_force_in_zmp: bool = True  # Harada term on/off (off only for comparisons)
     servo_sag_compensation: bool = True  # add gravity torque / kp to the servo targets
     max_sag_compensation_rad: float = 0.08
+    imu_heading: bool = False  # base heading from the IMU (else from the reference)
+    landing_correction: bool = False  # re-anchor the feet on their measured poses at landing
+    max_landing_correction: tuple[float, float] = (0.01, 0.03)  # landed-foot residual clip (m, rad)
+    max_heading_correction_rad: float = 0.15
     payload_ramp_s: float = 1.0  # a new payload estimate is blended into the model over this
     tilt_damping_s: float = 0.1  # sole tilt per trunk angular velocity (s); 0 disables
     foot_damping_gain: float = 2.0  # ankle damping control (rad/s per m of CoP error); 0 disables
@@ -147,6 +151,10 @@ class ContactForceController:
         probe = self.est.update(q, frame.imu_quat_wxyz, 0.0, {LEFT: np.zeros(3)}, {LEFT: 1.0})
         Tl, Tr = probe.frames[self.frames["left_foot"]], probe.frames[self.frames["right_foot"]]
         W = walk_frame(Tl, Tr)
+        # the IMU heading in the controller's world: the probe frame has the trunk at yaw 0
+        from csgc.control.state_estimation import quat_wxyz_to_matrix
+        imu_trunk_yaw = yaw_of(quat_wxyz_to_matrix(frame.imu_quat_wxyz) @ self.est.R_imu_trunk)
+        self.est.yaw_offset = float(start_pose[2]) - yaw_of(W[:3, :3]) - imu_trunk_yaw
         S = np.eye(4)
         S[:3, :3] = rot_z(start_pose[2])
         S[:2, 3] = start_pose[:2]
@@ -166,6 +174,9 @@ class ContactForceController:
         self._pending_walks: list[WalkCommand] = []
         self._last_walk_cmd = None
         self._hand_shift_prev = {h: np.zeros(3) for h in HANDS}
+        self._landed_now = False
+        self._last_phase = None
+        self.landing_corrections: list[tuple] = []
         self.t0 = float(frame.t)
         self.k = 0
         self.t = self.t0
@@ -367,6 +378,8 @@ class ContactForceController:
             feet_T, swing = sch.feet_at(t)
             placed = sch.planar_feet_at(t)
             phase = sch.phase_at(t)
+            self._landed_now = (self._last_phase is not None and phase is not self._last_phase
+                                and phase.swing is None and self._last_phase.swing is not None)
             if self.inputs.follow_hands and phase is not self._last_phase and phase.swing is None:
                 self._modify_footsteps(t)
                 feet_T, swing = sch.feet_at(t)
@@ -374,13 +387,19 @@ class ContactForceController:
         else:
             feet_T = {s: f.T_world_sole() for s, f in self.feet.items()}
             swing, placed = None, self.feet
+            self._landed_now = False
         # ---- estimation (encoders + IMU + odometry on the placed feet)
         w = frame.wrench
         fz = {LEFT: float(w["left_foot"][2]), RIGHT: float(w["right_foot"][2])}
         anchors = {s: np.array([placed[s].x, placed[s].y, 0.0]) for s in (LEFT, RIGHT) if s != swing}
         weights = {s: max(fz[s], 0.0) for s in anchors}
         yaw_ref = yaw_of(walk_frame(feet_T[LEFT], feet_T[RIGHT])[:3, :3])
-        est = self.est.update(frame.q, frame.imu_quat_wxyz, yaw_ref, anchors, weights)
+        est = self.est.update(frame.q, frame.imu_quat_wxyz, None if cfg.imu_heading else yaw_ref,
+                              anchors, weights)
+        if sch is not None and cfg.landing_correction and cfg.imu_heading and self._landed_now:
+            self._correct_landing(t, est)
+            feet_T, swing = sch.feet_at(t)
+            placed = sch.planar_feet_at(t)
         # ---- wrenches to the world, filtered
         wrench_world = {}
         for key, fname in self.sensor_frames.items():
@@ -410,11 +429,10 @@ class ContactForceController:
             # left out: with two hands on one object they mostly carry the grasp's internal
             # moments, which cancel physically but not in the measurement.
             if self._payload is not None and self._payload.mass_kg > 0:
-                # the payload is in the model: only the residual net force (measured minus
-                # modelled weight) acts beyond it, applied at the payload's COM
-                residual = self._wrench_f["left_hand"][:3] + self._wrench_f["right_hand"][:3]
-                residual = residual + np.array([0.0, 0.0, self._payload.mass_kg * GRAVITY])
-                pts, fs = [self._payload_com_world()], [residual]
+                # The payload is in the model: its weight and inertia are the model's. The
+                # measured residual (net force minus the modelled weight) is mostly the
+                # object's inertia again, so it is not added a second time.
+                pts, fs = [self._payload_com_world()], [np.zeros(3)]
             else:
                 pts = [est.frames[self.frames[h]][:3, 3] for h in HANDS]
                 fs = [self._wrench_f[h][:3] for h in HANDS]
@@ -472,12 +490,15 @@ class ContactForceController:
         # ---- servo targets: the reference plus the servos' static deflection under gravity
         self.q_cmd = self.q_ref
         if cfg.servo_sag_compensation:
-            loads = {s_: (max(fz[s_], 0.0) if s_ != swing else 0.0) for s_ in (LEFT, RIGHT)}
-            tot = loads[LEFT] + loads[RIGHT]
-            if tot < cfg.contact_force_n:
-                loads = {s_: (0.0 if s_ == swing else 1.0) for s_ in (LEFT, RIGHT)}
-                tot = sum(loads.values())
-            shares = {self.frames[FEET[s_]]: loads[s_] / tot for s_ in (LEFT, RIGHT)}
+            # load shares from the reference ZMP between the soles (open loop: shares from
+            # the measured forces would close a fast loop through the servos)
+            if swing is not None:
+                share_left = 0.0 if swing == LEFT else 1.0
+            else:
+                pl, pr = feet_T[LEFT][:2, 3], feet_T[RIGHT][:2, 3]
+                d = pl - pr
+                share_left = float(np.clip(np.dot(zmp_now - pr, d) / max(np.dot(d, d), 1e-9), 0, 1))
+            shares = {self.frames["left_foot"]: share_left, self.frames["right_foot"]: 1 - share_left}
             sag = self.wb.gravity_torques(shares) / self._kp
             self.q_cmd = self.q_ref + np.clip(sag, -cfg.max_sag_compensation_rad,
                                               cfg.max_sag_compensation_rad)
@@ -496,6 +517,56 @@ class ContactForceController:
         st.hand_displacement = disp
         st.zmp_compensation = comp.offset
         return self.q_cmd
+
+    def _correct_landing(self, t: float, est) -> None:
+        """At a landing, put both feet of the plan where they are measured.
+
+        The stance foot keeps its position (odometry assumes it did not slide) but takes
+        its measured heading (IMU + kinematics); the landed foot takes its measured pose.
+        The COM reference turns with the stance foot. The footsteps to come stay where
+        they are in the world, so the walk steers back onto its path.
+        """
+        sch = self.schedule
+        ph = sch.phase_at(t)
+        if ph.step_index < 0:
+            return
+        landed = sch.steps[ph.step_index]
+        stance_side = RIGHT if landed.side == LEFT else LEFT
+        placed = sch.planar_feet_at(t)
+        P_s = placed[stance_side]
+        max_d, max_yaw = self.cfg.max_landing_correction
+        T_s = est.frames[self.frames[FEET[stance_side]]]
+        max_h = self.cfg.max_heading_correction_rad
+        dyaw = float(np.clip(wrap_angle(yaw_of(T_s[:3, :3]) - P_s.yaw), -max_h, max_h))
+        # rigid part: the whole body turned by dyaw about the stance foot
+        C = np.eye(4)
+        C[:3, :3] = rot_z(dyaw)
+        C[:2, 3] = P_s.xy - C[:2, :2] @ P_s.xy
+        landed_rigid = C @ landed.T_world_sole()
+        # residual of the landed foot beyond the rigid turn (tracking errors), small
+        T_l = est.frames[self.frames[FEET[landed.side]]]
+        d_l = np.clip(T_l[:2, 3] - landed_rigid[:2, 3], -max_d, max_d)
+        dyaw_l = float(np.clip(wrap_angle(yaw_of(T_l[:3, :3]) - yaw_of(landed_rigid[:3, :3])),
+                               -max_yaw, max_yaw))
+        new = {
+            stance_side: Footstep(stance_side, P_s.x, P_s.y, wrap_angle(P_s.yaw + dyaw)),
+            landed.side: Footstep(landed.side, float(landed_rigid[0, 3] + d_l[0]),
+                                  float(landed_rigid[1, 3] + d_l[1]),
+                                  wrap_angle(yaw_of(landed_rigid[:3, :3]) + dyaw_l)),
+        }
+        # the reference configuration turns rigidly too, so the IK does not have to move
+        self.wb.transform_base(C)
+        sch.correct_placements(t, new)
+        self._schedule_orig.correct_placements(t, new)
+        # the COM reference turns with the body about the stance foot
+        R = rot_z(dyaw)[:2, :2]
+        x = self.preview._x
+        x[0] = R @ (x[0] - P_s.xy) + P_s.xy
+        x[1] = R @ x[1]
+        x[2] = R @ x[2]
+        n = int(np.ceil((sch.t_end - self._zmp_grid_t0) / self.dt)) + self._gains.horizon + 2
+        self._zmp_grid = sch.zmp_reference(self._zmp_grid_t0 + self.dt * np.arange(n))
+        self.landing_corrections.append((t, dyaw, *d_l, dyaw_l))
 
     def _payload_com_world(self) -> np.ndarray:
         from csgc.control.payload import T_world_hands_frame

@@ -82,15 +82,17 @@ class KinematicStateEstimator:
         T_trunk_imu = np.linalg.inv(self.robot.get_T_world_frame(trunk_frame)) @ \
             self.robot.get_T_world_frame(imu_frame)
         self.R_imu_trunk = T_trunk_imu[:3, :3].T
+        self.yaw_offset = 0.0  # controller world heading minus the IMU's heading (rad)
 
-    def update(self, q_joints: np.ndarray, imu_quat_wxyz: np.ndarray, yaw_ref: float,
+    def update(self, q_joints: np.ndarray, imu_quat_wxyz: np.ndarray, yaw_ref: float | None,
                foot_anchors: dict[str, np.ndarray], foot_weights: dict[str, float]) -> EstimatedState:
         """Estimate the configuration.
 
         Args:
             q_joints: encoder angles (rad) in ``joint_names`` order.
             imu_quat_wxyz: IMU orientation in the world (w, x, y, z).
-            yaw_ref: the controller's reference trunk heading (rad).
+            yaw_ref: the controller's reference trunk heading (rad), used instead of the
+                IMU's heading; None keeps the IMU heading (plus ``yaw_offset``).
             foot_anchors: side -> (3,) sole position where the controller placed that foot.
             foot_weights: side -> weight (e.g. measured normal force, N); feet with weight
                 0 are ignored; all zero falls back to equal weights.
@@ -98,7 +100,11 @@ class KinematicStateEstimator:
         r = self.robot
         q = r.state.q
         q[self._q_idx] = q_joints
-        R_world_trunk = replace_yaw(quat_wxyz_to_matrix(imu_quat_wxyz) @ self.R_imu_trunk, yaw_ref)
+        R_imu = quat_wxyz_to_matrix(imu_quat_wxyz) @ self.R_imu_trunk
+        if yaw_ref is None:
+            R_world_trunk = rot_z(self.yaw_offset) @ R_imu
+        else:
+            R_world_trunk = replace_yaw(R_imu, yaw_ref)
         T = np.eye(4)
         T[:3, :3] = R_world_trunk
         q[:3] = 0.0

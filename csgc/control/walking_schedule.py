@@ -119,6 +119,25 @@ class WalkingSchedule:
         self.steps = self.steps[:first] + list(new_steps)
         self._build()
 
+    def correct_placements(self, t_now: float, placed: dict[str, Footstep]) -> None:
+        """Replace where the feet on the ground at ``t_now`` were placed (measured poses).
+
+        Each side's latest placement (its last step landed by ``t_now``, or its start pose)
+        becomes ``placed[side]``; the footsteps to come are unchanged (world-fixed), so the
+        walk steers back to its plan.
+        """
+        latest: dict[str, int | None] = {side: None for side in placed}
+        for ph in self.phases:
+            if ph.swing in latest and ph.t_end <= t_now:
+                latest[ph.swing] = ph.step_index
+        for side, fs in placed.items():
+            i = latest[side]
+            if i is None:
+                self.start_feet[side] = fs
+            else:
+                self.steps[i] = fs
+        self._build()
+
     def first_future_step(self, t_now: float) -> int | None:
         """Index of the first footstep whose swing has not started at ``t_now``."""
         for ph in self.phases:

@@ -113,6 +113,12 @@ class WholeBodySolver:
         r.set_T_world_frame(self.frames["left_foot"], T_world_left_foot)
         r.update_kinematics()
 
+    def transform_base(self, C_world: np.ndarray) -> None:
+        """Move the reference configuration rigidly: ``T_world_base <- C @ T_world_base``."""
+        r = self.robot
+        r.set_T_world_fbase(C_world @ np.array(r.get_T_world_fbase()))
+        r.update_kinematics()
+
     def set_payload(self, payload: Payload | None) -> None:
         self.payload.attach(payload)
         self.robot.update_kinematics()
