@@ -41,6 +41,8 @@ class PhaseContext:
         phase_t0: sim time the current phase was entered (s).
         memory: task-scoped scratch space shared between phases.
         estimates: estimates published so far (summary keys, e.g. ``mass_kg``).
+        beliefs: the robot's belief of every object's pose, by name
+            (:class:`csgc.strategies.kinds.base.ObjectBelief`), shared by all tasks.
     """
 
     task: TaskPlan
@@ -54,6 +56,7 @@ class PhaseContext:
     phase: PhasePlan | None = None
     phase_t0: float = 0.0
     memory: dict[str, Any] = field(default_factory=dict)
+    beliefs: dict[str, Any] = field(default_factory=dict)
     estimates: dict[str, Any] = field(default_factory=dict)
     _estimators: dict[str, Any] = field(default_factory=dict)
 

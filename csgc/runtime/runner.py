@@ -117,6 +117,10 @@ class Runner:
                                     {t.name: (t.object, _grasping_hands(t)) for t in plan.tasks},
                                     self._emit)
         self.progress = Progress(n_tasks=len(self._selected_tasks()))
+        from csgc.strategies.kinds import ObjectBelief
+
+        self.beliefs = {name: ObjectBelief.from_model(obj.known_model())
+                        for name, obj in loaded_model.objects.items()}
         self.results: list[TaskResult] = []
         self.task_estimates: dict[str, dict] = {}
         self.fell = False
@@ -183,8 +187,10 @@ class Runner:
         objects = {name: self.model.objects[name].known_model() for name in self.model.objects}
         objective = next(t for t in self.model.tasks if t.name == task.name).objective
         ctx = PhaseContext(task=task, robot=self.robot, controller=self.controller,
-                           objects=objects, objective=objective, emit=self._emit)
+                           objects=objects, objective=objective, emit=self._emit,
+                           beliefs=self.beliefs)
         ctx.t, ctx.frame = self.world.time, self.world.sensors()
+        self._ctx = ctx
         executor = TaskExecutor(task, self._make_strategy, ctx, self._emit, self.opts.limits,
                                 fell=lambda: self._check_fall(ctx.frame))
         executor.start(ctx.t)
@@ -195,8 +201,9 @@ class Runner:
             result = executor.tick(ctx.t)
             q = self.controller.step(ctx.frame)
             events = self.world.step(q, self.controller.finger_targets(), self.substeps)
-            for ev in events:
-                self._emit(self.world.time, "grasp_" + ev.kind, **ev.as_dict())
+            for ev in events:  # simulator-side firm-grasp switches, for the log only
+                info = ev.as_dict()
+                self._emit(info.pop("t"), "sim_grasp", **info)
             self._log_sample(ctx, task)
             self._report_progress(executor.current_phase or "")
             self._sync_viewer()

@@ -25,8 +25,9 @@ import numpy as np
 
 BAR_STANDOFF_CART_M = 0.05
 """The cart's push bar axis lies this far behind the deck's -x end (m)."""
-GRIP_INSET_M = 0.1
-"""Cart grips sit (handle_width - inset)/2 off the centre line (m)."""
+GRIP_INSET_M = 0.2
+"""Cart grips sit (handle_width - inset)/2 off the centre line (m): the hands keep clear
+of the posts at the bar's ends."""
 SHELF_BAR_STANDOFF_M = 0.06
 """The shelf's vertical grip bars stand this far in front of its front face (m)."""
 SHELF_BAR_INSET_M = 0.06

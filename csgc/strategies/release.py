@@ -1,17 +1,23 @@
 """Release strategies: ``dbl-*->sep`` (OR contacts disappear) and ``sep2-manip``
 (the releasing half of the sep phases).
 
-``dbl-f->sep`` opens the hands and retracts them until the wrist forces vanish
-(``released``). ``sep2-manip`` retreats to the key posture and decides where the graph
-goes next: ``done`` when the task objective is met, ``retry`` to re-reach and re-grasp
-after an error (recovery heuristic), ``switch`` to the next primitive by priority
-(multi-primitive heuristic, e.g. after ``tumbling``).
+``dbl-f->sep`` opens the hands, waits for the fingers to open, and draws the hands back
+along their approach axis (``released``). ``sep2-manip`` brings the arms back to the
+standing posture and decides where the graph goes next: ``done`` when the task ended
+normally, ``retry`` to re-reach and re-grasp after an error (recovery heuristic),
+``switch`` to the next primitive by priority after an error that re-trying cannot fix
+(``tumbling``, multi-primitive heuristic).
 """
 
 from __future__ import annotations
 
 from csgc.strategies.base import ManipulationStrategy, PhasePattern
 from csgc.strategies.registry import register_strategy
+
+OPEN_WAIT_S = 0.5
+RETREAT_M = 0.10
+SWITCH_REASONS = frozenset({"tumbling"})
+"""Errors answered by switching primitive rather than re-trying the same one."""
 
 
 @register_strategy
@@ -27,6 +33,35 @@ class Release(ManipulationStrategy):
     )
     outcomes = frozenset({"released"})
     estimators = ()
+    implemented = True
+
+    def enter(self, ctx) -> None:
+        from csgc.strategies import motion
+
+        self.hands = motion.hands_of(ctx)
+        update = {"hand_forces_ref": {}, "follow_hands": False}
+        motion.update_inputs(ctx, **update)
+        motion.set_fingers(ctx, self.hands, closed=False)
+        self.motion = motion.HandMotion()
+        self.stage, self.t_stage = "open", ctx.t
+        ctx.memory.pop("grasp", None)
+
+    def tick(self, ctx) -> str | None:
+        from csgc.strategies import motion
+
+        self.motion.tick(ctx)
+        if self.stage == "open":
+            if ctx.t - self.t_stage < OPEN_WAIT_S:
+                return None
+            goals = {}
+            for h in self.hands:
+                T = motion.reference_hand(ctx, h).copy()
+                T[:3, 3] -= RETREAT_M * T[:3, 0]
+                goals[h] = T
+            self.motion.move(ctx, goals, speed_mps=0.1)
+            self.stage = "back"
+            return None
+        return "released" if self.motion.done(ctx) else None
 
 
 @register_strategy
@@ -37,3 +72,28 @@ class Retreat(ManipulationStrategy):
     serves = (PhasePattern("sep-manip", role="release"),)
     outcomes = frozenset({"done", "retry", "switch"})
     estimators = ()
+    implemented = True
+
+    def enter(self, ctx) -> None:
+        from csgc.strategies import motion
+
+        self.hands = motion.hands_of(ctx)
+        motion.update_inputs(ctx, payload=None)
+        self.motion = motion.HandMotion()
+        self.motion.move(ctx, {h: motion.standing_hand(ctx, h) for h in self.hands})
+        self.t0 = ctx.t
+
+    def tick(self, ctx) -> str | None:
+        from csgc.strategies import motion
+
+        self.motion.tick(ctx)
+        if not self.motion.done(ctx) or ctx.t - self.t0 < 0.5:
+            return None
+        motion.release_hand_targets(ctx, self.hands)
+        reason = ctx.memory.pop("release_reason", None)
+        if reason is None:
+            return "done"
+        ctx.emit(ctx.t, "recovery", task=ctx.task.name, phase=ctx.phase.name, reason=reason)
+        if reason in SWITCH_REASONS and ctx.task.next_phase(ctx.phase.name, "switch"):
+            return "switch"
+        return "retry"

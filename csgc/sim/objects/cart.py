@@ -81,7 +81,7 @@ class CartKind(ObjectKind):
             length_m=obj.size_m[0], width_m=obj.size_m[1],
             deck_height_m=obj.deck_height_m, handle_height_m=obj.handle_height_m,
             handle_width_m=obj.handle_width_m,
-            grip_spacing_m=max(obj.handle_width_m - 0.1, 0.1),
+            grip_spacing_m=max(obj.handle_width_m - 0.2, 0.1),
         )
 
     def build(self, spec: mujoco.MjSpec, name: str, p: CartParams) -> BuiltObject:

@@ -1,0 +1,170 @@
+"""Helpers the strategies share to drive the Contact-force Controller.
+
+The controller (``ctx.controller``) takes :class:`csgc.control.inputs.ControllerInputs`;
+strategies change only the fields they own with :func:`update_inputs`. Control modules
+are imported lazily so that importing the strategies (the compiler does) never pulls in
+PlaCo or pinocchio.
+
+Frames: the controller's world (odometry) frame; hand frames follow robot.yaml
+(x approach, y along the handle, z closing direction).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any
+
+import numpy as np
+
+HANDS = ("left_hand", "right_hand")
+
+
+def hands_of(ctx: Any) -> tuple[str, ...]:
+    """The hands the current phase's primitive uses (``dual``: both; ``single``: one)."""
+    phase = ctx.phase
+    if phase.arms == "single":
+        return (f"{phase.hand}_hand",)
+    return HANDS
+
+
+def update_inputs(ctx: Any, **changes: Any) -> None:
+    """Replace some fields of the controller's current inputs (others are kept)."""
+    ctl = ctx.controller
+    ctl.set_inputs(dataclasses.replace(ctl.inputs, **changes))
+
+
+def hand_target(T: np.ndarray) -> Any:
+    from csgc.control.inputs import HandTarget
+
+    return HandTarget(np.asarray(T, dtype=float), "world")
+
+
+def set_hand_targets(ctx: Any, targets: dict[str, np.ndarray]) -> None:
+    """Put the given hands at world poses; the other hands keep their current target."""
+    current = dict(ctx.controller.inputs.hand_targets or {})
+    current.update({h: hand_target(T) for h, T in targets.items()})
+    update_inputs(ctx, hand_targets=current)
+
+
+def release_hand_targets(ctx: Any, hands: tuple[str, ...]) -> None:
+    """The given hands go back to the standing (walk-frame) poses."""
+    current = dict(ctx.controller.inputs.hand_targets or {})
+    for h in hands:
+        current.pop(h, None)
+    update_inputs(ctx, hand_targets=current or None)
+
+
+def set_fingers(ctx: Any, hands: tuple[str, ...], closed: bool) -> None:
+    """Command the fingers of ``hands`` fully closed (they stop on a handle) or open."""
+    desc = ctx.robot
+    current = dict(ctx.controller.inputs.finger_targets or {})
+    for h in hands:
+        current[h] = np.asarray(desc.hands[h].closed if closed else desc.hands[h].open, float)
+    update_inputs(ctx, finger_targets=current)
+
+
+def walk_to(ctx: Any, pose: tuple[float, float, float]) -> None:
+    """Queue a walk to the mid-feet pose (x, y, yaw) (world)."""
+    from csgc.control.inputs import WalkCommand
+
+    update_inputs(ctx, walk=WalkCommand(target_pose=tuple(float(v) for v in pose)))
+
+
+def measured_hand(ctx: Any, hand: str) -> np.ndarray:
+    """The hand (grasp) frame from the encoders, IMU and odometry (4x4, world)."""
+    ctl = ctx.controller
+    est = getattr(ctl, "estimated", None)
+    frame = ctl.frames[hand]
+    if est is not None and frame in est.frames:
+        return np.asarray(est.frames[frame])
+    return np.asarray(ctl.wb.T_world(frame))
+
+
+def reference_hand(ctx: Any, hand: str) -> np.ndarray:
+    """The hand frame the whole-body solver commands (4x4, world)."""
+    ctl = ctx.controller
+    return np.asarray(ctl.wb.T_world(ctl.frames[hand]))
+
+
+def mid_feet_pose(ctx: Any) -> tuple[float, float, float]:
+    """Current mid-feet pose (x, y, yaw) where the controller placed the feet (world)."""
+    feet = ctx.controller.feet
+    l, r = feet["left"], feet["right"]
+    yl, yr = l.yaw, r.yaw
+    yaw = yl + 0.5 * math.atan2(math.sin(yr - yl), math.cos(yr - yl))
+    return ((l.x + r.x) / 2.0, (l.y + r.y) / 2.0, yaw)
+
+
+def standing_hand(ctx: Any, hand: str) -> np.ndarray:
+    """The hand's standing pose on the current feet (4x4, world): where it goes when the
+    phase sets no target for it."""
+    from csgc.control.controller import walk_frame
+
+    ctl = ctx.controller
+    feet = ctl.feet
+    T_walk = walk_frame(feet["left"].T_world_sole(), feet["right"].T_world_sole())
+    return T_walk @ ctl.default_hands[hand]
+
+
+def position_error(T_a: np.ndarray, T_b: np.ndarray) -> float:
+    """Distance between two frames' origins (m)."""
+    return float(np.linalg.norm(np.asarray(T_a)[:3, 3] - np.asarray(T_b)[:3, 3]))
+
+
+def hand_force_world(ctx: Any, hand: str) -> np.ndarray:
+    """Force the environment applies on the hand (N, world), from the wrist F/T sensor,
+    rotated with the measured sensor frame."""
+    ctl = ctx.controller
+    raw = np.asarray(ctx.frame.wrench[hand], dtype=float)
+    sensor_frame = ctl.sensor_frames[hand]
+    est = getattr(ctl, "estimated", None)
+    if est is not None and sensor_frame in est.frames:
+        R = np.asarray(est.frames[sensor_frame])[:3, :3]
+    else:
+        R = np.asarray(ctl.wb.T_world(sensor_frame))[:3, :3]
+    return R @ raw[:3]
+
+
+def hand_wrench_world(ctx: Any, hand: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(p_sensor (3,), f (3,), n (3,)): the wrist wrench the environment applies on the
+    hand, world axes, moment about the sensor point."""
+    ctl = ctx.controller
+    raw = np.asarray(ctx.frame.wrench[hand], dtype=float)
+    sensor_frame = ctl.sensor_frames[hand]
+    est = getattr(ctl, "estimated", None)
+    T = np.asarray(est.frames[sensor_frame]) if est is not None and sensor_frame in est.frames \
+        else np.asarray(ctl.wb.T_world(sensor_frame))
+    return T[:3, 3].copy(), T[:3, :3] @ raw[:3], T[:3, :3] @ raw[3:]
+
+
+class HandMotion:
+    """Moves hands along min-jerk trajectories, feeding the controller every tick.
+
+    Trajectories start at the pose the whole-body solver commands now, so switching
+    phases never makes a hand target jump.
+    """
+
+    def __init__(self) -> None:
+        from csgc.strategies.trajectory import PoseTrajectory, duration_for
+
+        self._traj_cls, self._duration_for = PoseTrajectory, duration_for
+        self.trajs: dict[str, Any] = {}
+
+    def move(self, ctx: Any, goals: dict[str, np.ndarray], speed_mps: float = 0.15,
+             min_s: float = 0.6) -> None:
+        for h, T in goals.items():
+            start = reference_hand(ctx, h)
+            self.trajs[h] = self._traj_cls(start, T, ctx.t,
+                                           self._duration_for(start, T, speed_mps, min_s))
+        self.tick(ctx)
+
+    def tick(self, ctx: Any) -> None:
+        if self.trajs:
+            set_hand_targets(ctx, {h: tr.at(ctx.t) for h, tr in self.trajs.items()})
+
+    def done(self, ctx: Any) -> bool:
+        return all(tr.done(ctx.t) for tr in self.trajs.values())
+
+    def goal(self, hand: str) -> np.ndarray:
+        return self.trajs[hand].T_goal
