@@ -37,7 +37,7 @@ from csgc.control.stabilizer import FootDampingControl, StabilizerGains, TiltDam
 from csgc.control.state_estimation import KinematicStateEstimator, rot_z, yaw_of
 from csgc.control.walking_schedule import GaitTiming, WalkingSchedule
 from csgc.control.whole_body import WholeBodySolver, WholeBodyTargets, WholeBodyWeights
-from csgc.control.zmp import GRAVITY, HandForceZmpCompensation, zmp_from_foot_wrenches
+from csgc.control.zmp import GRAVITY, HandForceZmpCompensation, foot_pressure_centre
 
 HANDS = ("left_hand", "right_hand")
 FEET = {LEFT: "left_foot", RIGHT: "right_foot"}
@@ -201,7 +201,9 @@ class ContactForceController:
         self.default_hands = {h: np.linalg.inv(Tw) @ self.wb.T_world(self.frames[h]) for h in HANDS}
         for a in self.admittance.values():
             a.reset()
-        self._wrench_f = {k: np.zeros(6) for k in self.sensor_frames}
+        self._hand_force_f = {h: np.zeros(3) for h in HANDS}
+        half = np.array([self.desc.foot.length_m, self.desc.foot.width_m]) / 2 - 0.02
+        self._cop_box = half  # single-support desired CoP kept this far inside the sole (m)
         self._alpha = 1.0 - np.exp(-2 * np.pi * self.cfg.wrench_cutoff_hz * self.dt)
         self._comp_alpha = 1.0 - np.exp(-2 * np.pi * self.cfg.zmp_hand_cutoff_hz * self.dt)
         self._comp_scale, self._comp_offset = 1.0, np.zeros(2)
@@ -339,17 +341,18 @@ class ContactForceController:
             return T_walk @ self.default_hands[h]
         return ht.T if ht.frame == "world" else T_walk @ ht.T
 
-    def _hand_frame(self, feet_T, com_ref_xy) -> np.ndarray:
+    def _hand_frame(self, feet_T, com_ref_xy, T_walk=None) -> np.ndarray:
         """The frame the "walk" hand targets ride on: heading of the feet, origin moving
         with the preview COM reference (smooth, unlike the mid-feet point, which moves
         only in single support and would swing the arms' mass against the ZMP)."""
-        T = walk_frame(feet_T[LEFT], feet_T[RIGHT])
+        T = (walk_frame(feet_T[LEFT], feet_T[RIGHT]) if T_walk is None else T_walk).copy()
         T[:2, 3] = np.asarray(com_ref_xy)[:2] - T[:2, :2] @ self._com_in_walk
         return T
 
-    def _targets(self, feet_T, com_xy, disp, com_ref_xy=None) -> WholeBodyTargets:
-        T_walk = walk_frame(feet_T[LEFT], feet_T[RIGHT])
-        T_hands = self._hand_frame(feet_T, com_xy if com_ref_xy is None else com_ref_xy)
+    def _targets(self, feet_T, com_xy, disp, com_ref_xy=None, T_walk=None) -> WholeBodyTargets:
+        if T_walk is None:
+            T_walk = walk_frame(feet_T[LEFT], feet_T[RIGHT])
+        T_hands = self._hand_frame(feet_T, com_xy if com_ref_xy is None else com_ref_xy, T_walk)
         hands = {}
         for h in HANDS:
             T = self._hand_nominal(h, T_hands).copy()
@@ -393,99 +396,99 @@ class ContactForceController:
         fz = {LEFT: float(w["left_foot"][2]), RIGHT: float(w["right_foot"][2])}
         anchors = {s: np.array([placed[s].x, placed[s].y, 0.0]) for s in (LEFT, RIGHT) if s != swing}
         weights = {s: max(fz[s], 0.0) for s in anchors}
-        yaw_ref = yaw_of(walk_frame(feet_T[LEFT], feet_T[RIGHT])[:3, :3])
+        T_walk = walk_frame(feet_T[LEFT], feet_T[RIGHT])
+        yaw_ref = yaw_of(T_walk[:3, :3])
         est = self.est.update(frame.q, frame.imu_quat_wxyz, None if cfg.imu_heading else yaw_ref,
                               anchors, weights)
         if sch is not None and cfg.landing_correction and cfg.imu_heading and self._landed_now:
             self._correct_landing(t, est)
             feet_T, swing = sch.feet_at(t)
             placed = sch.planar_feet_at(t)
-        # ---- wrenches to the world, filtered
-        wrench_world = {}
-        for key, fname in self.sensor_frames.items():
-            T = est.frames[fname]
-            raw = np.asarray(w[key], dtype=float)
-            ww = np.concatenate([T[:3, :3] @ raw[:3], T[:3, :3] @ raw[3:]])
-            self._wrench_f[key] += self._alpha * (ww - self._wrench_f[key])
-            wrench_world[key] = ww
+            T_walk = walk_frame(feet_T[LEFT], feet_T[RIGHT])
+        # ---- wrist forces to the world, filtered
+        a = self._alpha
+        for h in HANDS:
+            R = est.frames[self.sensor_frames[h]][:3, :3]
+            f_world = R @ np.asarray(w[h][:3], dtype=float)
+            self._hand_force_f[h] += a * (f_world - self._hand_force_f[h])
         # ---- hand admittance
         disp = {}
         # the payload in the model weighs on the hands: expected, not a force error
         w_share = np.zeros(3)
         if self._payload is not None:
             w_share[2] = -0.5 * self._payload.mass_kg * GRAVITY
+        refs = self.inputs.hand_forces_ref
         for h in HANDS:
-            f_ref = np.asarray(self.inputs.hand_forces_ref.get(h, np.zeros(3)), dtype=float) + w_share
-            disp[h] = self.admittance[h].update(self._wrench_f[h][:3], f_ref)
+            f_ref = (np.asarray(refs[h], dtype=float) + w_share) if h in refs else w_share
+            disp[h] = self.admittance[h].update(self._hand_force_f[h], f_ref)
         if sch is not None and self.inputs.follow_hands:
             self._absorb_walk_frame_shift(t)
             disp = {h: self.admittance[h].displacement for h in HANDS}
-        # ---- COM by preview control with the hands' wrenches in the ZMP
-        mass = self.wb.total_mass
+        # ---- COM by preview control with the hands' forces in the ZMP
         zmp_now, zmp_future = self._zmp_horizon(t)
-        comp = HandForceZmpCompensation()
         if cfg.hand_force_in_zmp:
-            # Forces only, at the grasp points (where the object acts). Wrist torques are
-            # left out: with two hands on one object they mostly carry the grasp's internal
-            # moments, which cancel physically but not in the measurement.
             if self._payload is not None and self._payload.mass_kg > 0:
                 # The payload is in the model: its weight and inertia are the model's. The
                 # measured residual (net force minus the modelled weight) is mostly the
                 # object's inertia again, so it is not added a second time.
-                pts, fs = [self._payload_com_world()], [np.zeros(3)]
+                raw_scale, raw_offset = 1.0, np.zeros(2)
             else:
-                pts = [est.frames[self.frames[h]][:3, 3] for h in HANDS]
-                fs = [self._wrench_f[h][:3] for h in HANDS]
-            ts = [np.zeros(3) for _ in pts]
-            raw = HandForceZmpCompensation.from_hand_forces(mass, np.array(pts), np.array(fs),
-                                                           np.array(ts))
-            # the preview holds the hand wrenches constant over its horizon: feed it their
+                # Forces only, at the grasp points (where the object acts). Wrist torques
+                # are left out: with two hands on one object they mostly carry the grasp's
+                # internal moments, which cancel physically but not in the measurement.
+                pts = np.array([est.frames[self.frames[h]][:3, 3] for h in HANDS])
+                fs = np.array([self._hand_force_f[h] for h in HANDS])
+                raw = HandForceZmpCompensation.from_hand_forces(self.wb.total_mass, pts, fs)
+                raw_scale, raw_offset = raw.scale, raw.offset
+            # the preview holds the hand forces constant over its horizon: feed it their
             # slow part only (a fast loop through the COM and the arms could otherwise ring)
             b = self._comp_alpha
-            self._comp_scale += b * (raw.scale - self._comp_scale)
-            self._comp_offset += b * (raw.offset - self._comp_offset)
-            comp = HandForceZmpCompensation(self._comp_scale, self._comp_offset.copy())
-        self.preview.step(comp.apply(zmp_now), comp.apply(zmp_future))
+            self._comp_scale += b * (raw_scale - self._comp_scale)
+            self._comp_offset += b * (raw_offset - self._comp_offset)
+        sc, off = self._comp_scale, self._comp_offset
+        self.preview.step(sc * zmp_now + off, sc * zmp_future + off)
         com_ref = self.preview.com
-        # ---- stabilizer
-        zmp_meas, _ = zmp_from_foot_wrenches(
-            [w["left_foot"], w["right_foot"]],
-            [est.frames[self.sensor_frames["left_foot"]], est.frames[self.sensor_frames["right_foot"]]],
-            min_normal_force_n=cfg.contact_force_n)
+        # ---- measured centres of pressure and ZMP (foot F/T on the estimated soles)
+        cops = {}
+        num, den = np.zeros(2), 0.0
+        for s_, key in ((LEFT, "left_foot"), (RIGHT, "right_foot")):
+            x, y, f = foot_pressure_centre(w[key], est.frames[self.sensor_frames[key]])
+            cops[s_] = np.array([x, y]) if f > cfg.contact_force_n else None
+            if f > 0.0:
+                num += f * np.array([x, y])
+                den += f
+        zmp_meas = num / den if den >= cfg.contact_force_n else None
+        # ---- stabilizer (DCM + ZMP feedback on the COM target)
         offset = self.stabilizer.update(com_ref, self.preview.com_vel, zmp_now, est.com[:2], zmp_meas)
         com_cmd = com_ref + offset
-        # ---- ankle damping of the rocking mode (IMU gyro), on the feet carrying weight
+        # ---- sole tilts: gyro damping of the rocking mode + ankle damping control
         R_world_imu = est.T_world_trunk[:3, :3] @ self.est.R_imu_trunk.T
         tilt = self.tilt_damper.update(R_world_imu @ np.asarray(frame.imu_gyro, dtype=float))
         fz_tot = max(fz[LEFT], 0.0) + max(fz[RIGHT], 0.0)
-        if self.cfg.tilt_damping_s > 0:
-            feet_T = dict(feet_T)
-            for s_ in (LEFT, RIGHT):
+        feet_T = dict(feet_T)
+        for s_, key in ((LEFT, "left_foot"), (RIGHT, "right_foot")):
+            total_tilt = np.zeros(2)
+            if cfg.tilt_damping_s > 0:
                 share = max(fz[s_], 0.0) / fz_tot if (s_ != swing and fz_tot > cfg.contact_force_n) else 0.0
-                goal = share * tilt
                 # each sole's tilt is smoothed (10 Hz) so load transfers do not jerk the ankles
-                self._sole_tilt[s_] += self._tilt_alpha * (goal - self._sole_tilt[s_])
-                feet_T[s_] = TiltDamper.tilt_sole(feet_T[s_], self._sole_tilt[s_], 1.0)
-        if self.cfg.foot_damping_gain > 0:
-            feet_T = dict(feet_T)
-            for s_, key in ((LEFT, "left_foot"), (RIGHT, "right_foot")):
-                T_s = est.frames[self.sensor_frames[key]]
-                cop, fzs = zmp_from_foot_wrenches([w[key]], [T_s], min_normal_force_n=cfg.contact_force_n)
-                if cop is None or s_ == swing:
-                    desired = None
-                else:
+                self._sole_tilt[s_] += self._tilt_alpha * (share * tilt - self._sole_tilt[s_])
+                total_tilt += self._sole_tilt[s_]
+            if cfg.foot_damping_gain > 0:
+                cop, desired = cops[s_], None
+                if cop is not None and s_ != swing:
                     centre = np.array([placed[s_].x, placed[s_].y])
                     if swing is None:
                         desired = centre
                     else:  # single support: the stance sole carries the whole reference ZMP
-                        half = np.array([self.desc.foot.length_m, self.desc.foot.width_m]) / 2 - 0.02
-                        desired = centre + np.clip(zmp_now - centre, -half, half)
-                    # CoP measured on the estimated sole; compare in the same frame
+                        desired = centre + np.minimum(np.maximum(zmp_now - centre, -self._cop_box),
+                                                      self._cop_box)
+                    # CoP measured on the estimated sole; compare in the plan's frame
                     cop = cop - (est.frames[self.frames[key]][:2, 3] - centre)
-                tilt_fd = self.foot_damping[s_].update(cop, desired)
-                feet_T[s_] = TiltDamper.tilt_sole(feet_T[s_], tilt_fd, 1.0)
+                total_tilt += self.foot_damping[s_].update(cop, desired)
+            if total_tilt[0] != 0.0 or total_tilt[1] != 0.0:
+                feet_T[s_] = TiltDamper.tilt_sole(feet_T[s_], total_tilt, 1.0)
         # ---- whole body
-        targets = self._targets(feet_T, com_cmd, disp, com_ref)
+        targets = self._targets(feet_T, com_cmd, disp, com_ref, T_walk)
         self.q_ref = self.wb.solve(targets, t)
         # ---- servo targets: the reference plus the servos' static deflection under gravity
         self.q_cmd = self.q_ref
@@ -497,11 +500,11 @@ class ContactForceController:
             else:
                 pl, pr = feet_T[LEFT][:2, 3], feet_T[RIGHT][:2, 3]
                 d = pl - pr
-                share_left = float(np.clip(np.dot(zmp_now - pr, d) / max(np.dot(d, d), 1e-9), 0, 1))
+                share_left = min(1.0, max(0.0, float(np.dot(zmp_now - pr, d)) / max(float(np.dot(d, d)), 1e-9)))
             shares = {self.frames["left_foot"]: share_left, self.frames["right_foot"]: 1 - share_left}
             sag = self.wb.gravity_torques(shares) / self._kp
-            self.q_cmd = self.q_ref + np.clip(sag, -cfg.max_sag_compensation_rad,
-                                              cfg.max_sag_compensation_rad)
+            lim = cfg.max_sag_compensation_rad
+            self.q_cmd = self.q_ref + np.minimum(np.maximum(sag, -lim), lim)
         # ---- end of walk
         if sch is not None and sch.finished(t):
             self.feet = sch.final_feet
@@ -513,9 +516,9 @@ class ContactForceController:
         st.com_cmd = np.array([*com_cmd, self.com_height])
         st.com_meas = est.com
         st.zmp_ref, st.zmp_meas, st.stabilizer_offset = zmp_now, zmp_meas, offset
-        st.hand_forces_world = {h: self._wrench_f[h][:3].copy() for h in HANDS}
+        st.hand_forces_world = {h: self._hand_force_f[h].copy() for h in HANDS}
         st.hand_displacement = disp
-        st.zmp_compensation = comp.offset
+        st.zmp_compensation = self._comp_offset.copy()
         return self.q_cmd
 
     def _correct_landing(self, t: float, est) -> None:

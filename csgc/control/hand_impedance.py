@@ -83,6 +83,7 @@ class HandAdmittance:
             raise InvalidControllerInput(f"invalid impedance gains {gains}")
         self._gains = gains
         self._rigid = ~np.isfinite(ks)
+        self._any_rigid = bool(self._rigid.any())
         self._ad = np.zeros((3, 2, 2))
         self._bd = np.zeros((3, 2))
         m = gains.virtual_mass_kg
@@ -121,9 +122,11 @@ class HandAdmittance:
         v_new = self._ad[:, 1, 0] * self._x + self._ad[:, 1, 1] * self._v + self._bd[:, 1] * err
         lim = self._gains.max_displacement_m
         clipped = np.abs(x_new) > lim
-        x_new = np.clip(x_new, -lim, lim)
+        if clipped.any():
+            x_new = np.minimum(np.maximum(x_new, -lim), lim)
         v_new[clipped] = 0.0
-        x_new[self._rigid] = 0.0
-        v_new[self._rigid] = 0.0
+        if self._any_rigid:
+            x_new[self._rigid] = 0.0
+            v_new[self._rigid] = 0.0
         self._x, self._v = x_new, v_new
         return self._x.copy()

@@ -31,13 +31,18 @@ from csgc.control.zmp import GRAVITY
 
 def rotation_from_vector(r: np.ndarray) -> np.ndarray:
     """Rodrigues: the rotation matrix of rotation vector ``r`` (rad)."""
-    r = np.asarray(r, dtype=float)
-    th = float(np.linalg.norm(r))
+    rx, ry, rz = (float(v) for v in r)
+    th = (rx * rx + ry * ry + rz * rz) ** 0.5
     if th < 1e-12:
         return np.eye(3)
-    k = r / th
-    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
-    return np.eye(3) + np.sin(th) * K + (1 - np.cos(th)) * K @ K
+    kx, ky, kz = rx / th, ry / th, rz / th
+    s, c = np.sin(th), np.cos(th)
+    v = 1.0 - c
+    return np.array([
+        [c + kx * kx * v, kx * ky * v - kz * s, kx * kz * v + ky * s],
+        [ky * kx * v + kz * s, c + ky * ky * v, ky * kz * v - kx * s],
+        [kz * kx * v - ky * s, kz * ky * v + kx * s, c + kz * kz * v],
+    ])
 
 
 class TiltDamper:
@@ -68,7 +73,8 @@ class TiltDamper:
     def update(self, omega_world: np.ndarray) -> np.ndarray:
         """Returns the sole tilt (rotation vector x, y components, rad, world)."""
         self._omega += self._alpha * (np.asarray(omega_world, dtype=float)[:2] - self._omega)
-        self.tilt = np.clip(self.gain_s * self._omega, -self.max_tilt_rad, self.max_tilt_rad)
+        m = self.max_tilt_rad
+        self.tilt = np.minimum(np.maximum(self.gain_s * self._omega, -m), m)
         return self.tilt.copy()
 
     @staticmethod
@@ -157,8 +163,9 @@ class WalkingStabilizer:
                                            - g.leak_per_s * self._zmp_offset)
         else:
             self._zmp_offset *= max(0.0, 1.0 - g.leak_per_s * self.dt)
-        self._zmp_offset = np.clip(self._zmp_offset, -g.max_offset_m, g.max_offset_m)
-        raw = np.clip(delta_dcm + self._zmp_offset, -g.max_offset_m, g.max_offset_m)
+        m = g.max_offset_m
+        self._zmp_offset = np.minimum(np.maximum(self._zmp_offset, -m), m)
+        raw = np.minimum(np.maximum(delta_dcm + self._zmp_offset, -m), m)
         # critically damped 2nd-order filter, semi-implicit Euler (stable for wn*dt < 1)
         acc = self._wn ** 2 * (raw - self.offset) - 2.0 * self._wn * self._offset_rate
         self._offset_rate = self._offset_rate + self.dt * acc
@@ -193,5 +200,6 @@ class FootDampingControl:
         if cop_xy is not None and cop_desired_xy is not None:
             e = np.asarray(cop_xy, dtype=float) - np.asarray(cop_desired_xy, dtype=float)
             rate = rate + self.gain * np.array([e[1], -e[0]])
-        self.tilt = np.clip(self.tilt + self.dt * rate, -self.max_tilt_rad, self.max_tilt_rad)
+        m = self.max_tilt_rad
+        self.tilt = np.minimum(np.maximum(self.tilt + self.dt * rate, -m), m)
         return self.tilt.copy()

@@ -37,9 +37,8 @@ def yaw_of(R: np.ndarray) -> float:
 
 
 def rot_z(yaw: float) -> np.ndarray:
-    R = np.eye(3)
-    R[:2, :2] = rot2(yaw)
-    return R
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
 def replace_yaw(R: np.ndarray, yaw: float) -> np.ndarray:

@@ -190,15 +190,17 @@ class WholeBodySolver:
         if not np.all(np.isfinite(q)):
             raise WholeBodySolveError("non-finite configuration", {}, np.array(q), t)
         if check:
-            errs = self.task_errors()
             w = self.w
-            for name in ("left_foot", "right_foot"):
-                if errs[name] > w.foot_tolerance_m:
-                    raise WholeBodySolveError(
-                        f"{name} error {errs[name]:.4f} m > {w.foot_tolerance_m} m", errs, np.array(q), t)
-            if errs["com"] > w.com_tolerance_m:
-                raise WholeBodySolveError(
-                    f"com error {errs['com']:.4f} m > {w.com_tolerance_m} m", errs, np.array(q), t)
+            e_l = self.left_foot.position().error_norm()
+            e_r = self.right_foot.position().error_norm()
+            e_c = self.com.error_norm()
+            if e_l > w.foot_tolerance_m or e_r > w.foot_tolerance_m or e_c > w.com_tolerance_m:
+                errs = self.task_errors()
+                name = max(("left_foot", "right_foot"), key=lambda n: errs[n])
+                reason = (f"{name} error {errs[name]:.4f} m > {w.foot_tolerance_m} m"
+                          if errs[name] > w.foot_tolerance_m else
+                          f"com error {errs['com']:.4f} m > {w.com_tolerance_m} m")
+                raise WholeBodySolveError(reason, errs, np.array(q), t)
         return q[self._q_idx].copy()
 
     def converge(self, tg: WholeBodyTargets, iterations: int = 200) -> np.ndarray:

@@ -40,19 +40,38 @@ def zmp_from_foot_wrenches(
     Returns:
         (zmp_xy (2,) world or None, total vertical force fz (N)).
     """
-    f_tot = np.zeros(3)
-    m_tot = np.zeros(3)  # moment about the world point (0, 0, ground_z)
+    fz_tot = 0.0
+    mx = 0.0  # moments about the world point (0, 0, ground_z)
+    my = 0.0
     for w, T in zip(wrenches, T_world_sensors):
-        R = T[:3, :3]
-        p = T[:3, 3] - np.array([0.0, 0.0, ground_z])
-        f = R @ np.asarray(w[:3], dtype=float)
-        tau = R @ np.asarray(w[3:6], dtype=float)
-        f_tot += f
-        m_tot += np.cross(p, f) + tau
-    fz = float(f_tot[2])
-    if fz < min_normal_force_n:
-        return None, fz
-    return np.array([-m_tot[1] / fz, m_tot[0] / fz]), fz
+        f = T[:3, :3] @ np.asarray(w[:3], dtype=float)
+        tau = T[:3, :3] @ np.asarray(w[3:6], dtype=float)
+        px, py, pz = float(T[0, 3]), float(T[1, 3]), float(T[2, 3]) - ground_z
+        fx, fy, fz = float(f[0]), float(f[1]), float(f[2])
+        fz_tot += fz
+        mx += py * fz - pz * fy + float(tau[0])
+        my += pz * fx - px * fz + float(tau[1])
+    if fz_tot < min_normal_force_n:
+        return None, fz_tot
+    return np.array([-my / fz_tot, mx / fz_tot]), fz_tot
+
+
+def foot_pressure_centre(wrench: np.ndarray, T_world_sensor: np.ndarray,
+                         ground_z: float = 0.0) -> tuple[float, float, float]:
+    """(x, y, fz) of one foot: its centre of pressure on the ground plane (m, world) and
+    vertical force (N); x, y are NaN when fz <= 0. The ZMP of several feet is the
+    fz-weighted mean of their centres of pressure (same plane)."""
+    R = T_world_sensor[:3, :3]
+    f = R @ np.asarray(wrench[:3], dtype=float)
+    tau = R @ np.asarray(wrench[3:6], dtype=float)
+    px, py = float(T_world_sensor[0, 3]), float(T_world_sensor[1, 3])
+    pz = float(T_world_sensor[2, 3]) - ground_z
+    fx, fy, fz = float(f[0]), float(f[1]), float(f[2])
+    if fz <= 0.0:
+        return float("nan"), float("nan"), fz
+    mx = py * fz - pz * fy + float(tau[0])
+    my = pz * fx - px * fz + float(tau[1])
+    return -my / fz, mx / fz, fz
 
 
 def _hand_terms(
