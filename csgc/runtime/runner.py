@@ -16,6 +16,7 @@ The run directory (events, time series, summary) is written as it goes (see
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import signal
 import time
@@ -191,7 +192,10 @@ class Runner:
                            beliefs=self.beliefs)
         ctx.t, ctx.frame = self.world.time, self.world.sensors()
         self._ctx = ctx
-        executor = TaskExecutor(task, self._make_strategy, ctx, self._emit, self.opts.limits,
+        limits = self.opts.limits
+        if getattr(objective, "time_limit_s", None):
+            limits = dataclasses.replace(limits, task_time_limit_s=float(objective.time_limit_s))
+        executor = TaskExecutor(task, self._make_strategy, ctx, self._emit, limits,
                                 fell=lambda: self._check_fall(ctx.frame))
         executor.start(ctx.t)
         result = None

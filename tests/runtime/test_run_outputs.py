@@ -1,0 +1,83 @@
+"""`csgc run` writes the run directory of DESIGN.md, keeps it valid when interrupted."""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+CART = ROOT / "tasks" / "cart-push.yaml"
+pytestmark = pytest.mark.physics
+
+
+def _csgc(*args: str) -> list[str]:
+    return [sys.executable, "-m", "csgc.cli", *args]
+
+
+def _check_run_dir(out: Path) -> dict:
+    events = [json.loads(line) for line in (out / "events.jsonl").read_text().splitlines()]
+    assert events[0]["type"] == "run_started"
+    assert all({"t", "type"} <= set(e) for e in events)
+    assert [e["t"] for e in events] == sorted(e["t"] for e in events)
+    summary = json.loads((out / "summary.json").read_text())
+    for key in ("file", "robot", "seed", "sim_time_s", "wall_time_s", "fell", "tasks",
+                "interrupted"):
+        assert key in summary, key
+    series = np.load(out / "timeseries.npz")
+    assert "wrench_right_hand" in series.files and series["wrench_right_hand"].shape[1] == 7
+    return summary
+
+
+def test_a_task_over_its_time_limit_fails_with_exit_3(tmp_path):
+    out = tmp_path / "run"
+    proc = subprocess.run(
+        _csgc("run", str(CART), "--out", str(out), "--json", "--seed", "3",
+              "--set", "tasks.0.objective.time_limit_s=2.0"),
+        capture_output=True, text=True, cwd=ROOT, timeout=300)
+    assert proc.returncode == 3, proc.stderr[-2000:]
+    summary = _check_run_dir(out)
+    assert summary["seed"] == 3 and summary["interrupted"] is False
+    (task,) = summary["tasks"]
+    assert task["success"] is False and "time limit 2 s" in task["reason"]
+    assert task["phases"][0]["phase"] == "sep1-manip"
+    assert {"phase", "t_start", "t_end"} <= set(task["phases"][0])
+    assert task["truth"]["resistance_force_n"] == pytest.approx(7.5)
+    last = json.loads(proc.stdout.strip().splitlines()[-1])
+    assert last["type"] == "summary" and last["tasks"][0]["success"] is False
+
+
+def test_sigterm_stops_cleanly_and_the_run_dir_stays_valid(tmp_path):
+    out = tmp_path / "run"
+    proc = subprocess.Popen(_csgc("run", str(CART), "--out", str(out), "--json"),
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:
+        if (out / "events.jsonl").exists() and "phase_entered" in (out / "events.jsonl").read_text():
+            break
+        time.sleep(0.2)
+    time.sleep(1.0)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err[-2000:]
+    assert "Traceback" not in err
+    summary = _check_run_dir(out)
+    assert summary["interrupted"] is True and summary["status"] == "interrupted"
+    events = [json.loads(line) for line in (out / "events.jsonl").read_text().splitlines()]
+    assert events[-1]["type"] == "interrupted"
+
+
+def test_viewer_without_display_is_a_clear_error(tmp_path, monkeypatch):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    proc = subprocess.run(_csgc("run", str(CART), "--viewer", "--out", str(tmp_path / "r")),
+                          capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert proc.returncode == 2
+    assert "needs a display" in proc.stderr
+    assert not (tmp_path / "r").exists()
