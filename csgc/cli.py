@@ -312,6 +312,8 @@ def run(
     as_json: bool = typer.Option(False, "--json",
                                  help="Machine output: progress and summary as JSON lines."),
     noise: bool = typer.Option(False, "--noise", help="Add the default sensor noise model."),
+    plots: bool = typer.Option(True, "--plots/--no-plots",
+                               help="Write phase, force and estimate plots into DIR/plots."),
 ) -> None:
     """Execute the task file on the simulated humanoid (MuJoCo + PlaCo)."""
 
@@ -351,6 +353,11 @@ def run(
                             viewer=viewer)
             summary = runner.run()
         display.finish(summary, target)
+        if plots:
+            from csgc.runtime.plots import plot_run
+
+            for path in plot_run(target):
+                err.print(f"plot: {path}", markup=False)
         if summary["interrupted"]:
             return 130
         ok = summary["tasks"] and all(t["success"] for t in summary["tasks"]) \
@@ -359,6 +366,22 @@ def run(
 
     code = _guarded(body)
     raise typer.Exit(code)
+
+
+@app.command()
+def plot(run_dir: Path = typer.Argument(..., help="A run directory written by csgc run.")) -> None:
+    """Draw the plots of a run directory (phases, forces, estimates vs truth) as PNG."""
+
+    def body() -> None:
+        if not (run_dir / "summary.json").is_file():
+            _usage_error(f"{run_dir} is not a run directory (no summary.json)",
+                         "give the --out folder of a csgc run")
+        from csgc.runtime.plots import plot_run
+
+        for path in plot_run(run_dir):
+            err.print(f"wrote {path}", markup=False)
+
+    _guarded(body)
 
 
 def main() -> None:  # pragma: no cover - console entry point
