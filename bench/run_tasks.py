@@ -77,7 +77,7 @@ def main(argv: list[str] | None = None) -> int:
             else:
                 _print(r)
     ok = sum(1 for r in results if r.get("exit") == 0)
-    print(f"{ok} passed, {len(results) - ok} failed")
+    print(f"runs: {ok} succeeded, {len(results) - ok} did not")
     return 0
 
 
