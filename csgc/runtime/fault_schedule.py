@@ -68,7 +68,14 @@ class FaultSchedule:
         if f.kind == "early-grasp":
             for hand in a.hands:
                 info = apply_fault(self.world, f, task_object=a.task_object, hand=hand)
-                self.emit(t, "fault_injected", task=f.task, phase=f.phase, kind=f.kind, **info)
+                self.emit(t, "fault_injected", task=f.task, phase=f.phase, kind=f.kind,
+                          **_without_time(info))
             return
         info = apply_fault(self.world, f, task_object=a.task_object)
-        self.emit(t, "fault_injected", task=f.task, phase=f.phase, kind=f.kind, **info)
+        self.emit(t, "fault_injected", task=f.task, phase=f.phase, kind=f.kind,
+                  **_without_time(info))
+
+
+def _without_time(info: dict) -> dict:
+    """The hook's description minus its own ``t`` (the event carries the time)."""
+    return {k: v for k, v in info.items() if k != "t"}
