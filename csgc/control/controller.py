@@ -59,6 +59,7 @@ class ControllerConfig:
     hand_force_in_zmp: bool = True  # Harada term on/off (off only for comparisons)
     servo_sag_compensation: bool = True  # add gravity torque / kp to the servo targets
     max_sag_compensation_rad: float = 0.08
+    hand_force_servo_compensation: bool = True  # arms' servo targets also hold the hand forces
     imu_heading: bool = False  # base heading from the IMU (else from the reference)
     landing_correction: bool = False  # re-anchor the feet on their measured poses at landing
     max_landing_correction: tuple[float, float] = (0.01, 0.03)  # landed-foot residual clip (m, rad)
@@ -248,7 +249,11 @@ class ContactForceController:
                self._payload_from.com_in_hands_frame if self._payload_from is not None else (0, 0, 0))
         mass = (1 - a) * m0 + a * m1
         payload = Payload(mass, tuple(com)) if mass > 0 else None
+        # the COM height target follows the mass change (same posture, lower COM), else
+        # the IK would stretch the knees to lift the combined COM
+        z_before = float(self.wb.com_world()[2])
         self.wb.set_payload(payload)
+        self.com_height += float(self.wb.com_world()[2]) - z_before
         self.est_payload(payload)
         self._payload = payload
 
@@ -346,7 +351,9 @@ class ContactForceController:
         with the preview COM reference (smooth, unlike the mid-feet point, which moves
         only in single support and would swing the arms' mass against the ZMP)."""
         T = (walk_frame(feet_T[LEFT], feet_T[RIGHT]) if T_walk is None else T_walk).copy()
-        T[:2, 3] = np.asarray(com_ref_xy)[:2] - T[:2, :2] @ self._com_in_walk
+        # the lean that balances the hand forces is not a hand motion: take it out
+        lean = self._comp_offset if self.cfg.hand_force_in_zmp else 0.0
+        T[:2, 3] = np.asarray(com_ref_xy)[:2] - lean - T[:2, :2] @ self._com_in_walk
         return T
 
     def _targets(self, feet_T, com_xy, disp, com_ref_xy=None, T_walk=None) -> WholeBodyTargets:
@@ -502,7 +509,16 @@ class ContactForceController:
                 d = pl - pr
                 share_left = min(1.0, max(0.0, float(np.dot(zmp_now - pr, d)) / max(float(np.dot(d, d)), 1e-9)))
             shares = {self.frames["left_foot"]: share_left, self.frames["right_foot"]: 1 - share_left}
-            sag = self.wb.gravity_torques(shares) / self._kp
+            tau = self.wb.gravity_torques(shares)
+            # the arms also hold the measured hand forces (else they yield on top of the
+            # impedance; with kp 600 N m/rad an arm is only ~1 kN/m stiff at the hand)
+            # (minus the payload's modelled weight, already in the gravity torques)
+            if cfg.hand_force_servo_compensation and self._payload is None:
+                # (with a payload in the model the arms' load is in the gravity torques;
+                # the residual is mostly the object's inertia, not worth feeding back)
+                tau += self.wb.external_force_torques(
+                    {self.frames[h]: self._hand_force_f[h] - w_share for h in HANDS})
+            sag = tau / self._kp
             lim = cfg.max_sag_compensation_rad
             self.q_cmd = self.q_ref + np.minimum(np.maximum(sag, -lim), lim)
         # ---- end of walk

@@ -30,8 +30,8 @@ class WholeBodyWeights:
     foot_orientation: float = 1000.0
     com: float = 100.0
     trunk_orientation: float = 10.0
-    hand_position: float = 10.0
-    hand_orientation: float = 1.0
+    hand_position: float = 100.0
+    hand_orientation: float = 10.0
     posture: float = 1e-2
     regularization: float = 1e-4
     foot_tolerance_m: float = 0.01
@@ -148,6 +148,20 @@ class WholeBodySolver:
         for frame, w in support_weights.items():
             if w > 0:
                 tau += w * self.robot.static_gravity_compensation_torques(frame)[self._v_idx]
+        return tau
+
+    def external_force_torques(self, forces_world: dict[str, np.ndarray]) -> np.ndarray:
+        """Joint torques (N m, servo order) the servos need against forces on frames.
+
+        ``forces_world``: frame name -> (3,) force the environment applies on that frame
+        (N, world). Static: ``tau = -J^T f`` (J the world-aligned translational Jacobian
+        of the frame in the reference configuration); only the joints between the base
+        and the frame take it (the legs feel it through the contacts, not modelled here).
+        """
+        tau = np.zeros(len(self.joint_names))
+        for frame, f in forces_world.items():
+            J = self.robot.frame_jacobian(frame, "local_world_aligned")[:3, :]
+            tau -= (J.T @ np.asarray(f, dtype=float))[self._v_idx]
         return tau
 
     # ------------------------------------------------------------------ solve

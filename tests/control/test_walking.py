@@ -1,0 +1,88 @@
+"""Closed-loop behaviour of the Contact-force Controller on the hrp2box robot in MuJoCo.
+
+Each test is one short, seeded scenario; the ZMP margin (measured by the foot sensors,
+inside the true support polygon) is printed for the report. Ground truth is read here
+only to evaluate.
+"""
+
+import numpy as np
+import pytest
+
+from csgc.control.inputs import ControllerInputs, WalkCommand
+from csgc.robots import load_robot
+from csgc.runtime.closed_loop import ClosedLoop, walk_scenario
+
+pytestmark = pytest.mark.physics
+
+
+@pytest.fixture(scope="module")
+def desc():
+    return load_robot("hrp2box")
+
+
+def _report(name, value):
+    print(f"[zmp-margin] {name}: {value:.4f} m")
+
+
+def test_stands_still_for_10_s(desc):
+    loop = ClosedLoop(desc)
+    base0, yaw0 = loop.base_pose()
+    rec = loop.run(10.0)
+    base, yaw = loop.base_pose()
+    _report("stand 10 s", rec.zmp_margin_min)
+    assert not rec.fell
+    assert np.linalg.norm(base[:2] - base0[:2]) < 0.02
+    assert abs(yaw - yaw0) < 0.02
+    assert rec.zmp_margin_min > 0.02  # the ZMP stays well inside the feet
+
+
+def test_walks_1_5_m_forward(desc):
+    metrics, loop = walk_scenario(desc, distance_m=1.5, seed=1)
+    _report("forward 1.5 m", metrics["zmp_margin_min_m"])
+    assert not metrics["fell"], metrics
+    assert metrics["distance_m"] == pytest.approx(1.5, abs=0.1)
+    assert metrics["path_error_m"] < 0.1
+
+
+def test_walks_sideways_then_turns_90_deg_and_stops(desc):
+    loop = ClosedLoop(desc)
+    commands = [WalkCommand(target_pose=(0.0, 0.3, 0.0)), WalkCommand(target_pose=(0.0, 0.3, np.pi / 2))]
+    sent = []
+
+    def on_tick(lp, t):
+        if not sent:
+            for c in commands:  # queued: the second starts when the first ends
+                lp.controller.set_inputs(ControllerInputs(walk=c))
+            sent.append(t)
+
+    fb = loop._foot_body
+    d = loop.data
+    mid0 = 0.5 * (d.xpos[fb["left_foot"]][:2] + d.xpos[fb["right_foot"]][:2])
+    _, yaw0 = loop.base_pose()
+    rec = loop.run(19.0, on_tick)
+    assert not rec.fell
+    assert not loop.controller.walking  # stopped
+    mid = rec.feet_mid[-1]
+    _, yaw = loop.base_pose()
+    _report("sideways 0.3 m + turn 90 deg", rec.zmp_margin_min)
+    assert np.linalg.norm(mid - mid0 - np.array([0.0, 0.3])) < 0.08
+    assert abs((yaw - yaw0) - np.pi / 2) < 0.15
+    # still standing after the walk: the trunk is high and upright
+    assert loop.base_pose()[0][2] > 0.75
+
+
+def test_walks_1_m_against_20_n_per_hand(desc):
+    metrics, loop = walk_scenario(desc, distance_m=1.0, push_force_n=20.0, seed=2)
+    _report("push 20 N/hand, 1 m", metrics["zmp_margin_min_m"])
+    assert not metrics["fell"], metrics
+    assert metrics["path_error_m"] < 0.05, metrics
+    # the controller felt the fixture through its wrist sensors only
+    fx = [f[0] for f in loop.controller.status.hand_forces_world.values()]
+    assert all(-25.0 < f < -15.0 for f in fx)
+
+
+def test_carries_7_7_kg_for_1_m(desc):
+    metrics, loop = walk_scenario(desc, distance_m=1.0, payload_kg=7.7, seed=3)
+    _report("carry 7.7 kg, 1 m", metrics["zmp_margin_min_m"])
+    assert not metrics["fell"], metrics
+    assert loop.controller.wb.total_mass == pytest.approx(57.64 + 7.7, abs=0.05)
