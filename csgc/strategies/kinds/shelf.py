@@ -1,10 +1,213 @@
-"""Behaviour of the ``shelf``: stance and grasp geometry (see :mod:`csgc.strategies.kinds.base`)."""
+"""Behaviour of the ``shelf``: stance, grasp geometry and pivoting ("walking") geometry.
+
+A shelf is a box (depth ``L`` along its x, width ``W`` along y, height ``H``) standing on
+its bottom face; its object frame has its origin at the centre of the bottom face. It is
+moved by *pivoting* (paper Sec. V-C (c)): tilt it onto one bottom corner, turn it about
+the vertical through that corner, put it down; alternating corners walks it over the
+floor like a fridge. Everything here is rigid-body geometry of the task file's
+``size_m`` and the robot's belief of the pose; nothing reads the simulator.
+
+Frames: world z up, metres, radians; planar poses are (x, y, yaw) of the object frame.
+"""
 
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
 from csgc.strategies.kinds.base import ObjectBehaviour, register_behaviour
+
+TILT_AXIS_SKEW_RAD = math.radians(12.0)
+"""The tilt axis is a bottom edge through the pivot corner turned by this much, so that the
+other corner of that edge also lifts (point contact instead of line contact)."""
+
+
+def bottom_corners(model: Mapping[str, Any]) -> np.ndarray:
+    """(4, 2) bottom corners in the object frame, order: back-left, back-right,
+    front-right, front-left (back = +x, left = +y) (m)."""
+    L, W, _ = (float(v) for v in model["size_m"])
+    return np.array([[L / 2, W / 2], [L / 2, -W / 2], [-L / 2, -W / 2], [-L / 2, W / 2]])
+
+
+def rot_z(yaw: float) -> np.ndarray:
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.array([[c, -s], [s, c]])
+
+
+def axis_angle(axis: np.ndarray, angle: float) -> np.ndarray:
+    """3x3 rotation by ``angle`` (rad) about the unit ``axis`` (Rodrigues)."""
+    a = np.asarray(axis, float) / np.linalg.norm(axis)
+    K = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+    return np.eye(3) + math.sin(angle) * K + (1 - math.cos(angle)) * K @ K
+
+
+def rotate_about(T: np.ndarray, point: np.ndarray, axis: np.ndarray, angle: float) -> np.ndarray:
+    """The pose ``T`` (4x4, world) rotated by ``angle`` about the world line
+    (``point``, ``axis``)."""
+    R = axis_angle(axis, angle)
+    out = np.eye(4)
+    out[:3, :3] = R @ T[:3, :3]
+    out[:3, 3] = point + R @ (T[:3, 3] - point)
+    return out
+
+
+@dataclass(frozen=True)
+class PivotStep:
+    """One pivoting step planned on the floor.
+
+    Attributes:
+        corner: index into :func:`bottom_corners`.
+        turn_rad: rotation about the vertical through the corner (+ = counter-clockwise).
+        tilt_axis_object: (2,) unit horizontal tilt axis in the object frame; tilting by a
+            positive angle about it (right hand rule, through the corner) lifts the other
+            three corners.
+        pose_after: planar pose (x, y, yaw) the step leads to.
+    """
+
+    corner: int
+    turn_rad: float
+    tilt_axis_object: tuple[float, float]
+    pose_after: tuple[float, float, float]
+
+
+def tilt_axis(model: Mapping[str, Any], corner: int, toward: int) -> np.ndarray:
+    """Unit horizontal tilt axis (object frame, (2,)) through ``corner``: the bottom edge
+    from ``corner`` to its neighbour ``toward``, turned by :data:`TILT_AXIS_SKEW_RAD`
+    so that every other corner and the centre lie on the rising side, oriented so that a
+    positive tilt lifts them."""
+    c = bottom_corners(model)
+    p = c[corner]
+    edge = c[toward] - p
+    edge /= np.linalg.norm(edge)
+    others = [c[i] - p for i in range(4) if i != corner] + [-p]
+    for skew in (TILT_AXIS_SKEW_RAD, -TILT_AXIS_SKEW_RAD):
+        u = rot_z(skew) @ edge
+        crosses = [u[0] * r[1] - u[1] * r[0] for r in others]
+        if all(x > 1e-9 for x in crosses):
+            # rotating about +z-ish... a positive tilt about u lifts points with u x r > 0
+            return u
+        if all(x < -1e-9 for x in crosses):
+            return -u
+    raise ValueError(f"no point-contact tilt axis through corner {corner}")
+
+
+def pose_after_turn(pose: Sequence[float], corner_object: np.ndarray,
+                    turn_rad: float) -> tuple[float, float, float]:
+    """Planar pose after turning by ``turn_rad`` about the vertical through a corner."""
+    x, y, yaw = pose
+    c_w = np.array([x, y]) + rot_z(yaw) @ corner_object
+    p = c_w + rot_z(turn_rad) @ (np.array([x, y]) - c_w)
+    return float(p[0]), float(p[1]), float(yaw + turn_rad)
+
+
+def pose_error(pose: Sequence[float], goal: Sequence[float]) -> tuple[float, float]:
+    """(position error (m), |yaw error| (rad)) of a planar pose against the goal."""
+    return (math.hypot(goal[0] - pose[0], goal[1] - pose[1]),
+            abs(math.remainder(goal[2] - pose[2], math.tau)))
 
 
 @register_behaviour
 class ShelfBehaviour(ObjectBehaviour):
+    """The shelf: grasped on its two front bars; pivoted on its back corners.
+
+    Attributes:
+        pivot_corners: corners the robot tilts the shelf onto (back-left, back-right: the
+            shelf leans away from the robot, tilted by pushing the bars, the cheap way
+            since the hands are high).
+        max_turn_rad: the largest turn of one pivoting step.
+        turn_weight_m: metres of position error one radian of yaw error is worth when
+            choosing a step.
+    """
+
     kind = "shelf"
+    pivot_corners: tuple[int, ...] = (0, 1)
+    max_turn_rad: float = math.radians(12.0)
+    turn_weight_m: float = 0.45
+
+    def pivot_path(self, start: Sequence[float], goal: Sequence[float]) -> "PivotPath":
+        """The reference path of the shelf's origin from ``start`` to ``goal`` (planar poses)."""
+        return PivotPath(start, goal)
+
+    def plan_pivot_step(self, model: Mapping[str, Any], pose: Sequence[float],
+                        path: "PivotPath", last_corner: int | None = None,
+                        n_turns: int = 13, lookahead_m: float = 0.2) -> PivotStep:
+        """The step (corner, turn) that follows ``path`` best (pure pursuit).
+
+        The target is the path point ``lookahead_m`` beyond the point nearest to the
+        shelf (the goal near the end). Candidates are pairs of steps over the pivot
+        corners and turns in [-max, max], scored by the distance of the pair's end to the
+        target plus ``turn_weight_m`` times its yaw error to the path tangent there; the
+        first step of the best pair is returned (alternating corners only move the shelf
+        straight together). At equal cost the corner not used last time wins.
+        """
+        corners = bottom_corners(model)
+        turns = np.linspace(-self.max_turn_rad, self.max_turn_rad, n_turns)
+        s = path.nearest(pose[:2])
+        target = path.pose_at_length(path.length_at(s) + lookahead_m)
+
+        def cost(p):
+            d, a = pose_error(p, target)
+            return d + self.turn_weight_m * a
+
+        best = None
+        for c in self.pivot_corners:
+            for t in turns:
+                p1 = pose_after_turn(pose, corners[c], float(t))
+                second = min(cost(pose_after_turn(p1, corners[c2], float(t2)))
+                             for c2 in self.pivot_corners for t2 in turns if c2 != c)
+                score = min(cost(p1), second) + (1e-3 if c == last_corner else 0.0)
+                if best is None or score < best[0]:
+                    best = (score, c, float(t), p1)
+        _, c, t, p = best
+        toward = 1 - c if c in (0, 1) else 5 - c
+        u = tilt_axis(model, c, toward)
+        return PivotStep(c, t, (float(u[0]), float(u[1])), p)
+
+
+class PivotPath:
+    """A cubic Bezier from the start position to the goal, tangent to the shelf's x axis
+    (its back, the way pivoting on the back corners moves it) at both ends.
+
+    Args:
+        start, goal: planar poses (x, y, yaw), world.
+    """
+
+    def __init__(self, start: Sequence[float], goal: Sequence[float], n: int = 200) -> None:
+        p0, p3 = np.array(start[:2], float), np.array(goal[:2], float)
+        k = 0.39 * float(np.linalg.norm(p3 - p0))
+        h0 = np.array([math.cos(start[2]), math.sin(start[2])])
+        h3 = np.array([math.cos(goal[2]), math.sin(goal[2])])
+        self.ctrl = np.array([p0, p0 + k * h0, p3 - k * h3, p3])
+        self.goal = tuple(float(v) for v in goal)
+        s = np.linspace(0.0, 1.0, n)
+        self.s = s
+        self.points = np.array([self._point(v) for v in s])
+        seg = np.linalg.norm(np.diff(self.points, axis=0), axis=1)
+        self.arc = np.concatenate([[0.0], np.cumsum(seg)])
+
+    def _point(self, s: float) -> np.ndarray:
+        b = np.array([(1 - s) ** 3, 3 * s * (1 - s) ** 2, 3 * s * s * (1 - s), s ** 3])
+        return b @ self.ctrl
+
+    @property
+    def length(self) -> float:
+        return float(self.arc[-1])
+
+    def nearest(self, xy: Sequence[float]) -> int:
+        """Index of the path sample nearest to ``xy``."""
+        return int(np.argmin(np.linalg.norm(self.points - np.asarray(xy, float), axis=1)))
+
+    def length_at(self, i: int) -> float:
+        return float(self.arc[i])
+
+    def pose_at_length(self, length: float) -> tuple[float, float, float]:
+        """Planar pose on the path at arc length ``length`` (the goal beyond the end)."""
+        if length >= self.length:
+            return self.goal
+        i = int(np.searchsorted(self.arc, length))
+        i = min(max(i, 1), len(self.arc) - 1)
+        d = self.points[i] - self.points[i - 1]
+        return float(self.points[i][0]), float(self.points[i][1]), math.atan2(d[1], d[0])
