@@ -192,7 +192,7 @@ def build_payload_world(desc, mass_kg: float, size_x_m: float = 0.2, size_z_m: f
     add_floor(spec)
     handles = add_robot(spec, desc)
     box = spec.worldbody.add_body(name="payload", pos=centre.tolist(), explicitinertial=True,
-                                  mass=mass_kg,
+                                  mass=mass_kg, ipos=[0.0, 0.0, 0.0], iquat=[1.0, 0.0, 0.0, 0.0],
                                   inertia=[mass_kg / 12 * (width**2 + size_z_m**2),
                                            mass_kg / 12 * (size_x_m**2 + size_z_m**2),
                                            mass_kg / 12 * (size_x_m**2 + width**2)])
