@@ -23,6 +23,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=0, help="seeds the sensor noise")
     ap.add_argument("--control-dt", type=float, default=0.002, help="s")
     ap.add_argument("--robot", default="hrp2box")
+    ap.add_argument("--noslip", type=int, default=None,
+                    help="MuJoCo no-slip iterations for the world (default: the world's)")
     ap.add_argument("--json", action="store_true", help="print one JSON line only")
     args = ap.parse_args(argv)
 
@@ -30,7 +32,8 @@ def main(argv: list[str] | None = None) -> int:
     from csgc.runtime.closed_loop import walk_scenario
 
     metrics, _ = walk_scenario(load_robot(args.robot), args.distance, args.push_force,
-                               args.payload, args.seed, args.control_dt)
+                               args.payload, args.seed, args.control_dt,
+                               noslip_iterations=args.noslip)
     if args.json:
         print(json.dumps(metrics))
     else:

@@ -241,14 +241,18 @@ def path_error(feet_mid: np.ndarray, start_xy: np.ndarray, goal_xy: np.ndarray) 
 def walk_scenario(desc, distance_m: float = 1.0, push_force_n: float = 0.0,
                   payload_kg: float = 0.0, seed: int = 0, control_dt: float = 0.002,
                   config: ControllerConfig | None = None, noise: bool = True,
-                  settle_after_s: float = 1.5, payload_told: bool = True) -> tuple[dict, ClosedLoop]:
+                  settle_after_s: float = 1.5, payload_told: bool = True,
+                  noslip_iterations: int | None = None) -> tuple[dict, ClosedLoop]:
     """Walk ``distance_m`` straight ahead, optionally resisted at each hand and carrying.
 
     ``push_force_n``: a constant force opposing the walk on each hand body (N), ramped in
     over 0.5 s before the walk (a fixture the hands push; the controller only sees it in its
     wrist sensors). ``payload_kg``: a box welded between the hands, given to the controller
-    as a payload (``payload_told``). ``seed``: seeds small sensor noise. Returns the bench
-    metrics (truth-based) and the loop.
+    as a payload (``payload_told``). ``seed``: seeds small sensor noise.
+    ``noslip_iterations``: MuJoCo's no-slip solver passes for the world (None keeps the
+    world's setting). MuJoCo's soft friction lets a loaded foot creep under a sustained
+    tangential force (about 5 mm per step at 20 N per hand here); no-slip removes most of it.
+    Returns the bench metrics (truth-based) and the loop.
     """
     from csgc.control.inputs import ControllerInputs, WalkCommand
     from csgc.control.payload import Payload
@@ -261,9 +265,13 @@ def walk_scenario(desc, distance_m: float = 1.0, push_force_n: float = 0.0,
                                                attitude_std=1e-3), seed)
     if payload_kg > 0:
         model, handles, data = build_payload_world(desc, payload_kg)
-        loop = ClosedLoop(desc, model, handles, control_dt, config, data=data, noise=sensor_noise)
     else:
-        loop = ClosedLoop(desc, control_dt=control_dt, config=config, noise=sensor_noise)
+        model, handles = build_robot_only_model(desc)
+        data = mujoco.MjData(model)
+        set_initial_posture(model, data, handles)
+    if noslip_iterations is not None:
+        model.opt.noslip_iterations = int(noslip_iterations)
+    loop = ClosedLoop(desc, model, handles, control_dt, config, data=data, noise=sensor_noise)
     ctl = loop.controller
     hand_bodies = [mujoco.mj_name2id(loop.model, mujoco.mjtObj.mjOBJ_BODY, loop.handles.name(h))
                    for h in (desc.frames.left_hand, desc.frames.right_hand)]
@@ -283,7 +291,6 @@ def walk_scenario(desc, distance_m: float = 1.0, push_force_n: float = 0.0,
                 walk=WalkCommand(target_pose=(distance_m, 0.0, 0.0)) if distance_m > 0 else None,
                 payload=lp.controller.inputs.payload))
 
-    start_mid = loop.record.feet_mid[0] if loop.record.feet_mid else None
     d = loop.data
     fb = loop._foot_body
     start_mid = 0.5 * (d.xpos[fb["left_foot"]][:2] + d.xpos[fb["right_foot"]][:2])
