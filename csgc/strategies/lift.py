@@ -5,49 +5,499 @@ Rising is detected by the saturation of the estimated OE reaction force while th
 lifting force increases (paper ref. [10], Fig. 9 alpha). In ``co-manip`` the object's
 mass and COM are estimated from the hands' wrenches (ref. [1]) and added to the
 whole-body model, so the walking Motion Generator is the robot's own.
+
+The phases of a dual-arm lift-up, as run here (world = the controller's odometry frame,
+z up; forces are the hands' forces ON the object, from the wrist F/T sensors):
+
+- ``dbl-f1-manip`` (:class:`HoldForLift`): the grasp is closed, the object rests on its
+  support. The hands are made stiff vertically (so the lifting force follows the hands'
+  rise closely) and the OE reaction estimator starts on the resting wrenches.
+- ``dbl-f1->co`` (:class:`Rise`): the hand targets rise at ``RISE_SPEED_M_S``; the
+  lifting force grows while the support still carries the object and saturates at its
+  weight when it leaves the support: ``rising``.
+- ``co-manip`` (:class:`Carry`): lift clear, hold level then tilted about the line
+  through the hands (the tilt makes the vertical COM observable), estimate mass and COM
+  (published as ``mass_kg``, ``com_m`` in the object's frame), put them in the
+  whole-body model, walk to the stance of the objective's place pose with the hands
+  riding on the walking frame, ``done`` on arrival.
+- ``co->dbl-f2`` (:class:`Land`): lower the hands at ``LAND_SPEED_M_S`` until the OE
+  reaction reappears (``landing``).
+- ``dbl-f2-manip`` (:class:`HoldForLift` again): take the payload out of the model,
+  restore the hands' default gains, ``done`` (then the generic release).
+
+Every phase keeps ``ctx.beliefs[object]`` on the object as the hands carry it (through
+``ctx.memory["grasp"]``, the hands' poses in the object frame at the grasp) and returns
+``contact-lost`` if a hand's fingers close past the handle (the grasp slipped off).
 """
 
 from __future__ import annotations
 
+import math
+from typing import Any
+
+import numpy as np
+
 from csgc.strategies.base import ManipulationStrategy, PhasePattern
 from csgc.strategies.registry import register_strategy
 
+GRAVITY_M_S2 = 9.81
+VERTICAL_STIFFNESS_N_M = 3000.0
+"""Hand admittance stiffness along z while the hands hold the object (N/m): the lifting
+force follows the rising hands closely and the unmodelled weight sags them little."""
+HOLD_S = 0.5
+"""Time the hands hold the resting object before rising (s)."""
+RISE_SPEED_M_S = 0.02
+RISE_MAX_M = 0.10
+"""The hands rise at most this far (m) before the lift counts as failed."""
+CLEARANCE_M = 0.05
+"""Vertical clearance (m) of the object's bottom above its support, lifted and over the
+place's support before landing."""
+SETTLE_S = 1.2
+ESTIMATION_HOLD_S = 1.5
+"""Quasi-static hold (s) at each inclination for the mass / COM estimation."""
+TILT_RAD = math.radians(10.0)
+"""Inclination of the tilted hold about the line through the hands (rad)."""
+LAND_SPEED_M_S = 0.02
+LAND_EXTRA_M = 0.05
+"""How far below the expected landing height the hands may go (m) before giving up."""
+FINGER_SLIP_FRACTION = 0.5
+"""A finger that closed this fraction of the way from its grasp angle to the fully
+closed angle has nothing between its jaws any more: the handle left the hand."""
+HORIZONTAL_STIFFNESS_N_M = 400.0
+"""Hand admittance stiffness along x and y while both hands hold the object (N/m): the
+grasp's internal forces (hand targets a little off the object's true pose, body sway)
+relax instead of pushing the object around."""
+PAYLOAD_RAMP_WAIT_S = 1.2
 
-@register_strategy
-class HoldForLift(ManipulationStrategy):
-    name = "hold"
+
+# ---------------------------------------------------------------------- helpers
+def _hands_and_kind(ctx) -> tuple[tuple[str, ...], Any]:
+    from csgc.strategies import motion
+    from csgc.strategies.kinds import behaviour_for
+
+    return motion.hands_of(ctx), behaviour_for(ctx.object["kind"])
+
+
+def wrenches_on_object(ctx, hands) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(p (k,3) sensor points, f (k,3) N, n (k,3) N m about the sensor points): what the
+    hands apply ON the object (the wrist sensors read the opposite), world axes."""
+    from csgc.strategies import motion
+
+    ps, fs, ns = [], [], []
+    for h in hands:
+        p, f, n = motion.hand_wrench_world(ctx, h)
+        ps.append(p)
+        fs.append(-f)
+        ns.append(-n)
+    return np.array(ps), np.array(fs), np.array(ns)
+
+
+def object_frame_from_hands(ctx, hands) -> np.ndarray:
+    """The object's pose (4x4, world) implied by the measured hands and the grasp."""
+    from csgc.estimators.filtering import mean_rotation
+    from csgc.strategies import motion
+
+    grasp = ctx.memory["grasp"]
+    Ts = [motion.measured_hand(ctx, h) @ np.linalg.inv(grasp[h]) for h in hands]
+    T = np.eye(4)
+    T[:3, 3] = np.mean([X[:3, 3] for X in Ts], axis=0)
+    T[:3, :3] = mean_rotation(np.array([X[:3, :3] for X in Ts]))
+    return T
+
+
+def update_belief(ctx, hands, kind) -> None:
+    """Dead-reckon the object's belief through the measured hands (rigid grasp)."""
+    from csgc.strategies import motion
+
+    grasp = ctx.memory.get("grasp")
+    if not grasp:
+        return
+    kind.belief_from_hands(ctx.object, ctx.beliefs[ctx.object_name],
+                           {h: motion.measured_hand(ctx, h) for h in hands}, grasp)
+
+
+def finger_angles(ctx, hands) -> dict[str, np.ndarray]:
+    return {h: np.asarray(ctx.frame.hand_q[h], dtype=float).copy() for h in hands}
+
+
+def grip_lost(ctx, hands, grasp_fingers: dict[str, np.ndarray]) -> bool:
+    """True if a hand's fingers closed well past their grasp angles (nothing between them)."""
+    for h in hands:
+        q = np.asarray(ctx.frame.hand_q[h], dtype=float)
+        closed = np.asarray(ctx.robot.hands[h].closed, dtype=float)
+        limit = grasp_fingers[h] + FINGER_SLIP_FRACTION * (closed - grasp_fingers[h])
+        if np.any(q > limit):
+            return True
+    return False
+
+
+def set_holding_gains(ctx, hands, holding: bool) -> None:
+    """Hands soft horizontally and stiff vertically while holding the object
+    (``HORIZONTAL_STIFFNESS_N_M``, ``VERTICAL_STIFFNESS_N_M``), else the controller's
+    default gains."""
+    import dataclasses
+
+    from csgc.strategies import motion
+
+    default = ctx.controller.cfg.hand_gains
+    if not holding:
+        gains = default
+    else:
+        k_xy = HORIZONTAL_STIFFNESS_N_M
+        gains = dataclasses.replace(default, stiffness_n_per_m=(k_xy, k_xy, VERTICAL_STIFFNESS_N_M))
+    current = dict(ctx.controller.inputs.hand_gains or {})
+    current.update({h: gains for h in hands})
+    motion.update_inputs(ctx, hand_gains=current)
+
+
+def world_hand_targets(ctx, hands) -> dict[str, np.ndarray]:
+    """The hands' current nominal targets (4x4, world), without the admittance offsets."""
+    from csgc.strategies import motion
+
+    ctl = ctx.controller
+    out = {}
+    targets = ctl.inputs.hand_targets or {}
+    frame = None
+    for h in hands:
+        ht = targets.get(h)
+        if ht is not None and ht.frame == "world":
+            out[h] = np.asarray(ht.T, dtype=float).copy()
+        elif ht is not None:
+            frame = carrying_frame(ctx) if frame is None else frame
+            out[h] = frame @ np.asarray(ht.T, dtype=float)
+        else:
+            out[h] = motion.reference_hand(ctx, h)
+    return out
+
+
+def carrying_frame(ctx) -> np.ndarray:
+    """The frame the controller's ``"walk"`` hand targets ride on now (4x4, world).
+
+    The controller keeps it private (``_hand_frame``: the feet's heading, its origin
+    moving with the preview COM reference); without it, the walking frame of the feet.
+    """
+    from csgc.control.controller import walk_frame
+
+    ctl = ctx.controller
+    feet_T = {s: f.T_world_sole() for s, f in ctl.feet.items()}
+    hand_frame = getattr(ctl, "_hand_frame", None)
+    if hand_frame is not None and not ctl.walking:
+        return np.asarray(hand_frame(feet_T, np.asarray(ctl.status.com_ref)[:2]))
+    return walk_frame(feet_T["left"], feet_T["right"])
+
+
+def rotate_about_line(T: np.ndarray, p_a: np.ndarray, p_b: np.ndarray, angle: float) -> np.ndarray:
+    """``T`` (4x4) rotated by ``angle`` (rad) about the line from ``p_a`` to ``p_b``."""
+    axis = np.asarray(p_b, float) - np.asarray(p_a, float)
+    axis /= np.linalg.norm(axis)
+    K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    R = np.eye(3) + math.sin(angle) * K + (1 - math.cos(angle)) * K @ K
+    out = np.eye(4)
+    out[:3, :3] = R @ T[:3, :3]
+    out[:3, 3] = R @ (T[:3, 3] - p_a) + p_a
+    return out
+
+
+def shifted_up(targets: dict[str, np.ndarray], dz: float) -> dict[str, np.ndarray]:
+    out = {}
+    for h, T in targets.items():
+        X = T.copy()
+        X[2, 3] += dz
+        out[h] = X
+    return out
+
+
+def feed_oe(ctx, hands, est) -> None:
+    from csgc.strategies import motion
+
+    _, f, _ = wrenches_on_object(ctx, hands)
+    p = np.array([motion.measured_hand(ctx, h)[:3, 3] for h in hands])
+    est.update(ctx.t, p, f)
+
+
+def place_target(ctx, kind) -> Any:
+    """The object's goal pose (ObjectBelief, world) from the objective.
+
+    ``place_on``: on top of the support object (its current belief); otherwise the
+    object is put back where it was lifted from.
+    """
+    from csgc.strategies.kinds import ObjectBelief
+
+    place = getattr(ctx.objective, "place_on", None)
+    if place is not None and hasattr(kind, "place_pose"):
+        support = ctx.objects[place.object]
+        return kind.place_pose(support, ctx.beliefs[place.object], place.offset_xyz, place.yaw_deg)
+    lifted = ctx.memory.get("lifted_from")
+    b = ctx.beliefs[ctx.object_name]
+    return lifted or ObjectBelief(b.x, b.y, b.yaw, b.z)
+
+
+class _LiftPhase(ManipulationStrategy):
+    """Shared set-up of the lift-up phases (hands, kind, grasp fingers)."""
+
     family = "lift"
+    implemented = True
+
+    def _setup(self, ctx) -> None:
+        self.hands, self.kind = _hands_and_kind(ctx)
+        fingers = ctx.memory.get("lift_fingers")
+        if fingers is None:
+            fingers = ctx.memory["lift_fingers"] = finger_angles(ctx, self.hands)
+        self.fingers = fingers
+
+    def _lost(self, ctx) -> str | None:
+        if grip_lost(ctx, self.hands, self.fingers):
+            ctx.memory["release_reason"] = "contact-lost"
+            ctx.emit(ctx.t, "contact_lost", task=ctx.task.name, phase=ctx.phase.name)
+            return "contact-lost"
+        return None
+
+
+# ---------------------------------------------------------------------- strategies
+@register_strategy
+class HoldForLift(_LiftPhase):
+    name = "hold"
     description = "hold the grasped object resting on the environment (before rising, after landing)"
     serves = (PhasePattern("dbl-f-manip", primitive="lift-up"),)
     outcomes = frozenset({"done", "contact-lost"})
     estimators = ("oe_reaction",)
 
+    def enter(self, ctx) -> None:
+        from csgc.strategies import motion
+
+        nxt = ctx.task.next_phase(ctx.phase.name, "done")
+        # the hold before releasing (dbl-f2) follows a landing; the one before rising does not
+        self.after_landing = nxt is not None and ctx.task.phase(nxt).key.endswith("->sep")
+        if not self.after_landing:
+            ctx.memory.pop("lift_fingers", None)  # a new grasp: its finger angles
+        self._setup(ctx)
+        self.t0 = ctx.t
+        if self.after_landing:
+            # the object rests on its new support: out of the model, default compliance
+            motion.update_inputs(ctx, payload=None)
+            set_holding_gains(ctx, self.hands, False)
+            self.oe = None
+        else:
+            motion.set_hand_targets(ctx, world_hand_targets(ctx, self.hands))
+            set_holding_gains(ctx, self.hands, True)
+            self.oe = ctx.estimator("oe_reaction")
+            b = ctx.beliefs[ctx.object_name]
+            from csgc.strategies.kinds import ObjectBelief
+
+            ctx.memory["lifted_from"] = ObjectBelief(b.x, b.y, b.yaw, b.z)
+
+    def tick(self, ctx) -> str | None:
+        lost = self._lost(ctx)
+        if lost:
+            return lost
+        if self.oe is not None:
+            feed_oe(ctx, self.hands, self.oe)
+        wait = PAYLOAD_RAMP_WAIT_S if self.after_landing else HOLD_S
+        return "done" if ctx.t - self.t0 >= wait else None
+
 
 @register_strategy
-class Rise(ManipulationStrategy):
+class Rise(_LiftPhase):
     name = "rise"
-    family = "lift"
     description = "raise the hands with increasing lifting force until rising is detected"
     serves = (PhasePattern("dbl-f->co"),)
     outcomes = frozenset({"rising", "contact-lost"})
     estimators = ("oe_reaction",)
 
+    def enter(self, ctx) -> None:
+        self._setup(ctx)
+        self.oe = ctx.estimator("oe_reaction")
+        self.start = world_hand_targets(ctx, self.hands)
+        self.t0 = ctx.t
+
+    def tick(self, ctx) -> str | None:
+        from csgc.strategies import motion
+
+        lost = self._lost(ctx)
+        if lost:
+            return lost
+        rise = min(RISE_SPEED_M_S * (ctx.t - self.t0), RISE_MAX_M)
+        motion.set_hand_targets(ctx, shifted_up(self.start, rise))
+        feed_oe(ctx, self.hands, self.oe)
+        update_belief(ctx, self.hands, self.kind)
+        if self.oe.rising:
+            est = self.oe.estimate()
+            ctx.publish(rising_time_s=est["rising_time_s"], lifting_force_n=est["lifting_force_n"])
+            ctx.memory["rise_m"] = rise
+            return "rising"
+        if rise >= RISE_MAX_M and ctx.t - self.t0 > RISE_MAX_M / RISE_SPEED_M_S + 1.0:
+            ctx.memory["release_reason"] = "contact-lost"
+            ctx.emit(ctx.t, "rising_not_detected", task=ctx.task.name,
+                     lifting_force_n=self.oe.estimate()["lifting_force_n"])
+            return "contact-lost"
+        return None
+
 
 @register_strategy
-class Carry(ManipulationStrategy):
+class Carry(_LiftPhase):
     name = "carry"
-    family = "lift"
     description = "walk with the object; its estimated mass and COM in the whole-body model"
     serves = (PhasePattern("co-manip"),)
     outcomes = frozenset({"done", "contact-lost"})
     estimators = ("mass_com",)
 
+    def enter(self, ctx) -> None:
+        from csgc.control.payload import Payload
+        from csgc.strategies import motion
+
+        self._setup(ctx)
+        self.oe = ctx.estimator("oe_reaction")
+        self.mass = ctx.estimator("mass_com")
+        self.motion = motion.HandMotion()
+        weight = self.oe.weight_n
+        if math.isfinite(weight) and weight > 0:  # a first guess while the estimate converges
+            motion.update_inputs(ctx, payload=Payload(weight / GRAVITY_M_S2))
+        self.goal = place_target(ctx, self.kind)
+        belief = ctx.beliefs[ctx.object_name]
+        support_z = ctx.memory["lifted_from"].z if "lifted_from" in ctx.memory else belief.z
+        self.carry_z_gain = max(support_z, self.goal.z) + CLEARANCE_M - belief.z
+        self.motion.move(ctx, shifted_up(world_hand_targets(ctx, self.hands),
+                                         max(self.carry_z_gain, 0.0)), speed_mps=0.05)
+        self._stage(ctx, "lift")
+
+    def _stage(self, ctx, stage: str) -> None:
+        self.stage, self.t_stage = stage, ctx.t
+        ctx.emit(ctx.t, "carry_stage", task=ctx.task.name, stage=stage)
+
+    def _feed_mass(self, ctx) -> None:
+        p, f, n = wrenches_on_object(ctx, self.hands)
+        from csgc.strategies import motion
+
+        R = np.array([motion.measured_hand(ctx, h)[:3, :3] for h in self.hands])
+        T_wo = object_frame_from_hands(ctx, self.hands)
+        self.mass.update(ctx.t, p, R, f, n, p_world_frame=T_wo[:3, 3], R_world_frame=T_wo[:3, :3])
+
+    def _tilted(self, ctx, angle: float) -> dict[str, np.ndarray]:
+        targets = world_hand_targets(ctx, self.hands)
+        pa, pb = (targets[h][:3, 3] for h in ("right_hand", "left_hand"))
+        return {h: rotate_about_line(T, pa, pb, angle) for h, T in targets.items()}
+
+    def _publish_and_model(self, ctx) -> None:
+        from csgc.control.payload import Payload, T_world_hands_frame
+        from csgc.strategies import motion
+
+        est = self.mass.estimate()
+        ctx.publish(mass_kg=est["mass_kg"], com_m=est["com_m"], mass_std_kg=est["mass_std_kg"],
+                    com_std_m=est["com_std_m"], mass_com_samples=est["n_samples"])
+        com_world = np.asarray(est["com_world_m"], dtype=float)
+        T_h = T_world_hands_frame(motion.measured_hand(ctx, "left_hand"),
+                                  motion.measured_hand(ctx, "right_hand"))
+        com_hands = T_h[:3, :3].T @ (com_world - T_h[:3, 3])
+        motion.update_inputs(ctx, payload=Payload(float(est["mass_kg"]), tuple(float(v) for v in com_hands)))
+        self.oe.set_weight_hint(float(est["mass_kg"]) * GRAVITY_M_S2)
+
+    def _start_walk(self, ctx) -> None:
+        from csgc.control.inputs import HandTarget
+        from csgc.strategies import motion
+
+        # hands ride on the walking frame, where they are now
+        F = carrying_frame(ctx)
+        targets = world_hand_targets(ctx, self.hands)
+        current = dict(ctx.controller.inputs.hand_targets or {})
+        for h, T in targets.items():
+            current[h] = HandTarget(np.linalg.inv(F) @ T, "walk")
+        motion.update_inputs(ctx, hand_targets=current)
+        self.motion = motion.HandMotion()
+        stance = self.kind.stance(ctx.object, self.goal, self.hands)
+        motion.walk_to(ctx, stance)
+        ctx.emit(ctx.t, "walk_planned", task=ctx.task.name, target=list(stance),
+                 place=self.goal.as_list())
+        self.walk_from = motion.mid_feet_pose(ctx)
+
+    def tick(self, ctx) -> str | None:
+        from csgc.strategies import motion
+
+        lost = self._lost(ctx)
+        if lost:
+            return lost
+        self.motion.tick(ctx)
+        update_belief(ctx, self.hands, self.kind)
+        dt_stage = ctx.t - self.t_stage
+        if self.stage in ("lift", "settle"):
+            feed_oe(ctx, self.hands, self.oe)  # finishes the weight measurement after rising
+        if self.stage in ("level", "tilt", "tilt-hold", "untilt"):
+            self._feed_mass(ctx)
+        if self.stage == "lift":
+            if self.motion.done(ctx):
+                self._stage(ctx, "settle")
+        elif self.stage == "settle":
+            if dt_stage >= SETTLE_S:
+                self._stage(ctx, "level")
+        elif self.stage == "level":
+            if dt_stage >= ESTIMATION_HOLD_S:
+                self.motion.move(ctx, self._tilted(ctx, TILT_RAD), min_s=1.0)
+                self._stage(ctx, "tilt")
+        elif self.stage == "tilt":
+            if self.motion.done(ctx):
+                self._stage(ctx, "tilt-hold")
+        elif self.stage == "tilt-hold":
+            if dt_stage >= ESTIMATION_HOLD_S + 0.3:
+                self.motion.move(ctx, self._tilted(ctx, -TILT_RAD), min_s=1.0)
+                self._stage(ctx, "untilt")
+        elif self.stage == "untilt":
+            if self.motion.done(ctx) and dt_stage >= 1.3:
+                self._publish_and_model(ctx)
+                self._stage(ctx, "model")
+        elif self.stage == "model":
+            if dt_stage >= PAYLOAD_RAMP_WAIT_S:
+                self._start_walk(ctx)
+                self._stage(ctx, "walk")
+        elif self.stage == "walk":
+            if ctx.controller.walking or dt_stage < 0.05:
+                return None
+            # stop riding on the walking frame: the hands stay where they are
+            motion.set_hand_targets(ctx, world_hand_targets(ctx, self.hands))
+            here = motion.mid_feet_pose(ctx)
+            ctx.memory["carried_m"] = math.hypot(here[0] - self.walk_from[0], here[1] - self.walk_from[1])
+            self._stage(ctx, "arrive")
+        elif self.stage == "arrive":
+            if dt_stage >= 0.5:
+                ctx.publish(carried_m=ctx.memory["carried_m"])
+                return "done"
+        return None
+
 
 @register_strategy
-class Land(ManipulationStrategy):
+class Land(_LiftPhase):
     name = "land"
-    family = "lift"
     description = "lower the object until the OE reaction force reappears (landing)"
     serves = (PhasePattern("co->dbl-f"),)
     outcomes = frozenset({"landing", "contact-lost"})
     estimators = ("oe_reaction",)
+
+    def enter(self, ctx) -> None:
+        self._setup(ctx)
+        self.oe = ctx.estimator("oe_reaction")
+        mass = ctx.estimates.get("mass_kg")
+        if mass:
+            self.oe.set_weight_hint(float(mass) * GRAVITY_M_S2)
+        self.start = world_hand_targets(ctx, self.hands)
+        goal = place_target(ctx, self.kind)
+        belief = ctx.beliefs[ctx.object_name]
+        self.max_drop = max(belief.z - goal.z, 0.0) + LAND_EXTRA_M
+        self.t0 = ctx.t
+
+    def tick(self, ctx) -> str | None:
+        from csgc.strategies import motion
+
+        lost = self._lost(ctx)
+        if lost:
+            return lost
+        drop = min(LAND_SPEED_M_S * (ctx.t - self.t0), self.max_drop)
+        motion.set_hand_targets(ctx, shifted_up(self.start, -drop))
+        feed_oe(ctx, self.hands, self.oe)
+        update_belief(ctx, self.hands, self.kind)
+        if self.oe.landed:
+            est = self.oe.estimate()
+            ctx.publish(landing_time_s=est["landing_time_s"])
+            return "landing"
+        if drop >= self.max_drop and ctx.t - self.t0 > self.max_drop / LAND_SPEED_M_S + 1.0:
+            ctx.memory["release_reason"] = "contact-lost"
+            ctx.emit(ctx.t, "landing_not_detected", task=ctx.task.name)
+            return "contact-lost"
+        return None

@@ -1,4 +1,12 @@
-"""Behaviour of the ``basket``: stance and grasp geometry (see :mod:`csgc.strategies.kinds.base`)."""
+"""Behaviour of the ``basket``: stance, grasp geometry and where it goes when placed
+(see :mod:`csgc.strategies.kinds.base`).
+
+The basket is held by its two side bars, the robot facing the basket's +x axis, so the
+mid-feet point stands ``reach_m`` behind the bars' midpoint along the basket's heading.
+A ``place_on`` objective puts the basket's frame (origin at the bottom centre) on the
+supporting object's top: a cart's deck (``deck_height_m``) or, for any other kind, the
+top of its bounding box (``size_m[2]``). Frames: the controller's world, z up, metres.
+"""
 
 from __future__ import annotations
 
@@ -10,10 +18,21 @@ import numpy as np
 from csgc.strategies.kinds.base import ObjectBehaviour, ObjectBelief, register_behaviour
 
 
+def support_top_height(support: Mapping[str, Any]) -> float:
+    """Height of the supporting surface above the support's frame origin (m)."""
+    if support.get("deck_height_m") is not None:
+        return float(support["deck_height_m"])
+    return float(support["size_m"][2])
+
+
 @register_behaviour
 class BasketBehaviour(ObjectBehaviour):
     kind = "basket"
-    reach_m = 0.33
+    reach_m = 0.24
+    # With the trunk upright and a fixed COM height, the hrp2box arms reach bars 0.45 m
+    # apart at handle heights of about 0.85-1.05 m only from close (whole-body IK hand
+    # errors <= 6 mm at 0.28 m, 10 mm at 0.33 m); the pre-grasp poses 0.08 m out on both
+    # sides (0.61 m apart) are out of reach (2-4 cm hand errors).
 
     def heading(self, model: Mapping[str, Any], belief: ObjectBelief,
                 grasps: Mapping[str, np.ndarray]) -> float:
@@ -26,3 +45,20 @@ class BasketBehaviour(ObjectBehaviour):
         mid = np.mean([T[:3, 3] for T in grasps.values()], axis=0)
         return (float(mid[0] - self.reach_m * math.cos(yaw)),
                 float(mid[1] - self.reach_m * math.sin(yaw)), yaw)
+
+    def place_pose(self, support: Mapping[str, Any], support_belief: ObjectBelief,
+                   offset_xyz=(0.0, 0.0, 0.0), yaw_deg: float = 0.0) -> ObjectBelief:
+        """The basket pose (world) of a ``place_on`` objective.
+
+        ``offset_xyz`` (m) moves the basket frame from the top centre of the support, in
+        the support's frame; ``yaw_deg`` is the basket's yaw relative to the support.
+        """
+        T_ws = support_belief.T_world_object()
+        top = np.array([offset_xyz[0], offset_xyz[1], support_top_height(support) + offset_xyz[2], 1.0])
+        p = T_ws @ top
+        return ObjectBelief(float(p[0]), float(p[1]),
+                            support_belief.yaw + math.radians(float(yaw_deg)), float(p[2]))
+
+    def handle_height(self, model: Mapping[str, Any]) -> float:
+        """Height of the bars' axis above the basket's bottom (m)."""
+        return float(model["handles"]["height_m"])
