@@ -114,6 +114,7 @@ class ShelfBehaviour(ObjectBehaviour):
     """The shelf: grasped on its two front bars; pivoted on its back corners.
 
     Attributes:
+        grip_inward_rad: how far each hand's approach turns inwards about its bar.
         pivot_corners: corners the robot tilts the shelf onto (back-left, back-right: the
             shelf leans away from the robot, tilted by pushing the bars, the cheap way
             since the hands are high).
@@ -123,9 +124,28 @@ class ShelfBehaviour(ObjectBehaviour):
     """
 
     kind = "shelf"
+    grip_inward_rad: float = math.radians(0.0)
     pivot_corners: tuple[int, ...] = (0, 1)
     max_turn_rad: float = math.radians(12.0)
     turn_weight_m: float = 0.45
+
+    def grasp_frames(self, model: Mapping[str, Any], belief: Any,
+                     hands: tuple[str, ...]) -> dict[str, np.ndarray]:
+        """The bars' grasp frames turned about the (vertical) bar axis so that each hand
+        comes from the outer front, pointing inwards by ``grip_inward_rad``: straight on,
+        the outer finger closing around the bar hits the front edge of the side panel,
+        6 cm behind the bar; turned, the fingertips reach into the open shelf. The bar is
+        round, so the grasp is as good."""
+        frames = super().grasp_frames(model, belief, hands)
+        out = {}
+        for h, T in frames.items():
+            sign = -1.0 if h.startswith("left") else 1.0
+            R = np.eye(4)
+            R[:3, :3] = axis_angle(np.array([0.0, 0.0, 1.0]), sign * self.grip_inward_rad)
+            T2 = T.copy()
+            T2[:3, :3] = R[:3, :3] @ T[:3, :3]
+            out[h] = T2
+        return out
 
     def pivot_path(self, start: Sequence[float], goal: Sequence[float]) -> "PivotPath":
         """The reference path of the shelf's origin from ``start`` to ``goal`` (planar poses)."""
