@@ -1,0 +1,149 @@
+"""The shelf scenario: pivoting ("walking") the shelf on its back corners.
+
+Geometry tests of the pivot planner (fast), and a physics check of the pivot motion the
+strategies command, with two probe hands welded to the grip bars in place of the
+humanoid: tilt onto a corner, turn about it, put down, step after step; the simulated
+shelf must follow the planned poses with a small tilt and never fall.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from csgc.strategies.kinds.shelf import (
+    ShelfBehaviour, bottom_corners, pose_after_turn, pose_error, rotate_about, tilt_axis,
+)
+
+MODEL = {"size_m": [0.4, 0.8, 1.6]}
+
+
+def test_tilt_axis_lifts_every_other_corner():
+    corners = bottom_corners(MODEL)
+    for c, toward in ((0, 1), (1, 0)):
+        u = tilt_axis(MODEL, c, toward)
+        T = np.eye(4)
+        p = np.array([*corners[c], 0.0])
+        Tt = rotate_about(T, p, np.array([u[0], u[1], 0.0]), math.radians(3.0))
+        lifted = [(Tt @ np.array([*corners[i], 0.0, 1.0]))[2] for i in range(4) if i != c]
+        assert min(lifted) > 1e-3  # every other corner leaves the floor (point contact)
+        assert abs((Tt @ np.array([*corners[c], 0.0, 1.0]))[2]) < 1e-12
+
+
+@pytest.mark.parametrize("goal", [(2.0, 1.0, math.pi / 2), (1.5, 0.0, 0.0), (1.4, -0.2, -0.3)])
+def test_planner_walks_the_shelf_to_the_goal(goal):
+    kind = ShelfBehaviour()
+    pose, last = (1.0, 0.0, 0.0), None
+    path = kind.pivot_path(pose, goal)
+    for _ in range(40):
+        step = kind.plan_pivot_step(MODEL, pose, path, last)
+        assert abs(step.turn_rad) <= kind.max_turn_rad + 1e-9
+        pose, last = step.pose_after, step.corner
+        d, a = pose_error(pose, goal)
+        if d < 0.03 and a < math.radians(3.0):
+            break
+    assert d < 0.03 and a < math.radians(3.0)
+
+
+def test_turn_about_a_corner_keeps_the_corner():
+    c = bottom_corners(MODEL)[0]
+    x, y, yaw = pose_after_turn((1.0, 0.5, 0.3), c, 0.2)
+    before = np.array([1.0, 0.5]) + np.array([[math.cos(.3), -math.sin(.3)], [math.sin(.3), math.cos(.3)]]) @ c
+    after = np.array([x, y]) + np.array([[math.cos(yaw), -math.sin(yaw)], [math.sin(yaw), math.cos(yaw)]]) @ c
+    assert np.allclose(before, after) and math.isclose(yaw, 0.5)
+
+
+mujoco = pytest.importorskip("mujoco")
+
+
+def _mat(q):
+    R = np.zeros(9)
+    mujoco.mju_quat2Mat(R, np.asarray(q, float))
+    return R.reshape(3, 3)
+
+
+def _quat(R):
+    q = np.zeros(4)
+    mujoco.mju_mat2Quat(q, np.asarray(R, float).reshape(-1))
+    return q
+
+
+def pivot_with_probes(mass_kg: float, friction: float, goal, n_steps: int, tilt_deg=3.5):
+    """Walk a shelf with two probe hands along planned pivot steps; returns
+    (planned planar poses, true planar poses, max true tilt (deg))."""
+    from pydantic import TypeAdapter
+
+    from csgc.sim.objects.probe_hand import ProbeHandSpec, probe_pose_for_site
+    from csgc.sim.world import build_world
+    from csgc.spec.models import TaskObject
+    from csgc.strategies.trajectory import min_jerk
+
+    obj = TypeAdapter(TaskObject).validate_python(
+        {"kind": "shelf", "pose": {"xyz": [1.0, 0.0, 0.0], "yaw_deg": 0.0},
+         "size_m": MODEL["size_m"], "grasp_height_m": 1.0,
+         "sim": {"mass_kg": mass_kg, "friction": friction, "com_m": [0.0, 0.0, 0.95]}},
+        strict=False)
+    hands = ("probe_left", "probe_right")
+    world = build_world({"shelf": obj}, None, probe_hands=[
+        ProbeHandSpec("probe_left", (0.4, 0.4, 1.0)), ProbeHandSpec("probe_right", (0.4, -0.4, 1.0))])
+    m, d = world.model, world.data
+    for h, side in zip(hands, ("left", "right")):
+        world.set_probe_pose(h, *probe_pose_for_site(m, d, f"shelf/grip_{side}"))
+    world.step(hand_targets={h: 1.0 for h in hands}, n_substeps=500)
+    # mounts in the object frame, from the model pose (what the robot knows)
+    T_wo = np.eye(4)
+    T_wo[:3, 3] = [1.0, 0.0, 0.0]
+    T_om = {}
+    for h in hands:
+        xyz, q = world.probe_pose(h)
+        T = np.eye(4)
+        T[:3, :3], T[:3, 3] = _mat(q), xyz
+        T_om[h] = np.linalg.inv(T_wo) @ T
+
+    max_tilt = 0.0
+
+    def move(T_start, point, axis, angle, duration):
+        nonlocal max_tilt
+        n = int(duration / 0.01)
+        for k in range(1, n + 1):
+            T = rotate_about(T_start, point, axis, min_jerk(k / n) * angle)
+            for h in hands:
+                Tm = T @ T_om[h]
+                world.set_probe_pose(h, Tm[:3, 3], _quat(Tm[:3, :3]))
+            world.step(n_substeps=5)
+            max_tilt = max(max_tilt, world.truth()["shelf"]["tilt_deg"])
+        return rotate_about(T_start, point, axis, angle)
+
+    kind = ShelfBehaviour()
+    pose, last = (1.0, 0.0, 0.0), None
+    path = kind.pivot_path(pose, goal)
+    planned, true = [], []
+    for _ in range(n_steps):
+        step = kind.plan_pivot_step(MODEL, pose, path, last)
+        c = bottom_corners(MODEL)[step.corner]
+        p = (T_wo @ np.array([c[0], c[1], 0.0, 1.0]))[:3]
+        u = T_wo[:3, :3] @ np.array([*step.tilt_axis_object, 0.0])
+        T1 = move(T_wo, p, u, math.radians(tilt_deg), 1.0)
+        T2 = move(T1, p, np.array([0.0, 0.0, 1.0]), step.turn_rad, 1.2)
+        T_wo = move(T2, p, T2[:3, :3] @ np.array([*step.tilt_axis_object, 0.0]),
+                    -math.radians(tilt_deg), 1.0)
+        pose, last = step.pose_after, step.corner
+        planned.append(pose)
+        tp = world.truth()["shelf"]["pose_xyz_yaw"]
+        true.append((tp[0], tp[1], math.radians(tp[3])))
+    return planned, true, max_tilt
+
+
+@pytest.mark.physics
+@pytest.mark.parametrize("mass, friction", [(15.0, 0.6), (25.0, 0.4)])
+def test_probe_pivoting_follows_the_plan(mass, friction):
+    planned, true, max_tilt = pivot_with_probes(mass, friction, (1.5, 0.1, 0.3), n_steps=4)
+    for p, t in zip(planned, true):
+        d, a = pose_error(t, p)
+        assert d < 0.02 and a < math.radians(2.0), (p, t)
+    assert max_tilt < 6.0
+    d0, _ = pose_error((1.0, 0.0, 0.0), (1.5, 0.1, 0.3))
+    d1, _ = pose_error(true[-1], (1.5, 0.1, 0.3))
+    assert d1 < d0 - 0.15  # it got much nearer
