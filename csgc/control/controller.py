@@ -388,12 +388,15 @@ class ContactForceController:
             feet_T, swing = sch.feet_at(t)
             placed = sch.planar_feet_at(t)
             phase = sch.phase_at(t)
-            self._landed_now = (self._last_phase is not None and phase is not self._last_phase
-                                and phase.swing is None and self._last_phase.swing is not None)
-            if self.inputs.follow_hands and phase is not self._last_phase and phase.swing is None:
+            # phases are rebuilt when footsteps change: compare them by start time
+            key = (round(phase.t_start, 9), phase.swing)
+            new_phase = key != self._last_phase
+            self._landed_now = (new_phase and self._last_phase is not None
+                                and phase.swing is None and self._last_phase[1] is not None)
+            if self.inputs.follow_hands and new_phase and phase.swing is None:
                 self._modify_footsteps(t)
                 feet_T, swing = sch.feet_at(t)
-            self._last_phase = phase
+            self._last_phase = key
         else:
             feet_T = {s: f.T_world_sole() for s, f in self.feet.items()}
             swing, placed = None, self.feet
@@ -407,6 +410,7 @@ class ContactForceController:
         yaw_ref = yaw_of(T_walk[:3, :3])
         est = self.est.update(frame.q, frame.imu_quat_wxyz, None if cfg.imu_heading else yaw_ref,
                               anchors, weights)
+        self.estimated = est  # the measured configuration's frames, for the strategies
         if sch is not None and cfg.landing_correction and cfg.imu_heading and self._landed_now:
             self._correct_landing(t, est)
             feet_T, swing = sch.feet_at(t)

@@ -94,3 +94,37 @@ def test_carries_7_7_kg_for_1_m(desc):
     _report("carry 7.7 kg, 1 m", metrics["zmp_margin_min_m"])
     assert not metrics["fell"], metrics
     assert loop.controller.wb.total_mass == pytest.approx(57.64 + 7.7, abs=0.05)
+
+
+@pytest.mark.parametrize("follow", [False, True])
+def test_footsteps_follow_the_hands_when_told(desc, follow):
+    """A sideways pull on both hands (an object drifting sideways): with the footstep
+    modifier on, the hands' impedance displacement shifts the coming footsteps and the
+    robot walks after them; with it off, the robot keeps its planned path."""
+    import mujoco
+
+    from csgc.control.controller import ControllerConfig
+    from csgc.control.hand_impedance import ImpedanceGains
+
+    loop = ClosedLoop(desc, config=ControllerConfig(hand_gains=ImpedanceGains.uniform(300.0)))
+    bodies = [mujoco.mj_name2id(loop.model, mujoco.mjtObj.mjOBJ_BODY, h)
+              for h in (desc.frames.left_hand, desc.frames.right_hand)]
+    fb, d = loop._foot_body, loop.data
+    mid0 = 0.5 * (d.xpos[fb["left_foot"]][:2] + d.xpos[fb["right_foot"]][:2])
+    t0 = []
+
+    def on_tick(lp, t):
+        if not t0:
+            t0.append(t)
+            lp.controller.set_inputs(ControllerInputs(walk=WalkCommand(target_pose=(1.0, 0.0, 0.0)),
+                                                      follow_hands=follow))
+        for b in bodies:
+            lp.data.xfrc_applied[b, 1] = 10.0 * min(1.0, (t - t0[0]) / 0.5)
+
+    rec = loop.run(10.5, on_tick)
+    assert not rec.fell
+    lateral = (rec.feet_mid[-1] - mid0)[1]
+    if follow:
+        assert lateral > 0.08  # followed the pull
+    else:
+        assert abs(lateral) < 0.03  # kept the plan
