@@ -411,7 +411,6 @@ class ContactForceController:
         est = self.est.update(frame.q, frame.imu_quat_wxyz, None if cfg.imu_heading else yaw_ref,
                               anchors, weights)
         self.estimated = est  # the measured configuration's frames, for the strategies
-        self.estimated = est  # the measured configuration's frames, for the strategies
         if sch is not None and cfg.landing_correction and cfg.imu_heading and self._landed_now:
             self._correct_landing(t, est)
             feet_T, swing = sch.feet_at(t)
