@@ -438,7 +438,10 @@ class ContactForceController:
         # ---- COM by preview control with the hands' forces in the ZMP
         zmp_now, zmp_future = self._zmp_horizon(t)
         if cfg.hand_force_in_zmp:
-            if self._payload is not None and self._payload.mass_kg > 0:
+            if not self.inputs.hand_force_in_zmp:
+                # the phase turned it off (hands holding a grounded object): fade it out
+                raw_scale, raw_offset = 1.0, np.zeros(2)
+            elif self._payload is not None and self._payload.mass_kg > 0:
                 # The payload is in the model: its weight and inertia are the model's. The
                 # measured residual (net force minus the modelled weight) is mostly the
                 # object's inertia again, so it is not added a second time.

@@ -65,6 +65,11 @@ class ControllerInputs:
         payload: mass properties of the carried object, or None.
         follow_hands: footstep modifier on (footsteps follow the hands' displacement).
         finger_targets: hand name -> finger angles (rad), or None (open).
+        hand_force_in_zmp: shift the ZMP reference for the measured hand forces (the
+            Harada term, if the configuration enables it). A phase whose hands hold an
+            object that the ground holds (a grasped cart, door, resting basket) turns it
+            off: the robot's own lean then makes the hand forces, and the term would
+            feed back on itself (a growing ~10 Hz oscillation once the grasp is firm).
     """
 
     hand_targets: dict[str, HandTarget] | None = None
@@ -74,3 +79,4 @@ class ControllerInputs:
     payload: Payload | None = None
     follow_hands: bool = False
     finger_targets: dict[str, np.ndarray] | None = None
+    hand_force_in_zmp: bool = True
