@@ -20,7 +20,7 @@ The controller never reads simulator truth: only a :class:`csgc.sim.sensors.Sens
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -32,9 +32,9 @@ from csgc.control.footsteps import (
 )
 from csgc.control.hand_impedance import HandAdmittance, ImpedanceGains
 from csgc.control.inputs import ControllerInputs, HandTarget, WalkCommand
-from csgc.control.payload import Payload
+from csgc.control.payload import Payload, PayloadAttachment, T_world_hands_frame
 from csgc.control.stabilizer import FootDampingControl, StabilizerGains, TiltDamper, WalkingStabilizer
-from csgc.control.state_estimation import KinematicStateEstimator, rot_z, yaw_of
+from csgc.control.state_estimation import KinematicStateEstimator, quat_wxyz_to_matrix, rot_z, yaw_of
 from csgc.control.walking_schedule import GaitTiming, WalkingSchedule
 from csgc.control.whole_body import WholeBodySolver, WholeBodyTargets, WholeBodyWeights
 from csgc.control.zmp import GRAVITY, HandForceZmpCompensation, foot_pressure_centre
@@ -153,7 +153,6 @@ class ContactForceController:
         Tl, Tr = probe.frames[self.frames["left_foot"]], probe.frames[self.frames["right_foot"]]
         W = walk_frame(Tl, Tr)
         # the IMU heading in the controller's world: the probe frame has the trunk at yaw 0
-        from csgc.control.state_estimation import quat_wxyz_to_matrix
         imu_trunk_yaw = yaw_of(quat_wxyz_to_matrix(frame.imu_quat_wxyz) @ self.est.R_imu_trunk)
         self.est.yaw_offset = float(start_pose[2]) - yaw_of(W[:3, :3]) - imu_trunk_yaw
         S = np.eye(4)
@@ -168,8 +167,7 @@ class ContactForceController:
         self.feet = feet  # last placed feet (planar)
         spacing = float(np.linalg.norm(feet[LEFT].xy - feet[RIGHT].xy))
         if abs(spacing - self.cfg.limits.foot_spacing_m) > 1e-3:
-            from dataclasses import replace as _replace
-            self.cfg = _replace(self.cfg, limits=_replace(self.cfg.limits, foot_spacing_m=spacing))
+            self.cfg = replace(self.cfg, limits=replace(self.cfg.limits, foot_spacing_m=spacing))
         self.schedule: WalkingSchedule | None = None
         self._schedule_orig: WalkingSchedule | None = None
         self._pending_walks: list[WalkCommand] = []
@@ -259,8 +257,6 @@ class ContactForceController:
 
     def est_payload(self, payload: Payload | None) -> None:
         """The estimator's model carries the same payload (measured COM includes it)."""
-        from csgc.control.payload import PayloadAttachment
-
         if not hasattr(self, "_est_payload"):
             self._est_payload = PayloadAttachment(self.est.robot, self.frames["left_hand"],
                                                   self.frames["right_hand"])
@@ -595,8 +591,6 @@ class ContactForceController:
         self.landing_corrections.append((t, dyaw, *d_l, dyaw_l))
 
     def _payload_com_world(self) -> np.ndarray:
-        from csgc.control.payload import T_world_hands_frame
-
         T = T_world_hands_frame(self.wb.T_world(self.frames["left_hand"]),
                                 self.wb.T_world(self.frames["right_hand"]))
         return T[:3, :3] @ np.asarray(self._payload.com_in_hands_frame, float) + T[:3, 3]

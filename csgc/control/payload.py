@@ -14,7 +14,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import pinocchio as pin
 
 from csgc.control.errors import InvalidControllerInput
 
@@ -60,12 +59,14 @@ class PayloadAttachment:
         model = robot.model
         self.joint_ids = tuple(int(model.frames[model.getFrameId(f)].parentJoint) for f in self.frames)
         self.joint_frames = tuple(model.names[j] for j in self.joint_ids)
-        self._original = tuple(pin.Inertia(model.inertias[j]) for j in self.joint_ids)
+        # pinocchio's Inertia class, taken from the model (placo brings pinocchio)
+        self._Inertia = type(model.inertias[0])
+        self._original = tuple(self._Inertia(model.inertias[j]) for j in self.joint_ids)
         self.payload: Payload | None = None
 
     def clear(self) -> None:
         for j, inertia in zip(self.joint_ids, self._original):
-            self.robot.model.inertias[j] = pin.Inertia(inertia)
+            self.robot.model.inertias[j] = self._Inertia(inertia)
         self.payload = None
 
     def attach(self, payload: Payload | None) -> None:
@@ -82,6 +83,6 @@ class PayloadAttachment:
             T_world_joint = r.get_T_world_frame(jname)
             c_local = T_world_joint[:3, :3].T @ (com_world - T_world_joint[:3, 3])
             # a small solid sphere (radius 0.1 m) rather than a point, for a well-posed inertia
-            added = pin.Inertia(half, c_local, np.eye(3) * 0.4 * half * 0.01)
+            added = self._Inertia(half, c_local, np.eye(3) * 0.4 * half * 0.01)
             self.robot.model.inertias[j] = inertia + added
         self.payload = payload

@@ -110,17 +110,15 @@ class KinematicStateEstimator:
         q[3:7] = _matrix_to_quat_xyzw(R_world_trunk)
         r.state.q = q
         r.update_kinematics()
+        frames = {name: r.get_T_world_frame(name) for name in self.frame_names}
         sides = [s for s in foot_anchors if foot_weights.get(s, 0.0) > 0.0] or list(foot_anchors)
-        w = np.array([max(foot_weights.get(s, 1.0), 1e-9) for s in sides])
-        w = w / w.sum()
+        total = sum(max(foot_weights.get(s, 1.0), 1e-9) for s in sides)
         shift = np.zeros(3)
-        for wi, s in zip(w, sides):
-            shift += wi * (np.asarray(foot_anchors[s]) - r.get_T_world_frame(self.foot_frames[s])[:3, 3])
-        frames = {}
-        for name in self.frame_names:
-            Tf = np.array(r.get_T_world_frame(name))
+        for s in sides:
+            wi = max(foot_weights.get(s, 1.0), 1e-9) / total
+            shift += wi * (foot_anchors[s] - frames[self.foot_frames[s]][:3, 3])
+        for Tf in frames.values():
             Tf[:3, 3] += shift
-            frames[name] = Tf
         T[:3, 3] = shift
         return EstimatedState(com=r.com_world() + shift, T_world_trunk=T, frames=frames)
 
