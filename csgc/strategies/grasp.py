@@ -62,6 +62,7 @@ class Grasp(ManipulationStrategy):
                           for h in self.hands}
                 ctx.emit(ctx.t, "grasp_closing", task=ctx.task.name, hand_error_m=errors)
                 motion.set_fingers(ctx, self.hands, closed=True)
+                motion.hold_grounded_object(ctx, self.hands)
                 self.stage, self.t_stage = "close", ctx.t
             return None
         for h, est in self.classifiers.items():

@@ -168,3 +168,29 @@ class HandMotion:
 
     def goal(self, hand: str) -> np.ndarray:
         return self.trajs[hand].T_goal
+
+
+HOLD_DAMPING_RATIO = 4.0
+"""Damping ratio of the hand impedance while the hands hold an object (dimensionless):
+welded to a grounded object, the default (1.2) rings and grows."""
+
+
+def hold_grounded_object(ctx: Any, hands: tuple[str, ...]) -> None:
+    """Controller inputs for hands that close on an object the ground also holds: no
+    hand-force ZMP term (it would feed back on the robot's own lean) and a well-damped
+    hand impedance (stiffness and virtual mass of the configuration)."""
+    import dataclasses as _dc
+
+    ctl = ctx.controller
+    gains = _dc.replace(ctl.cfg.hand_gains, damping_ratio=HOLD_DAMPING_RATIO)
+    current = dict(ctl.inputs.hand_gains or {})
+    current.update({h: gains for h in hands})
+    update_inputs(ctx, hand_force_in_zmp=False, hand_gains=current)
+
+
+def free_hands(ctx: Any, hands: tuple[str, ...]) -> None:
+    """Undo :func:`hold_grounded_object` once the hands let go."""
+    ctl = ctx.controller
+    current = dict(ctl.inputs.hand_gains or {})
+    current.update({h: ctl.cfg.hand_gains for h in hands})
+    update_inputs(ctx, hand_force_in_zmp=True, hand_gains=current)

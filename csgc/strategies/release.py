@@ -42,6 +42,7 @@ class Release(ManipulationStrategy):
         update = {"hand_forces_ref": {}, "follow_hands": False}
         motion.update_inputs(ctx, **update)
         motion.set_fingers(ctx, self.hands, closed=False)
+        motion.free_hands(ctx, self.hands)
         self.motion = motion.HandMotion()
         self.stage, self.t_stage = "open", ctx.t
         ctx.memory.pop("grasp", None)
