@@ -114,6 +114,8 @@ class ShelfBehaviour(ObjectBehaviour):
     """The shelf: grasped on its two front bars; pivoted on its back corners.
 
     Attributes:
+        reach_m: stance distance (m): the bars are high and wide apart; from 0.34 and
+            0.40 m the hands stopped 1-2 cm short of the bars, from 0.46 m within 5 mm.
         grip_inward_rad: how far each hand's approach turns inwards about its bar.
         pivot_corners: corners the robot tilts the shelf onto (back-left, back-right: the
             shelf leans away from the robot, tilted by pushing the bars, the cheap way
@@ -124,6 +126,7 @@ class ShelfBehaviour(ObjectBehaviour):
     """
 
     kind = "shelf"
+    reach_m = 0.46
     grip_inward_rad: float = math.radians(0.0)
     pivot_corners: tuple[int, ...] = (0, 1)
     max_turn_rad: float = math.radians(12.0)
