@@ -154,22 +154,31 @@ def support_polygon_margin(point_xy: np.ndarray, polygon_xy: np.ndarray) -> floa
     Positive inside (distance to the nearest edge), negative outside. ``polygon_xy`` is
     (n, 2) in counter-clockwise order.
     """
-    p = np.asarray(point_xy, dtype=float)
+    px, py = float(point_xy[0]), float(point_xy[1])
     poly = np.asarray(polygon_xy, dtype=float)
-    a = poly
-    b = np.roll(poly, -1, axis=0)
-    e = b - a
-    n = np.stack([e[:, 1], -e[:, 0]], axis=1)  # outward normal for CCW polygons
-    n /= np.linalg.norm(n, axis=1, keepdims=True)
-    signed = np.einsum("ij,ij->i", p - a, n)  # > 0 outside that edge
-    if np.all(signed <= 0):
-        return float(-np.max(signed))
-    # outside: distance to the polygon boundary
-    d = []
-    for ai, ei in zip(a, e):
-        t = np.clip(np.dot(p - ai, ei) / np.dot(ei, ei), 0.0, 1.0)
-        d.append(np.linalg.norm(p - (ai + t * ei)))
-    return -float(min(d))
+    n = poly.shape[0]
+    inside_margin = np.inf
+    outside = False
+    for i in range(n):
+        ax, ay = poly[i]
+        bx, by = poly[(i + 1) % n]
+        ex, ey = bx - ax, by - ay
+        length = (ex * ex + ey * ey) ** 0.5
+        signed = ((px - ax) * ey - (py - ay) * ex) / length  # > 0 outside this edge
+        if signed > 0:
+            outside = True
+        inside_margin = min(inside_margin, -signed)
+    if not outside:
+        return float(inside_margin)
+    best = np.inf
+    for i in range(n):
+        ax, ay = poly[i]
+        bx, by = poly[(i + 1) % n]
+        ex, ey = bx - ax, by - ay
+        t = min(1.0, max(0.0, ((px - ax) * ex + (py - ay) * ey) / (ex * ex + ey * ey)))
+        dx, dy = px - (ax + t * ex), py - (ay + t * ey)
+        best = min(best, (dx * dx + dy * dy) ** 0.5)
+    return -float(best)
 
 
 def convex_hull_ccw(points_xy: np.ndarray) -> np.ndarray:

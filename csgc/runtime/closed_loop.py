@@ -125,7 +125,9 @@ class ClosedLoop:
                 corners.append(foot_corners_world(Tf, self.desc.foot.length_m, self.desc.foot.width_m))
         if not corners:
             return zmp, float("nan")
-        return zmp, support_polygon_margin(zmp, convex_hull_ccw(np.vstack(corners)))
+        # one sole's corners are already convex and counter-clockwise
+        poly = corners[0] if len(corners) == 1 else convex_hull_ccw(np.vstack(corners))
+        return zmp, support_polygon_margin(zmp, poly)
 
     def run(self, duration_s: float,
             on_tick: Callable[["ClosedLoop", float], None] | None = None,
