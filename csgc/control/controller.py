@@ -60,6 +60,9 @@ class ControllerConfig:
     servo_sag_compensation: bool = True  # add gravity torque / kp to the servo targets
     max_sag_compensation_rad: float = 0.08
     hand_force_servo_compensation: bool = True  # arms' servo targets also hold the hand forces
+    # Experimental, off: heading from the IMU and re-anchoring the plan on the measured
+    # feet at each landing. In trials it chased the per-step yaw oscillation of carrying
+    # and made the walk worse; kept for study, not validated.
     imu_heading: bool = False  # base heading from the IMU (else from the reference)
     landing_correction: bool = False  # re-anchor the feet on their measured poses at landing
     max_landing_correction: tuple[float, float] = (0.01, 0.03)  # landed-foot residual clip (m, rad)
@@ -469,7 +472,11 @@ class ContactForceController:
                 den += f
         zmp_meas = num / den if den >= cfg.contact_force_n else None
         # ---- stabilizer (DCM + ZMP feedback on the COM target)
-        offset = self.stabilizer.update(com_ref, self.preview.com_vel, zmp_now, est.com[:2], zmp_meas)
+        if self.inputs.balance_feedback:
+            offset = self.stabilizer.update(com_ref, self.preview.com_vel, zmp_now, est.com[:2], zmp_meas)
+        else:  # held to the environment by the hands (see ControllerInputs.balance_feedback)
+            self.stabilizer.reset()
+            offset = np.zeros(2)
         com_cmd = com_ref + offset
         # ---- sole tilts: gyro damping of the rocking mode + ankle damping control
         R_world_imu = est.T_world_trunk[:3, :3] @ self.est.R_imu_trunk.T

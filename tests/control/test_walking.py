@@ -128,3 +128,24 @@ def test_footsteps_follow_the_hands_when_told(desc, follow):
         assert lateral > 0.08  # followed the pull
     else:
         assert abs(lateral) < 0.03  # kept the plan
+
+
+def test_walks_at_200_hz_control_with_1_ms_physics(desc):
+    from csgc.sim.robot import build_robot_only_model
+
+    model, handles = build_robot_only_model(desc, timestep=0.001)
+    loop = ClosedLoop(desc, model, handles, control_dt=0.005)
+    assert loop.substeps == 5
+    fb, d = loop._foot_body, loop.data
+    mid0 = 0.5 * (d.xpos[fb["left_foot"]][:2] + d.xpos[fb["right_foot"]][:2])
+    sent = []
+
+    def on_tick(lp, t):
+        if not sent:
+            sent.append(t)
+            lp.controller.set_inputs(ControllerInputs(walk=WalkCommand(target_pose=(1.0, 0.0, 0.0))))
+
+    rec = loop.run(10.5, on_tick)
+    _report("200 Hz control, 1 m", rec.zmp_margin_min)
+    assert not rec.fell
+    assert np.linalg.norm(rec.feet_mid[-1] - mid0 - np.array([1.0, 0.0])) < 0.08
