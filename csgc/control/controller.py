@@ -68,8 +68,8 @@ class ControllerConfig:
     max_landing_correction: tuple[float, float] = (0.01, 0.03)  # landed-foot residual clip (m, rad)
     max_heading_correction_rad: float = 0.15
     payload_ramp_s: float = 1.0  # a new payload estimate is blended into the model over this
-    tilt_damping_s: float = 0.1  # sole tilt per trunk angular velocity (s); 0 disables
-    foot_damping_gain: float = 2.0  # ankle damping control (rad/s per m of CoP error); 0 disables
+    tilt_damping_s: float = 0.05  # sole tilt per trunk angular velocity (s); 0 disables
+    foot_damping_gain: float = 1.0  # ankle damping control (rad/s per m of CoP error); 0 disables
 
 
 @dataclass
