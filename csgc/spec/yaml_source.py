@@ -449,6 +449,10 @@ def parse_yaml_text(text: str, file: str, limits: YamlLimits = DEFAULT_LIMITS) -
             hint = f"{exc.context} at line {ctx.line}, column {ctx.col}"
         if _char_at(text, loc) == "\t" or "'\\t'" in problem:
             hint = "indent with spaces; YAML does not allow tabs for indentation"
+        if "nesting depth" in problem:  # newer libyaml caps nesting before we see it
+            raise _error(file, loc.line, loc.col,
+                         f"nesting is deeper than {limits.max_depth} levels",
+                         "task files need only a few levels; is this file generated?")
         raise _error(file, loc.line, loc.col, f"YAML syntax error: {problem}", hint)
     except yaml.YAMLError as exc:  # reader errors and other unmarked problems
         raise _error(file, 1, 1, f"YAML error: {exc}")

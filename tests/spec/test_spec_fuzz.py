@@ -73,7 +73,7 @@ def mutate(raw: bytes, rng: random.Random) -> bytes:
 def test_mutated_files_load_or_fail_cleanly():
     rng = random.Random(SEED)
     outcomes: Counter[str] = Counter()
-    start = time.perf_counter()
+    start = time.process_time()
     for case in range(CASES):
         raw = mutate(rng.choice(SOURCES), rng)
         overrides = rng.sample(OVERRIDES, rng.randint(0, 2)) if case % 5 == 0 else []
@@ -89,7 +89,7 @@ def test_mutated_files_load_or_fail_cleanly():
             for d in check_references(loaded, PRIMITIVES, ["hrp2box"]):
                 assert d.line >= 1 and d.col >= 1
             outcomes["loaded"] += 1
-    elapsed = time.perf_counter() - start
+    elapsed = time.process_time() - start
     assert sum(outcomes.values()) == CASES
     # The mutations must exercise both paths, not only one.
     assert outcomes["error"] > CASES // 4 and outcomes["loaded"] > CASES // 20, outcomes

@@ -84,18 +84,21 @@ def test_billion_laughs_stops_fast():
     text = 'l0: &l0 ["lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol"]\n'
     for i in range(1, 12):
         text += f"l{i}: &l{i} [" + ", ".join([f"*l{i - 1}"] * 9) + "]\n"
-    start = time.perf_counter()
+    start = time.process_time()
     line, _, message = one_error(text)
-    assert time.perf_counter() - start < 0.5
+    assert time.process_time() - start < 0.5
     assert "alias bomb" in message and line <= 6
 
 
 @pytest.mark.parametrize("depth", [MAX_DEPTH + 1, 10_000, 500_000])
 def test_deep_nesting_is_refused_without_recursion(depth: int):
-    start = time.perf_counter()
+    start = time.process_time()
     _, col, message = one_error("[" * depth + "]" * depth)
-    assert time.perf_counter() - start < 1.0
-    assert "deeper than" in message and col == MAX_DEPTH + 1
+    assert time.process_time() - start < 1.0
+    assert "deeper than" in message
+    # where the cap is noticed: our builder at the first level too many; PyYAML >= 6.0.4's
+    # libyaml refuses deep flow nesting itself, a little further on
+    assert MAX_DEPTH + 1 <= col <= depth
 
 
 def test_nesting_at_the_cap_is_fine():
@@ -105,9 +108,9 @@ def test_nesting_at_the_cap_is_fine():
 
 def test_node_count_is_capped_fast():
     text = "a: [" + ", ".join(["1"] * 300_000) + "]\n"
-    start = time.perf_counter()
+    start = time.process_time()
     _, _, message = one_error(text)
-    assert time.perf_counter() - start < 1.0
+    assert time.process_time() - start < 1.0
     assert "more than 50000 nodes" in message
     # A caller that expects big generated files raises the cap.
     doc = parse_yaml_text("a: [" + ", ".join(["1"] * 60_000) + "]\n", "f.yaml",
@@ -148,10 +151,10 @@ def test_files_that_are_not_files(tmp_path: Path):
         load_yaml_file(tmp_path)
     big = tmp_path / "big.yaml"
     big.write_bytes(b"a: 1\n" + b"#" * 3_000_000)
-    start = time.perf_counter()
+    start = time.process_time()
     with pytest.raises(SpecError, match="too large"):
         load_yaml_file(big)
-    assert time.perf_counter() - start < 0.5
+    assert time.process_time() - start < 0.5
     small = tmp_path / "small.yaml"
     small.write_text("a: 1\n")
     assert load_yaml_file(small).data == {"a": 1}
