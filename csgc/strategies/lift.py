@@ -63,10 +63,11 @@ LAND_EXTRA_M = 0.05
 FINGER_SLIP_FRACTION = 0.5
 """A finger that closed this fraction of the way from its grasp angle to the fully
 closed angle has nothing between its jaws any more: the handle left the hand."""
-HORIZONTAL_STIFFNESS_N_M = 400.0
-"""Hand admittance stiffness along x and y while both hands hold the object (N/m): the
-grasp's internal forces (hand targets a little off the object's true pose, body sway)
-relax instead of pushing the object around."""
+HORIZONTAL_STIFFNESS_N_M = math.inf
+"""Hand admittance stiffness along x and y while both hands hold the object (N/m):
+rigid. Two hands welded to one rigid object close a loop through the arms' stiff servos:
+a compliant admittance then reacts to the grasp's internal force, which its own motion
+creates, and rings (measured: growing +-300 N squeeze oscillations at 400 N/m)."""
 PAYLOAD_RAMP_WAIT_S = 1.2
 
 
@@ -142,9 +143,10 @@ def set_holding_gains(ctx, hands, holding: bool) -> None:
     default = ctx.controller.cfg.hand_gains
     if not holding:
         gains = default
-    else:
+    else:  # keep the damping the grasp chose for a held object
+        base = (ctx.controller.inputs.hand_gains or {}).get(hands[0], default)
         k_xy = HORIZONTAL_STIFFNESS_N_M
-        gains = dataclasses.replace(default, stiffness_n_per_m=(k_xy, k_xy, VERTICAL_STIFFNESS_N_M))
+        gains = dataclasses.replace(base, stiffness_n_per_m=(k_xy, k_xy, VERTICAL_STIFFNESS_N_M))
     current = dict(ctx.controller.inputs.hand_gains or {})
     current.update({h: gains for h in hands})
     motion.update_inputs(ctx, hand_gains=current)
