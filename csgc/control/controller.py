@@ -447,8 +447,8 @@ class ContactForceController:
                 raw_scale, raw_offset = 1.0, np.zeros(2)
             else:
                 # Forces only, at the grasp points (where the object acts). Wrist torques
-                # are left out: with two hands on one object they mostly carry the grasp's
-                # internal moments, which cancel physically but not in the measurement.
+                # are left out: the object's effect on balance is taken as forces at the
+                # grasp points; the torques mostly add grasp-internal moments.
                 pts = np.array([est.frames[self.frames[h]][:3, 3] for h in HANDS])
                 fs = np.array([self._hand_force_f[h] for h in HANDS])
                 raw = HandForceZmpCompensation.from_hand_forces(self.wb.total_mass, pts, fs)

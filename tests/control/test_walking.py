@@ -71,19 +71,13 @@ def test_walks_sideways_then_turns_90_deg_and_stops(desc):
     assert loop.base_pose()[0][2] > 0.75
 
 
-@pytest.mark.parametrize("noslip", [None, 5])
-def test_walks_1_m_against_20_n_per_hand(desc, noslip):
-    """Hands on a fixture resisting 20 N each (xfrc on the hand bodies, opposing the walk).
-
-    With MuJoCo's default soft friction the loaded feet creep backward about 5 mm per
-    step under the sustained push (a property of the contact model, invisible to the
-    controller's odometry); with the no-slip solver the path error is under 5 cm.
-    """
-    metrics, loop = walk_scenario(desc, distance_m=1.0, push_force_n=20.0, seed=2,
-                                  noslip_iterations=noslip)
-    _report(f"push 20 N/hand, 1 m, noslip={noslip}", metrics["zmp_margin_min_m"])
+def test_walks_1_m_against_20_n_per_hand(desc):
+    """Hands on a fixture resisting 20 N each (xfrc on the hand bodies, opposing the walk);
+    the controller is told nothing: it feels the fixture in its wrist sensors only."""
+    metrics, loop = walk_scenario(desc, distance_m=1.0, push_force_n=20.0, seed=2)
+    _report("push 20 N/hand, 1 m", metrics["zmp_margin_min_m"])
     assert not metrics["fell"], metrics
-    assert metrics["path_error_m"] < (0.05 if noslip else 0.07), metrics
+    assert metrics["path_error_m"] < 0.05, metrics
     # the controller felt the fixture through its wrist sensors only
     fx = [f[0] for f in loop.controller.status.hand_forces_world.values()]
     assert all(-25.0 < f < -15.0 for f in fx)
