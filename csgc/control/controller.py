@@ -226,7 +226,8 @@ class ContactForceController:
         for h, g in inputs.hand_gains.items():
             if h not in HANDS:
                 raise InvalidControllerInput(f"unknown hand {h!r}; known: {', '.join(HANDS)}")
-            self.admittance[h].set_gains(g)
+            if self.admittance[h].gains != g:  # a change costs matrix exponentials
+                self.admittance[h].set_gains(g)
         if inputs.walk is not None and inputs.walk is not self._last_walk_cmd:
             self._pending_walks.append(inputs.walk)
             self._last_walk_cmd = inputs.walk
