@@ -6,12 +6,73 @@ hands. Manip. Info: resistance force and moment (cart), operational force (door)
 inclination (shelf). Transition Condition: ``done`` when the objective converged,
 ``tumbling`` when the inclination detector fires, ``contact-lost`` when a hand loses
 its contact (the err state).
+
+How :class:`PushPull` moves a rolling/sliding object (paper Sec. IV-B, VI, ref [12]):
+
+1. the object's planar motion is planned as a function of time
+   (:class:`csgc.strategies.push_path.ObjectPath`): a short hold, for kinds that ask for
+   it an identification wiggle about the object's turning axis (the cart: its Coulomb
+   turning resistance shows only while it turns), then the objective (straight travel
+   to the goal pose, or the commanded velocity ramped in and out);
+2. every tick the hands' targets are the planned object pose composed with the hands'
+   poses in the object frame at the phase start, so the hands carry the object along
+   the plan; the hand impedance gets the push force the estimator found as its
+   reference force (so the hands do not sag back by force / stiffness, and yield when
+   the object meets something unexpected: the paper's cart hitting the door);
+3. the walk is planned from the same path (:func:`push_path.footsteps_following`):
+   each foot lands beside the stance (the mid-feet pose kept in the object frame) that
+   the path reaches then; the footstep modifier (``follow_hands``) shifts the coming
+   steps when the hands yield;
+4. Manip. Info: the wrist wrenches (on the object, world) feed the resistance
+   estimator (moment about the kind's turning axis) and the inclination estimator (the
+   hands' rotation since the phase start); the object belief follows the measured hands.
+
+A door (``objective.hinge_deg``) is opened by :class:`csgc.strategies.door_motion.HingeOpening`,
+to which :class:`PushPull` delegates.
 """
 
 from __future__ import annotations
 
-from csgc.strategies.base import ManipulationStrategy, PhasePattern
+import math
+
+import numpy as np
+
+from csgc.strategies.base import ManipulationStrategy, PhasePattern, StrategyNotImplemented
 from csgc.strategies.registry import register_strategy
+
+HOLD_BEFORE_S = 0.3
+"""Hold at the phase start before moving (s)."""
+SETTLE_AFTER_S = 0.6
+"""Hold after the plan ends before judging convergence (s)."""
+RAMP_S = 1.0
+"""Speed ramps of the travel (s)."""
+DEFAULT_SPEED_MPS = 0.1
+DEFAULT_TURN_RATE_RAD_S = math.radians(10.0)
+FOOT_LEAD_S = 0.4
+"""A foot lands where the stance will be this long after the landing (s)."""
+MAX_CORRECTIONS = 3
+PUBLISH_PERIOD_S = 1.0
+CONTACT_LOST_PERSIST_S = 0.2
+"""A hand's fingers must read a non-success posture this long for ``contact-lost`` (s)."""
+FORCE_VANISH_FRACTION = 0.15
+FORCE_VANISH_PERSIST_S = 1.0
+FORCE_REF_CUTOFF_HZ = 0.5
+"""Low-pass of the estimated push force before it becomes the hands' reference (Hz)."""
+DEFAULT_TUMBLING_THRESHOLD_DEG = 5.0
+
+
+def _hinge_opening():
+    """The door's hinge-opening behaviour (another family member's module), imported lazily."""
+    try:
+        from csgc.strategies.door_motion import HingeOpening
+    except ModuleNotFoundError as exc:
+        if exc.name != "csgc.strategies.door_motion":
+            raise
+        raise StrategyNotImplemented(
+            "push-pull with a 'hinge_deg' objective delegates to "
+            "csgc.strategies.door_motion.HingeOpening, which is not available yet "
+            "(csgc/strategies/door_motion.py is missing)") from exc
+    return HingeOpening()
 
 
 @register_strategy
@@ -22,3 +83,329 @@ class PushPull(ManipulationStrategy):
     serves = (PhasePattern("dbl-f-manip", primitive="push-pull"),)
     outcomes = frozenset({"done", "tumbling", "contact-lost"})
     estimators = ("resistance", "operational_force", "inclination")
+    implemented = True
+
+    # ------------------------------------------------------------------ enter
+    def enter(self, ctx) -> None:
+        from csgc.estimators import GraspStateEstimator
+        from csgc.strategies import motion
+
+        self.hands = motion.hands_of(ctx)
+        self.classifiers = {
+            h: GraspStateEstimator.for_hand(ctx.robot.grasp_references, h,
+                                            ctx.robot.hands[h].joints) for h in self.hands}
+        self._not_success_since: dict[str, float | None] = {h: None for h in self.hands}
+        self.delegate = None
+        if ctx.objective.kind == "hinge_deg":
+            self.delegate = _hinge_opening()
+            self.delegate.enter(ctx)
+            return
+        if ctx.objective.kind not in ("move_by", "pose", "velocity"):
+            raise StrategyNotImplemented(
+                f"push-pull cannot follow a '{ctx.objective.kind}' objective; "
+                "known: move_by, pose, velocity, hinge_deg")
+        if "grasp" not in ctx.memory:
+            raise RuntimeError("push-pull entered without a grasp (memory['grasp'] is unset)")
+        self._enter_motion(ctx)
+        self._enter_estimators(ctx)
+
+    def _enter_motion(self, ctx) -> None:
+        from csgc.strategies import motion
+        from csgc.strategies.kinds import behaviour_for
+        from csgc.strategies.push_path import ObjectPath, T_planar
+
+        self.kind = behaviour_for(ctx.object["kind"])
+        belief = ctx.beliefs[ctx.object_name]
+        self.start_pose = np.array([belief.x, belief.y, belief.yaw])
+        T_wo = T_planar(self.start_pose)
+        T_ow = np.linalg.inv(T_wo)
+        targets = ctx.controller.inputs.hand_targets or {}
+        self.T_object_hand = {}
+        for h in self.hands:
+            ht = targets.get(h)
+            T_h = ht.T if (ht is not None and ht.frame == "world") else motion.reference_hand(ctx, h)
+            self.T_object_hand[h] = T_ow @ np.asarray(T_h, dtype=float)
+        self.T_object_mid = T_ow @ T_planar(motion.mid_feet_pose(ctx))
+        obj = ctx.objective
+        self.speed = float(obj.speed_mps or DEFAULT_SPEED_MPS)
+        self.tol_m = float(obj.tolerance_m)
+        self.tol_rad = math.radians(float(obj.tolerance_deg))
+        self.path = ObjectPath(ctx.t, tuple(self.start_pose)).hold(HOLD_BEFORE_S)
+        amp = math.radians(float(getattr(self.kind, "identification_yaw_deg", 0.0)))
+        if amp > 0 and not ctx.memory.get("turning_identified"):
+            self.path.wiggle(amp, float(getattr(self.kind, "identification_s", 4.0)))
+            self.path.hold(0.3)
+        self.goal = self._goal(ctx)
+        self._add_objective_motion(ctx)
+        self.corrections = 0
+        self.distance_m = 0.0
+        self._last_belief_xy = self.start_pose[:2].copy()
+        motion.hold_grounded_object(ctx, self.hands)
+        motion.update_inputs(ctx, follow_hands=True)
+        self._schedule_walk(ctx)
+        ctx.emit(ctx.t, "push_planned", task=ctx.task.name, start=self.start_pose.tolist(),
+                 goal=None if self.goal is None else self.goal.tolist(),
+                 t_end=self.path.t_end,
+                 segments=[(s.kind, s.t_start, s.t_end) for s in self.path.segments])
+
+    def _goal(self, ctx) -> np.ndarray | None:
+        """The objective's goal pose (x, y, yaw) of the object, or None (velocity)."""
+        obj = ctx.objective
+        x0, y0, yaw0 = self.start_pose
+        if obj.kind == "pose":
+            return np.array([obj.pose.xyz[0], obj.pose.xyz[1], math.radians(obj.pose.yaw_deg)])
+        if obj.kind == "move_by":
+            dx, dy = float(obj.move_by.xyz[0]), float(obj.move_by.xyz[1])
+            if obj.move_by.frame == "object":
+                c, s = math.cos(yaw0), math.sin(yaw0)
+                dx, dy = c * dx - s * dy, s * dx + c * dy
+            return np.array([x0 + dx, y0 + dy, yaw0 + math.radians(obj.move_by.yaw_deg)])
+        return None
+
+    def _add_objective_motion(self, ctx) -> None:
+        from csgc.strategies.push_path import travel_duration
+
+        ctl = ctx.controller
+        tm = ctl.cfg.timing
+        period = tm.single_support_s + tm.double_support_s
+        # the walk needs start_delay + start_shift before its first step
+        lead_in = tm.start_delay_s + tm.start_shift_s
+        t_walk_earliest = ctx.t + 0.05
+        if self.path.t_end - lead_in < t_walk_earliest:
+            self.path.hold(t_walk_earliest + lead_in - self.path.t_end)
+        self.t_travel = self.path.t_end
+        obj = ctx.objective
+        if self.goal is not None:
+            T = travel_duration(self.path.end, self.goal, self.speed, DEFAULT_TURN_RATE_RAD_S,
+                                ctl.cfg.limits, period, RAMP_S)
+            self.path.travel(tuple(self.goal), T, RAMP_S)
+        else:
+            v = obj.velocity
+            speed = math.hypot(v.vx_mps, v.vy_mps)
+            if v.after_s is not None:
+                T = max(2 * RAMP_S, float(v.after_s) - (self.t_travel - ctx.t))
+            else:
+                T = float(v.distance_m) / max(speed, 1e-6) + RAMP_S
+            self.path.drive((v.vx_mps, v.vy_mps), math.radians(v.wz_dps), v.frame, T, RAMP_S)
+        self.t_walk = self.t_travel - lead_in
+        self.walk_sent = False
+
+    def _schedule_walk(self, ctx) -> None:
+        """Send the walk now if it is time (the controller starts it at its next tick)."""
+        if self.walk_sent or ctx.t < self.t_walk - 1e-9:
+            return
+        from csgc.control.inputs import WalkCommand
+        from csgc.strategies import motion
+        from csgc.strategies.push_path import footsteps_following
+
+        ctl = ctx.controller
+        self.walk_sent = True
+        if ctl.walking:
+            ctx.emit(ctx.t, "push_walk_skipped", task=ctx.task.name, reason="still walking")
+            return
+        steps = footsteps_following(self.path, self.T_object_mid, ctl.feet, ctx.t + ctl.dt,
+                                    ctl.cfg.timing, ctl.cfg.limits.foot_spacing_m, FOOT_LEAD_S)
+        if steps:
+            motion.update_inputs(ctx, walk=WalkCommand(footsteps=tuple(steps)))
+        ctx.emit(ctx.t, "walk_planned", task=ctx.task.name, n_steps=len(steps),
+                 target=None if not steps else [steps[-1].x, steps[-1].y, steps[-1].yaw])
+
+    def _enter_estimators(self, ctx) -> None:
+        from csgc.strategies import motion
+
+        self.resistance = ctx.estimator(
+            "resistance", moment_model=getattr(self.kind, "moment_model", "auto"))
+        self.inclination = ctx.estimator(
+            "inclination",
+            threshold_deg=float(getattr(self.kind, "tumbling_threshold_deg",
+                                        DEFAULT_TUMBLING_THRESHOLD_DEG)))
+        self.inclination.reset()
+        self.inclination.set_reference(
+            np.array([motion.measured_hand(ctx, h)[:3, :3] for h in self.hands]))
+        self.can_tumble = ctx.task.next_phase(ctx.phase.name, "tumbling") is not None
+        self.push_force_n = 0.0  # low-passed estimate used as the hands' reference
+        self._next_publish = ctx.t
+        self._published_ready = False
+        self._weak_force_since: float | None = None
+
+    # ------------------------------------------------------------------ tick
+    def tick(self, ctx) -> str | None:
+        lost = self._check_contact(ctx)
+        if self.delegate is not None:
+            if lost:
+                return lost
+            return self.delegate.tick(ctx)
+        self._update_belief(ctx)
+        self._update_estimators(ctx)
+        if lost:
+            self._publish(ctx)
+            return lost
+        if self.can_tumble and self.inclination.tumbling:
+            ctx.memory["release_reason"] = "tumbling"
+            ctx.publish(inclination_deg=self.inclination.inclination_deg,
+                        tumbling_time_s=self.inclination.estimate()["tumbling_time_s"])
+            self._publish(ctx)
+            return "tumbling"
+        self._schedule_walk(ctx)
+        self._command_hands(ctx)
+        if self._check_force_vanished(ctx):
+            ctx.memory["release_reason"] = "contact-lost"
+            self._publish(ctx)
+            return "contact-lost"
+        if ctx.t >= self._next_publish:
+            self._publish(ctx, periodic=True)
+        return self._transition(ctx)
+
+    def _check_contact(self, ctx) -> str | None:
+        """``contact-lost`` when a hand's fingers leave the success posture (encoders)."""
+        for h, est in self.classifiers.items():
+            label, _ = est.classify(np.asarray(ctx.frame.hand_q[h], dtype=float))
+            if label == est.success_label:
+                self._not_success_since[h] = None
+                continue
+            if self._not_success_since[h] is None:
+                self._not_success_since[h] = ctx.t
+            if ctx.t - self._not_success_since[h] >= CONTACT_LOST_PERSIST_S:
+                ctx.memory["release_reason"] = "contact-lost"
+                ctx.emit(ctx.t, "contact_lost", task=ctx.task.name, hand=h, fingers=label)
+                return "contact-lost"
+        return None
+
+    def _update_belief(self, ctx) -> None:
+        from csgc.strategies import motion
+
+        belief = ctx.beliefs[ctx.object_name]
+        measured = {h: motion.measured_hand(ctx, h) for h in self.hands}
+        self.kind.belief_from_hands(ctx.object, belief, measured, ctx.memory["grasp"])
+        xy = np.array([belief.x, belief.y])
+        self.distance_m += float(np.linalg.norm(xy - self._last_belief_xy))
+        self._last_belief_xy = xy
+
+    def _update_estimators(self, ctx) -> None:
+        from csgc.strategies import motion
+
+        p, f, n, R = [], [], [], []
+        for h in self.hands:
+            p_s, f_on_hand, n_on_hand = motion.hand_wrench_world(ctx, h)
+            p.append(p_s)
+            f.append(-f_on_hand)  # the hand's action on the object
+            n.append(-n_on_hand)
+            R.append(motion.measured_hand(ctx, h)[:3, :3])
+        belief = ctx.beliefs[ctx.object_name]
+        axis = getattr(self.kind, "turning_axis_world", None)
+        ref = axis(ctx.object, belief) if axis is not None else np.array([belief.x, belief.y, 0.0])
+        self.resistance.update(ctx.t, np.array(p), np.array(f), np.array(n), p_world_ref=ref)
+        self.inclination.update(ctx.t, np.array(R))
+        if self.resistance.force_ready:
+            F = self.resistance.estimate()["resistance_force_n"]
+            if F is not None and math.isfinite(F):
+                a = 1.0 - math.exp(-2 * math.pi * FORCE_REF_CUTOFF_HZ * float(ctx.controller.dt))
+                self.push_force_n += a * (max(F, 0.0) - self.push_force_n)
+        if self.resistance.estimate()["n_turning_samples"] >= self.resistance.min_samples:
+            ctx.memory["turning_identified"] = True
+
+    def _command_hands(self, ctx) -> None:
+        from csgc.strategies import motion
+        from csgc.strategies.push_path import T_planar
+
+        T_wo = T_planar(self.path.pose_at(ctx.t))
+        motion.set_hand_targets(ctx, {h: T_wo @ self.T_object_hand[h] for h in self.hands})
+        d = self.path.direction_at(ctx.t)
+        scale = self.path.speed_scale_at(ctx.t)
+        share = self.push_force_n * scale / len(self.hands)
+        # the force the object applies ON each hand while it is pushed along d
+        f_ref = np.array([-share * d[0], -share * d[1], 0.0])
+        motion.update_inputs(ctx, hand_forces_ref={h: f_ref.copy() for h in self.hands})
+
+    def _check_force_vanished(self, ctx) -> bool:
+        """True when the hands stop feeling the object while pushing it at cruise speed."""
+        if self.push_force_n < 2.0 or self.path.speed_scale_at(ctx.t) < 0.95:
+            self._weak_force_since = None
+            return False
+        d = self.path.direction_at(ctx.t)
+        forces = ctx.controller.status.hand_forces_world
+        push = -sum(float(np.dot(forces[h][:2], d)) for h in self.hands if h in forces)
+        if push >= FORCE_VANISH_FRACTION * self.push_force_n:
+            self._weak_force_since = None
+            return False
+        if self._weak_force_since is None:
+            self._weak_force_since = ctx.t
+        if ctx.t - self._weak_force_since >= FORCE_VANISH_PERSIST_S:
+            ctx.emit(ctx.t, "contact_lost", task=ctx.task.name, reason="hand force vanished",
+                     push_force_n=push, expected_n=self.push_force_n)
+            return True
+        return False
+
+    def _errors(self, ctx) -> tuple[float, float]:
+        belief = ctx.beliefs[ctx.object_name]
+        target = self.goal if self.goal is not None else self.path.end
+        e = target - np.array([belief.x, belief.y, belief.yaw])
+        return float(np.linalg.norm(e[:2])), abs(math.remainder(float(e[2]), math.tau))
+
+    def _transition(self, ctx) -> str | None:
+        if ctx.t < self.path.t_end + SETTLE_AFTER_S or ctx.controller.walking:
+            return None
+        obj = ctx.objective
+        err_m, err_rad = self._errors(ctx)
+        if obj.kind == "velocity":
+            v = obj.velocity
+            reached = (v.after_s is not None or self.distance_m >= float(v.distance_m) - self.tol_m)
+        else:
+            reached = err_m <= self.tol_m and err_rad <= self.tol_rad
+        if reached:
+            self._publish(ctx)
+            belief = ctx.beliefs[ctx.object_name]
+            ctx.emit(ctx.t, "push_converged", task=ctx.task.name, error_m=err_m,
+                     error_deg=math.degrees(err_rad), distance_m=self.distance_m,
+                     belief=belief.as_list(), corrections=self.corrections)
+            return "done"
+        if self.corrections < MAX_CORRECTIONS:
+            self._correct(ctx)
+        return None
+
+    def _correct(self, ctx) -> None:
+        """Extend the plan by the remaining error (what the hands' compliance and the
+        tracking left), walking again if the stance has to move."""
+        self.corrections += 1
+        belief = ctx.beliefs[ctx.object_name]
+        here = np.array([belief.x, belief.y, belief.yaw])
+        if self.goal is not None:
+            target = self.goal
+        else:  # velocity with a distance: continue along the last direction
+            v = ctx.objective.velocity
+            d = self.path.direction_at(self.path.t_end - RAMP_S)
+            remaining = max(0.0, float(v.distance_m) - self.distance_m)
+            target = here + np.array([*(remaining * d), 0.0])
+        err = target - here
+        err[2] = math.remainder(float(err[2]), math.tau)
+        new_goal = self.path.end + err
+        dist = float(np.linalg.norm(err[:2]))
+        T = max(1.5, dist / self.speed + RAMP_S, abs(err[2]) / DEFAULT_TURN_RATE_RAD_S + RAMP_S)
+        ctl = ctx.controller
+        tm = ctl.cfg.timing
+        lead_in = tm.start_delay_s + tm.start_shift_s
+        self.path.hold(lead_in + 0.05 if dist > 0.05 else 0.05)
+        self.path.travel(tuple(new_goal), T, min(RAMP_S, T / 3))
+        self.t_walk = self.path.segments[-1].t_start - lead_in
+        self.walk_sent = dist <= 0.05  # small: by the arms alone
+        ctx.emit(ctx.t, "push_correction", task=ctx.task.name, error=err.tolist(),
+                 walk=not self.walk_sent, t_end=self.path.t_end)
+
+    def _publish(self, ctx, periodic: bool = False) -> None:
+        est = self.resistance.estimate()
+        if periodic:
+            self._next_publish = ctx.t + PUBLISH_PERIOD_S
+            if not self.resistance.force_ready:
+                return
+        if est["resistance_force_n"] is None:
+            return
+        values = {"resistance_force_n": est["resistance_force_n"],
+                  "resistance_force_se_n": est["resistance_force_se_n"],
+                  "resistance_samples": est["n_samples"]}
+        if est["resistance_moment_model"] is not None:
+            values.update(resistance_moment_nm=est["resistance_moment_nm"],
+                          resistance_moment_se_nm=est["resistance_moment_se_nm"],
+                          resistance_moment_model=est["resistance_moment_model"],
+                          resistance_turning_samples=est["n_turning_samples"])
+        ctx.publish(**values)
+

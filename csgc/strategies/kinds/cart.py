@@ -1,10 +1,37 @@
-"""Behaviour of the ``cart``: stance and grasp geometry (see :mod:`csgc.strategies.kinds.base`)."""
+"""Behaviour of the ``cart``: stance and grasp geometry (see :mod:`csgc.strategies.kinds.base`)
+and what push-pull needs to identify its resistance.
+
+The cart rolls: translating it needs the resistance force, turning it the resistance
+moment about the vertical axis through its deck centre (the object frame's origin). A
+turning resistance of Coulomb type shows only while the cart turns, so the push-pull
+motion generator starts with a small identification wiggle about that axis (the robot
+standing, the cart turned to +A, to -A and back, see
+:meth:`csgc.strategies.push_path.ObjectPath.wiggle`); turning about the deck centre
+moves the centre nowhere, so the sideways rolling resistance is never met and the
+moment the hands apply about the centre is the turning resistance alone (plus inertia,
+fitted jointly by the estimator).
+"""
 
 from __future__ import annotations
 
-from csgc.strategies.kinds.base import ObjectBehaviour, register_behaviour
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from csgc.strategies.kinds.base import ObjectBehaviour, ObjectBelief, register_behaviour
 
 
 @register_behaviour
 class CartBehaviour(ObjectBehaviour):
     kind = "cart"
+    identification_yaw_deg = 5.0
+    """Amplitude of the identification wiggle (deg); 0 disables it."""
+    identification_s = 4.0
+    """Duration of the wiggle (s): peak turn rate about 1.9 * 2 A / (duration / 2)."""
+    moment_model = "coulomb"
+    """Moment model of the resistance estimator (see :mod:`csgc.estimators.resistance`)."""
+
+    def turning_axis_world(self, model: Mapping[str, Any], belief: ObjectBelief) -> np.ndarray:
+        """Point (3,) of the cart's turning axis (deck centre, at the floor), world."""
+        return np.array([belief.x, belief.y, 0.0])
