@@ -77,9 +77,12 @@ def _stiff_hands(ctx: Any) -> None:
     from csgc.control.hand_impedance import ImpedanceGains
     from csgc.strategies import motion
 
-    gains = ImpedanceGains.uniform(HAND_STIFFNESS_N_PER_M)
+    # hands welded to an object the floor holds: well damped, no hand-force ZMP term
+    gains = ImpedanceGains.uniform(HAND_STIFFNESS_N_PER_M,
+                                   damping_ratio=motion.HOLD_DAMPING_RATIO)
     motion.update_inputs(ctx, hand_gains={h: gains for h in ctx.memory["grasp"]},
-                         hand_forces_ref={}, follow_hands=False, payload=None)
+                         hand_forces_ref={}, follow_hands=False, payload=None,
+                         hand_force_in_zmp=False)
 
 
 def _grip_force(ctx: Any) -> float:
@@ -231,10 +234,9 @@ class PivotCheck(ManipulationStrategy):
         if ctx.t - self.t_stage < SETTLE_S:
             return None
         if self.converged and not self.first:
-            from csgc.control.hand_impedance import ImpedanceGains
             from csgc.strategies import motion
 
-            motion.update_inputs(ctx, hand_gains={h: ImpedanceGains() for h in ctx.memory["grasp"]})
+            motion.hold_grounded_object(ctx, tuple(ctx.memory["grasp"]))
             return "done"
         _update_belief(ctx)
         belief = ctx.beliefs[ctx.object_name]

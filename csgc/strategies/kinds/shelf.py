@@ -120,7 +120,7 @@ class ShelfBehaviour(ObjectBehaviour):
         pivot_corners: corners the robot tilts the shelf onto (back-left, back-right: the
             shelf leans away from the robot, tilted by pushing the bars, the cheap way
             since the hands are high).
-        max_turn_rad: the largest turn of one pivoting step.
+        max_turn_rad, min_turn_rad: the largest and smallest turn of one pivoting step.
         turn_weight_m: metres of position error one radian of yaw error is worth when
             choosing a step.
     """
@@ -130,6 +130,7 @@ class ShelfBehaviour(ObjectBehaviour):
     grip_inward_rad: float = math.radians(0.0)
     pivot_corners: tuple[int, ...] = (0, 1)
     max_turn_rad: float = math.radians(12.0)
+    min_turn_rad: float = math.radians(3.0)
     turn_weight_m: float = 0.45
 
     def grasp_frames(self, model: Mapping[str, Any], belief: Any,
@@ -156,7 +157,7 @@ class ShelfBehaviour(ObjectBehaviour):
 
     def plan_pivot_step(self, model: Mapping[str, Any], pose: Sequence[float],
                         path: "PivotPath", last_corner: int | None = None,
-                        n_turns: int = 13, lookahead_m: float = 0.2) -> PivotStep:
+                        n_turns: int = 12, lookahead_m: float = 0.2) -> PivotStep:
         """The step (corner, turn) that follows ``path`` best (pure pursuit).
 
         The target is the path point ``lookahead_m`` beyond the point nearest to the
@@ -175,12 +176,17 @@ class ShelfBehaviour(ObjectBehaviour):
             d, a = pose_error(p, target)
             return d + self.turn_weight_m * a
 
+        def forward_turns(c):
+            # no tiny turns (a step costs seconds); backward ones (centre toward -x of
+            # the object) only when the cost says so
+            return [float(t) for t in turns if abs(t) >= self.min_turn_rad]
+
         best = None
         for c in self.pivot_corners:
-            for t in turns:
-                p1 = pose_after_turn(pose, corners[c], float(t))
-                second = min(cost(pose_after_turn(p1, corners[c2], float(t2)))
-                             for c2 in self.pivot_corners for t2 in turns if c2 != c)
+            for t in forward_turns(c):
+                p1 = pose_after_turn(pose, corners[c], t)
+                second = min(cost(pose_after_turn(p1, corners[c2], t2))
+                             for c2 in self.pivot_corners for t2 in forward_turns(c2) if c2 != c)
                 score = min(cost(p1), second) + (1e-3 if c == last_corner else 0.0)
                 if best is None or score < best[0]:
                     best = (score, c, float(t), p1)
