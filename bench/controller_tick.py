@@ -5,7 +5,9 @@
 Runs the closed loop (robot alone, walking 1 m) and reports the wall time of one
 ``ContactForceController.step`` (sensor frame in, joint targets out; the physics step and
 sensor reading are not included): median, p99, their ratio to the control period, and the
-real-time factor of the whole loop (physics + sensors + controller + recording).
+real-time factor of the whole loop (physics + sensors + controller + recording). The
+tick's CPU time (thread time) is printed too: on a shared machine the wall time includes
+waiting for a core.
 """
 
 from __future__ import annotations
@@ -29,8 +31,20 @@ def main(argv: list[str] | None = None) -> int:
     from csgc.robots import load_robot
     from csgc.runtime.closed_loop import ClosedLoop
 
+    import time
+
     loop = ClosedLoop(load_robot(args.robot), control_dt=args.control_dt)
     started = []
+    cpu = []
+    step = loop.controller.step
+
+    def timed_step(frame):  # CPU time of the tick too: on a shared machine wall time waits
+        c0 = time.thread_time()
+        q = step(frame)
+        cpu.append(time.thread_time() - c0)
+        return q
+
+    loop.controller.step = timed_step
 
     def on_tick(lp, t):
         if not started:
@@ -47,6 +61,8 @@ def main(argv: list[str] | None = None) -> int:
         "tick_max_ms": float(ticks.max() * 1e3),
         "median_over_period": float(np.median(ticks) / args.control_dt),
         "p99_over_period": float(np.percentile(ticks, 99) / args.control_dt),
+        "tick_cpu_median_ms": float(np.median(cpu) * 1e3),
+        "tick_cpu_p99_ms": float(np.percentile(cpu, 99) * 1e3),
         "loop_rtf": float(rec.sim_time_s / rec.wall_time_s),
         "fell": bool(rec.fell),
     }
