@@ -9,6 +9,13 @@ recovery arc releases and re-grasps).
 
 On success the hands' poses in the object frame are remembered (``memory["grasp"]``),
 so later phases can track the object through the hands.
+
+Guarded approach (object kinds with ``approach_search_m > 0``, e.g. a door, whose knob
+moves when touched): the hands go on past the grasp frames by up to that distance and
+stop at the first touch (the wrist force against the approach rises by
+``CONTACT_FORCE_N``); they then back off by the kind's ``touch_backoff_m`` (where the
+first touch happens relative to a centred handle is the kind's geometry), and close. A handle the believed pose misplaces a little
+(a door pushed open by a failed grasp) is found by touch.
 """
 
 from __future__ import annotations
@@ -20,6 +27,8 @@ from csgc.strategies.registry import register_strategy
 
 CLOSE_TIMEOUT_S = 2.0
 """Longest wait for the fingers to stop after closing (s)."""
+CONTACT_FORCE_N = 3.0
+"""Guarded approach: wrist force against the approach axis that means a touch (N)."""
 
 
 @register_strategy
@@ -46,7 +55,14 @@ class Grasp(ManipulationStrategy):
         self.motion = motion.HandMotion()
         belief = ctx.beliefs[ctx.object_name]
         self.grasps = self.kind.grasp_frames(ctx.object, belief, self.hands)
-        self.motion.move(ctx, self.grasps, speed_mps=0.08)
+        self.search_m = float(getattr(self.kind, "approach_search_m", 0.0))
+        goals = self.grasps
+        if self.search_m > 0.0:
+            goals = {h: _moved_along_approach(T, self.search_m) for h, T in self.grasps.items()}
+            # the wrist reading along the approach before any touch (hand weight, bias)
+            self.force_bias = {h: self._push_on_hand(ctx, h) for h in self.hands}
+            self.touched: dict[str, float] = {}
+        self.motion.move(ctx, goals, speed_mps=0.08)
         self.classifiers = {
             h: GraspStateEstimator.for_hand(ctx.robot.grasp_references, h,
                                             ctx.robot.hands[h].joints) for h in self.hands}
@@ -57,6 +73,8 @@ class Grasp(ManipulationStrategy):
 
         self.motion.tick(ctx)
         if self.stage == "approach":
+            if self.search_m > 0.0:
+                self._guard(ctx)
             if self.motion.done(ctx) and ctx.t - self.t_stage > 0.2:
                 errors = {h: motion.position_error(motion.measured_hand(ctx, h), self.grasps[h])
                           for h in self.hands}
@@ -83,3 +101,34 @@ class Grasp(ManipulationStrategy):
         ctx.memory["release_reason"] = "grasp-failed"
         ctx.memory["grasp_failures"] = ctx.memory.get("grasp_failures", 0) + 1
         return "grasp-failed"
+
+    def _push_on_hand(self, ctx, hand: str) -> float:
+        """Wrist force against the hand's approach axis (N; > 0 pushes the hand back)."""
+        from csgc.strategies import motion
+
+        T = motion.measured_hand(ctx, hand)
+        return -float(motion.hand_force_world(ctx, hand) @ T[:3, 0])
+
+    def _guard(self, ctx) -> None:
+        """Stop each searching hand where it touches the handle, then back it off."""
+        from csgc.strategies import motion
+
+        for h in self.hands:
+            if h in self.touched:
+                continue
+            push = self._push_on_hand(ctx, h) - self.force_bias[h]
+            if push < CONTACT_FORCE_N:
+                continue
+            self.touched[h] = ctx.t
+            back = _moved_along_approach(motion.measured_hand(ctx, h),
+                                         -float(getattr(self.kind, "touch_backoff_m", 0.0)))
+            self.motion.move(ctx, {h: back}, speed_mps=0.08, min_s=0.3)
+            ctx.emit(ctx.t, "grasp_touch", task=ctx.task.name, hand=h, force_n=push,
+                     beyond_grasp_m=float((back[:3, 3] - self.grasps[h][:3, 3]) @ back[:3, 0]))
+
+
+def _moved_along_approach(T: np.ndarray, distance_m: float) -> np.ndarray:
+    """``T`` moved ``distance_m`` along its own x (approach) axis."""
+    out = np.array(T, dtype=float, copy=True)
+    out[:3, 3] += distance_m * out[:3, 0]
+    return out
