@@ -107,6 +107,39 @@ def standing_hand(ctx: Any, hand: str) -> np.ndarray:
     return T_walk @ ctl.default_hands[hand]
 
 
+def heading_drift(ctx: Any) -> float:
+    """How far the IMU's heading has turned from the controller's odometry heading (rad).
+
+    The controller takes its heading from its own footstep plan; feet that twist on the
+    floor turn the real robot away from it. The IMU (with the offset the controller set
+    at its reset) measures the real heading in the same world frame.
+    """
+    from csgc.control.state_estimation import quat_wxyz_to_matrix, yaw_of
+
+    ctl = ctx.controller
+    est = getattr(ctl, "estimated", None)
+    if est is None:
+        return 0.0
+    R_trunk_imu = quat_wxyz_to_matrix(ctx.frame.imu_quat_wxyz) @ ctl.est.R_imu_trunk
+    measured = yaw_of(R_trunk_imu) + ctl.est.yaw_offset
+    return math.remainder(measured - yaw_of(np.asarray(est.T_world_trunk)[:3, :3]), math.tau)
+
+
+def relocalise_by_heading(ctx: Any, belief: Any) -> float:
+    """Re-express an object belief in the controller's (odometry) frame after the robot's
+    real heading drifted from it: the object is turned by the drift's change since the
+    belief was last corrected, about the mid-feet point. Returns the change (rad)."""
+    drift = heading_drift(ctx)
+    change = math.remainder(drift - belief.heading_drift_rad, math.tau)
+    x0, y0, _ = mid_feet_pose(ctx)
+    c, s = math.cos(-change), math.sin(-change)
+    dx, dy = belief.x - x0, belief.y - y0
+    belief.x, belief.y = x0 + c * dx - s * dy, y0 + s * dx + c * dy
+    belief.yaw = math.remainder(belief.yaw - change, math.tau)
+    belief.heading_drift_rad = drift
+    return change
+
+
 def position_error(T_a: np.ndarray, T_b: np.ndarray) -> float:
     """Distance between two frames' origins (m)."""
     return float(np.linalg.norm(np.asarray(T_a)[:3, 3] - np.asarray(T_b)[:3, 3]))

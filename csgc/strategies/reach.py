@@ -64,6 +64,10 @@ class Reach(ManipulationStrategy):
             if ctx.t - self.t_stage < SETTLE_S:
                 return None
             belief = ctx.beliefs[ctx.object_name]
+            if self.kind.relocalise_heading:
+                change = motion.relocalise_by_heading(ctx, belief)
+                ctx.emit(ctx.t, "belief_relocalised", task=ctx.task.name,
+                         heading_change_deg=math.degrees(change), belief=belief.as_list())
             self.motion.move(ctx, self.kind.pre_grasp_frames(ctx.object, belief, self.hands))
             self.stage, self.t_stage = "reach", ctx.t
             return None

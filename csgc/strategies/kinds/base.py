@@ -28,6 +28,8 @@ class ObjectBelief:
     Attributes:
         x, y: object frame origin (m, world). yaw: heading (rad). hinge_rad: door angle.
         z: height of the object frame origin (m); 0 on the floor.
+        heading_drift_rad: the robot's heading drift (IMU minus odometry) already
+            corrected in this belief (see ``motion.relocalise_by_heading``).
     """
 
     x: float
@@ -35,6 +37,7 @@ class ObjectBelief:
     yaw: float
     z: float = 0.0
     hinge_rad: float = 0.0
+    heading_drift_rad: float = 0.0
 
     @classmethod
     def from_model(cls, model: Mapping[str, Any]) -> "ObjectBelief":
@@ -69,6 +72,8 @@ class ObjectBehaviour:
     kind: ClassVar[str] = ""
     reach_m: ClassVar[float] = 0.40
     pre_grasp_m: ClassVar[float] = 0.08
+    relocalise_heading: ClassVar[bool] = False
+    """Reach re-expresses the belief after the walk for the IMU-measured heading drift."""
 
     def grasp_frames(self, model: Mapping[str, Any], belief: ObjectBelief,
                      hands: tuple[str, ...]) -> dict[str, np.ndarray]:
