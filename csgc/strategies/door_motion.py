@@ -1,0 +1,224 @@
+"""Door opening: the Motion Generator of push-pull's ``dbl-f-manip`` for a hinge objective.
+
+The hand holds the knob (the grasp strategy closed it and stored the hand's pose in the
+door frame, ``ctx.memory["grasp"]``). Opening is a loop over three stages:
+
+``push``
+    The hand's target moves along the knob's circle about the hinge (the door model of
+    the task file): a reference angle ``theta_ref`` grows at ``ANGULAR_SPEED_RAD_S`` but
+    never leads the measured angle by more than ``MAX_LEAD_RAD``, so a door that resists
+    more only slows the motion down. The hand is under impedance (``HAND_STIFFNESS_N_M``
+    on every axis, so a door whose real circle differs from the model's pulls the hand
+    onto it); along the knob's tangent the reference force is the operational force
+    (:class:`csgc.estimators.operational_force.OperationalForceEstimator`, after the
+    paper's ref. [7]): it tracks the measured pushing force and rises while the knob is
+    slower than desired, so the impedance does not give way to the door's friction and
+    damping, whatever they are.
+``walk``
+    When the body is too far from the stance for the current angle (the door kind's
+    :meth:`~csgc.strategies.kinds.door.DoorBehaviour.stance_at`), the push pauses (the
+    hand target is held still in the world, the door with it) and the robot walks to the
+    stance of an angle a little further on.
+``settle``
+    After a walk, a short pause before pushing again.
+
+Manip. Info: the hinge angle is estimated from the measured hand (encoders + odometry)
+and the door model (:meth:`DoorBehaviour.hinge_angle_from_hand`), never from the
+simulator; it is written into ``ctx.beliefs[door].hinge_rad`` every tick. Transition
+Condition: ``done`` once the angle is within a third of the objective's tolerance and
+the hand has stopped; ``contact-lost`` when the fingers no longer read a grasp (the
+release arc then re-grasps). Published: ``operational_force_n`` (the pushing force
+along the knob's path, N) and ``hinge_deg`` (the estimated angle, deg).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+ANGULAR_SPEED_RAD_S = math.radians(6.0)
+"""Speed of the reference hinge angle (rad/s)."""
+MAX_LEAD_RAD = math.radians(4.0)
+"""The reference angle leads the measured one by at most this (rad)."""
+HAND_STIFFNESS_N_M = 400.0
+"""Hand impedance stiffness while holding the knob (N/m, every world axis)."""
+MAX_PUSH_FORCE_N = 60.0
+"""Bound of the operational force (N)."""
+STANCE_TOLERANCE_M = 0.09
+"""Walk when the mid-feet point is this far from the stance of the current angle (m)."""
+STANCE_TOLERANCE_RAD = math.radians(10.0)
+"""...or the heading this far from it (rad)."""
+WALK_AHEAD_RAD = math.radians(6.0)
+"""A walk goes to the stance of the measured angle plus this (rad)."""
+SETTLE_S = 0.3
+"""Pause after a walk before pushing again (s)."""
+STOP_SPEED_M_S = 0.01
+"""The hand counts as stopped below this speed (m/s)."""
+DONE_HOLD_S = 0.3
+"""The angle must stay converged and the hand still for this long (s)."""
+VELOCITY_TAU_S = 0.05
+"""Low-pass time constant of the hand velocity from differentiated positions (s)."""
+LOST_GRASP_S = 0.2
+"""The fingers must read "no grasp" this long before the contact counts as lost (s)."""
+
+
+class HingeOpening:
+    """Opens a door held by one hand to ``objective.hinge_deg`` (see the module docstring).
+
+    ``enter(ctx)`` once when ``dbl-f-manip`` starts, then ``tick(ctx)`` every control tick
+    until it returns ``"done"`` or ``"contact-lost"``.
+    """
+
+    def enter(self, ctx: Any) -> None:
+        from csgc.control.hand_impedance import ImpedanceGains
+        from csgc.estimators import GraspStateEstimator
+        from csgc.strategies import motion
+        from csgc.strategies.kinds import behaviour_for
+
+        self.hand = motion.hands_of(ctx)[0]
+        self.kind = behaviour_for(ctx.object["kind"])
+        self.model = ctx.object
+        self.belief = ctx.beliefs[ctx.object_name]
+        grasp = ctx.memory.get("grasp", {})
+        if self.hand not in grasp:
+            raise RuntimeError("door opening entered without a grasp in ctx.memory['grasp']")
+        # the hinge angle where the hand closed, and the hand in the leaf frame (fixed
+        # while the grasp holds)
+        T_object_hand = np.asarray(grasp[self.hand], dtype=float)
+        self.hinge_at_grasp = self._measure(ctx)
+        self.T_leaf_hand = np.linalg.inv(
+            self.kind.T_object_leaf(self.model, self.hinge_at_grasp)) @ T_object_hand
+        self.target = math.radians(float(ctx.objective.hinge_deg))
+        self.tolerance = math.radians(float(ctx.objective.tolerance_deg))
+        self.radius = self.kind.knob_radius(self.model)
+        self.force = ctx.estimator("operational_force", initial_force_n=0.0, min_force_n=0.0,
+                                   max_force_n=MAX_PUSH_FORCE_N)
+        self.force.reset()
+        self.grasp_check = GraspStateEstimator.for_hand(
+            ctx.robot.grasp_references, self.hand, ctx.robot.hands[self.hand].joints)
+        motion.update_inputs(ctx, hand_gains={self.hand: ImpedanceGains.uniform(HAND_STIFFNESS_N_M)},
+                             follow_hands=False)
+        self.theta = self._measure(ctx)
+        self.theta_ref = self.theta
+        self._p_prev = motion.measured_hand(ctx, self.hand)[:3, 3].copy()
+        self._t_prev = ctx.t
+        self.velocity = np.zeros(3)
+        self.stage, self.t_stage = "push", ctx.t
+        self._converged_since: float | None = None
+        self._lost_since: float | None = None
+        self.walks = 0
+        ctx.emit(ctx.t, "door_opening_started", task=ctx.task.name,
+                 hinge_deg=math.degrees(self.theta), target_deg=math.degrees(self.target))
+
+    # ---------------------------------------------------------------- estimation
+    def _measure(self, ctx: Any) -> float:
+        from csgc.strategies import motion
+
+        T_wh = motion.measured_hand(ctx, self.hand)
+        theta = self.kind.hinge_angle_from_hand(self.model, self.belief, T_wh)
+        self.belief.hinge_rad = theta
+        return theta
+
+    def _hand_velocity(self, ctx: Any) -> np.ndarray:
+        from csgc.strategies import motion
+
+        p = motion.measured_hand(ctx, self.hand)[:3, 3]
+        dt = ctx.t - self._t_prev
+        if dt > 1e-9:
+            raw = (p - self._p_prev) / dt
+            a = min(1.0, dt / VELOCITY_TAU_S)
+            self.velocity = self.velocity + a * (raw - self.velocity)
+        self._p_prev, self._t_prev = p.copy(), ctx.t
+        return self.velocity
+
+    def _hand_goal(self, theta: float) -> np.ndarray:
+        """World pose of the hand with the leaf at ``theta``."""
+        return (self.belief.T_world_object() @ self.kind.T_object_leaf(self.model, theta)
+                @ self.T_leaf_hand)
+
+    # ---------------------------------------------------------------- tick
+    def tick(self, ctx: Any) -> str | None:
+        from csgc.strategies import motion
+
+        self.theta = theta = self._measure(ctx)
+        v = self._hand_velocity(ctx)
+        if self._grasp_lost(ctx):
+            ctx.memory["release_reason"] = "contact-lost"
+            ctx.emit(ctx.t, "door_grasp_lost", task=ctx.task.name, hinge_deg=math.degrees(theta))
+            return "contact-lost"
+        tangent = self.kind.knob_tangent(self.model, self.belief, theta)
+        remaining = self.target - theta
+        pushing = self.stage == "push" and remaining > 0.0
+        desired_speed = ANGULAR_SPEED_RAD_S * self.radius if pushing else 0.0
+        f_on_door = -motion.hand_force_world(ctx, self.hand)
+        self.force.update(ctx.t, f_on_door, tangent, v, desired_speed)
+        push_n = self.force.reference_force_n
+        motion.update_inputs(ctx, hand_forces_ref={self.hand: -push_n * tangent})
+
+        if self.stage == "walk":
+            if ctx.controller.walking or ctx.t - self.t_stage < 0.05:
+                return None
+            self.stage, self.t_stage = "settle", ctx.t
+            return None
+        if self.stage == "settle":
+            if ctx.t - self.t_stage >= SETTLE_S:
+                # the walk may have twisted the real heading away from the odometry's
+                change = motion.relocalise_by_heading(ctx, self.belief)
+                self.theta = theta = self._measure(ctx)
+                ctx.emit(ctx.t, "belief_relocalised", task=ctx.task.name,
+                         heading_change_deg=math.degrees(change), hinge_deg=math.degrees(theta))
+                self.stage, self.t_stage = "push", ctx.t
+                self.theta_ref = theta
+            return None
+
+        if self._needs_walk(ctx, theta):
+            goal = min(theta + WALK_AHEAD_RAD, self.target)
+            stance = self.kind.stance_at(self.model, self.belief, (self.hand,), goal)
+            # the hand stays where it is in the world while the feet move
+            motion.set_hand_targets(ctx, {self.hand: self._hand_goal(theta)})
+            motion.walk_to(ctx, stance)
+            self.walks += 1
+            ctx.emit(ctx.t, "walk_planned", task=ctx.task.name, target=list(stance),
+                     hinge_deg=math.degrees(theta))
+            self.stage, self.t_stage = "walk", ctx.t
+            return None
+
+        dt = ctx.controller.dt
+        step = ANGULAR_SPEED_RAD_S * dt
+        self.theta_ref = min(self.theta_ref + step, theta + MAX_LEAD_RAD, self.target)
+        motion.set_hand_targets(ctx, {self.hand: self._hand_goal(self.theta_ref)})
+
+        converged = abs(remaining) < self.tolerance / 3.0 and float(np.linalg.norm(v)) < STOP_SPEED_M_S
+        if not converged:
+            self._converged_since = None
+            return None
+        if self._converged_since is None:
+            self._converged_since = ctx.t
+        if ctx.t - self._converged_since < DONE_HOLD_S:
+            return None
+        ctx.publish(hinge_deg=math.degrees(theta), operational_force_n=float(push_n))
+        ctx.emit(ctx.t, "door_opened", task=ctx.task.name, hinge_deg=math.degrees(theta),
+                 walks=self.walks)
+        return "done"
+
+    def _needs_walk(self, ctx: Any, theta: float) -> bool:
+        """True when the body is too far from the stance of angle ``theta``."""
+        from csgc.strategies import motion
+
+        here = motion.mid_feet_pose(ctx)
+        stance = self.kind.stance_at(self.model, self.belief, (self.hand,), theta)
+        far = math.hypot(stance[0] - here[0], stance[1] - here[1]) > STANCE_TOLERANCE_M
+        turned = abs(math.remainder(stance[2] - here[2], math.tau)) > STANCE_TOLERANCE_RAD
+        return (far or turned) and self.target - theta > math.radians(2.0)
+
+    def _grasp_lost(self, ctx: Any) -> bool:
+        self.grasp_check.update(ctx.t, np.asarray(ctx.frame.hand_q[self.hand], dtype=float))
+        if self.grasp_check.estimate()["grasp_state"] == "success":
+            self._lost_since = None
+            return False
+        if self._lost_since is None:
+            self._lost_since = ctx.t
+        return ctx.t - self._lost_since >= LOST_GRASP_S
+
