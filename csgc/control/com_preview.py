@@ -106,6 +106,7 @@ class ZmpPreviewController:
         self.gains = gains
         self._x = np.zeros((3, 2))  # rows: pos, vel, acc; columns: x, y
         self._err_sum = np.zeros(2)
+        self._gd_sum = float(gains.gd.sum())
         if com_xy is not None:
             self.reset(com_xy)
 
@@ -132,28 +133,35 @@ class ZmpPreviewController:
         """Cart-table ZMP of the current state (2,) (m)."""
         return self.gains.C @ self._x
 
-    def step(self, zmp_ref_now: np.ndarray, zmp_ref_future: np.ndarray) -> np.ndarray:
+    def step(self, zmp_ref_now: np.ndarray, zmp_ref_future: np.ndarray,
+             scale: float = 1.0, offset: np.ndarray | None = None) -> np.ndarray:
         """Advance one period.
 
         Args:
             zmp_ref_now: reference at the current sample k (2,).
             zmp_ref_future: references at k+1..k+N, shape (N, 2); shorter arrays are
                 padded with their last row.
+            scale, offset: the reference actually tracked is ``scale * ref + offset``
+                (the hand-force compensation), applied without copying the horizon.
 
         Returns:
             the new COM position (2,) world (m).
         """
         g = self.gains
-        fut = np.asarray(zmp_ref_future, dtype=float)
+        fut = zmp_ref_future
         n = g.horizon
         if fut.shape[0] < n:
+            fut = np.asarray(fut, dtype=float)
             pad = np.repeat(fut[-1:] if fut.shape[0] else np.atleast_2d(zmp_ref_now),
                             n - fut.shape[0], axis=0)
             fut = np.concatenate([fut, pad], axis=0)
-        self._err_sum += g.C @ self._x - np.asarray(zmp_ref_now, dtype=float)
-        u = -g.gi * self._err_sum - g.gx @ self._x - g.gd @ fut[:n]
+        off = np.zeros(2) if offset is None else offset
+        now = scale * np.asarray(zmp_ref_now, dtype=float) + off
+        preview = scale * (g.gd @ fut[:n]) + self._gd_sum * off
+        self._err_sum += g.C @ self._x - now
+        u = -g.gi * self._err_sum - g.gx @ self._x - preview
         self._x = g.A @ self._x + np.outer(g.B, u)
-        return self._x[0].copy()
+        return self._x[0]
 
     def offset(self, delta_xy: np.ndarray) -> None:
         """Translate the COM state (used when the ZMP reference is translated)."""

@@ -460,7 +460,7 @@ class ContactForceController:
             self._comp_scale += b * (raw_scale - self._comp_scale)
             self._comp_offset += b * (raw_offset - self._comp_offset)
         sc, off = self._comp_scale, self._comp_offset
-        self.preview.step(sc * zmp_now + off, sc * zmp_future + off)
+        self.preview.step(zmp_now, zmp_future, sc, off)
         com_ref = self.preview.com
         # ---- measured centres of pressure and ZMP (foot F/T on the estimated soles)
         cops = {}
