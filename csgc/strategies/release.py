@@ -2,7 +2,8 @@
 (the releasing half of the sep phases).
 
 ``dbl-f->sep`` opens the hands, waits for the fingers to open, and draws the hands back
-along their approach axis (``released``). ``sep2-manip`` brings the arms back to the
+along their approach axis (``released``); after a failed grasp (the hands hold nothing)
+it draws them back first and opens them then. ``sep2-manip`` brings the arms back to the
 standing posture and decides where the graph goes next: ``done`` when the task ended
 normally, ``retry`` to re-reach and re-grasp after an error (recovery heuristic),
 ``switch`` to the next primitive by priority after an error that re-trying cannot fix
@@ -41,25 +42,44 @@ class Release(ManipulationStrategy):
         self.hands = motion.hands_of(ctx)
         update = {"hand_forces_ref": {}, "follow_hands": False}
         motion.update_inputs(ctx, **update)
-        motion.set_fingers(ctx, self.hands, closed=False)
         motion.free_hands(ctx, self.hands)
         self.motion = motion.HandMotion()
-        self.stage, self.t_stage = "open", ctx.t
         ctx.memory.pop("grasp", None)
+        if ctx.memory.get("release_reason") == "grasp-failed":
+            # the hands hold nothing: draw them back first, so that jaws that closed in
+            # front of a handle do not strike it (and move it) as they open
+            self.motion.move(ctx, self._backed_off(ctx), speed_mps=0.1)
+            self.stage, self.t_stage = "back-first", ctx.t
+            return
+        motion.set_fingers(ctx, self.hands, closed=False)
+        self.stage, self.t_stage = "open", ctx.t
+
+    def _backed_off(self, ctx) -> dict:
+        """The hands' commanded poses drawn back by ``RETREAT_M`` along their approach."""
+        from csgc.strategies import motion
+
+        goals = {}
+        for h in self.hands:
+            T = motion.reference_hand(ctx, h).copy()
+            T[:3, 3] -= RETREAT_M * T[:3, 0]
+            goals[h] = T
+        return goals
 
     def tick(self, ctx) -> str | None:
         from csgc.strategies import motion
 
         self.motion.tick(ctx)
+        if self.stage == "back-first":
+            if self.motion.done(ctx):
+                motion.set_fingers(ctx, self.hands, closed=False)
+                self.stage, self.t_stage = "open-last", ctx.t
+            return None
+        if self.stage == "open-last":
+            return "released" if ctx.t - self.t_stage >= OPEN_WAIT_S else None
         if self.stage == "open":
             if ctx.t - self.t_stage < OPEN_WAIT_S:
                 return None
-            goals = {}
-            for h in self.hands:
-                T = motion.reference_hand(ctx, h).copy()
-                T[:3, 3] -= RETREAT_M * T[:3, 0]
-                goals[h] = T
-            self.motion.move(ctx, goals, speed_mps=0.1)
+            self.motion.move(ctx, self._backed_off(ctx), speed_mps=0.1)
             self.stage = "back"
             return None
         return "released" if self.motion.done(ctx) else None
