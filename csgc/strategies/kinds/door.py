@@ -51,7 +51,7 @@ class DoorBehaviour(ObjectBehaviour):
 
     kind = "door"
     relocalise_heading = True
-    approach_search_m = 0.12
+    approach_search_m = 0.15
     """The grasp approach goes on past the knob's believed pose by up to this (m): the
     knob moves when touched, so it is found by touch (see :mod:`csgc.strategies.grasp`)."""
     touch_backoff_m = 0.008
