@@ -23,9 +23,17 @@ How :class:`PushPull` moves a rolling/sliding object (paper Sec. IV-B, VI, ref [
    each foot lands beside the stance (the mid-feet pose kept in the object frame) that
    the path reaches then; the footstep modifier (``follow_hands``) shifts the coming
    steps when the hands yield;
-4. Manip. Info: the wrist wrenches (on the object, world) feed the resistance
-   estimator (moment about the kind's turning axis) and the inclination estimator (the
-   hands' rotation since the phase start); the object belief follows the measured hands.
+4. Manip. Info: the wrist wrenches (on the object, world) feed two resistance
+   estimators: the force one (task estimator ``resistance``) with every sample (for a
+   wheeled kind, ``rolls_along_x``, against the wheels' odometry: the motion of the
+   turning axis along the object's forward axis), and a turning one (kept in
+   ``ctx.memory["turning_estimator"]``, the kind's ``moment_model``, moment about the
+   kind's ``turning_axis_world``) only while the plan turns the object (the
+   identification wiggle, a planned heading change): pushed straight, the small heading
+   wobble of the gait comes with the forward push's own moment, not the turning
+   resistance (fed with those samples, the moment came out 0.57 N m for a 0.8 N m truth
+   with a 15 N resistance force, 1.07 N m with 4 N). The inclination estimator gets the
+   hands' rotation since the phase start; the object belief follows the measured hands.
 
 A door (``objective.hinge_deg``) is opened by :class:`csgc.strategies.door_motion.HingeOpening`,
 to which :class:`PushPull` delegates.
@@ -211,10 +219,19 @@ class PushPull(ManipulationStrategy):
                  target=None if not steps else [steps[-1].x, steps[-1].y, steps[-1].yaw])
 
     def _enter_estimators(self, ctx) -> None:
+        from csgc import estimators
         from csgc.strategies import motion
 
-        self.resistance = ctx.estimator(
-            "resistance", moment_model=getattr(self.kind, "moment_model", "auto"))
+        # the force from every moving sample; the moment only from the samples where the
+        # plan turns the object (the identification wiggle, a commanded turn): while it is
+        # pushed straight, the heading's small wobble comes with the forward push's own
+        # moment, not the turning resistance, and would bias the fit (measured: 0.57 N m
+        # instead of 0.8 with a 15 N resistance)
+        self.resistance = ctx.estimator("resistance", moment_model="steady")
+        if "turning_estimator" not in ctx.memory:
+            ctx.memory["turning_estimator"] = estimators.create(
+                "resistance", moment_model=getattr(self.kind, "moment_model", "auto"))
+        self.turning = ctx.memory["turning_estimator"]
         self.inclination = ctx.estimator(
             "inclination",
             threshold_deg=float(getattr(self.kind, "tumbling_threshold_deg",
@@ -224,17 +241,17 @@ class PushPull(ManipulationStrategy):
             np.array([motion.measured_hand(ctx, h)[:3, :3] for h in self.hands]))
         self.can_tumble = ctx.task.next_phase(ctx.phase.name, "tumbling") is not None
         self.push_force_n = 0.0  # low-passed estimate used as the hands' reference
+        self._roll_point: np.ndarray | None = None  # wheels' odometry point (m, world)
+        self._last_ref: np.ndarray | None = None
         self._next_publish = ctx.t
         self._published_ready = False
         self._weak_force_since: float | None = None
 
     # ------------------------------------------------------------------ tick
     def tick(self, ctx) -> str | None:
-        lost = self._check_contact(ctx)
-        if self.delegate is not None:
-            if lost:
-                return lost
+        if self.delegate is not None:  # the door's motion watches its own grasp
             return self.delegate.tick(ctx)
+        lost = self._check_contact(ctx)
         self._update_belief(ctx)
         self._update_estimators(ctx)
         if lost:
@@ -294,15 +311,39 @@ class PushPull(ManipulationStrategy):
         belief = ctx.beliefs[ctx.object_name]
         axis = getattr(self.kind, "turning_axis_world", None)
         ref = axis(ctx.object, belief) if axis is not None else np.array([belief.x, belief.y, 0.0])
-        self.resistance.update(ctx.t, np.array(p), np.array(f), np.array(n), p_world_ref=ref)
+        p, f, n = np.array(p), np.array(f), np.array(n)
+        if self._plan_turns(ctx.t):
+            self.turning.update(ctx.t, p, f, n, p_world_ref=ref)
+        ref_force = ref
+        if getattr(self.kind, "rolls_along_x", False):
+            # wheels: the rolling resistance acts along the object's forward axis. The
+            # force estimator gets the wheels' odometry (the turning axis' motion along
+            # that axis only), so it weighs the hands' force along the rolling direction:
+            # the gait's sway slides a lightly resisted cart sideways, and that sideways
+            # motion (resisted by the side friction) is not the rolling resistance
+            x_obj = np.array([math.cos(belief.yaw), math.sin(belief.yaw), 0.0])
+            if self._roll_point is None:
+                self._roll_point, self._last_ref = ref.copy(), ref.copy()
+            self._roll_point = self._roll_point + float((ref - self._last_ref) @ x_obj) * x_obj
+            self._last_ref = ref.copy()
+            ref_force = self._roll_point
+        self.resistance.update(ctx.t, p, f, n, p_world_ref=ref_force)
         self.inclination.update(ctx.t, np.array(R))
         if self.resistance.force_ready:
             F = self.resistance.estimate()["resistance_force_n"]
             if F is not None and math.isfinite(F):
                 a = 1.0 - math.exp(-2 * math.pi * FORCE_REF_CUTOFF_HZ * float(ctx.controller.dt))
                 self.push_force_n += a * (max(F, 0.0) - self.push_force_n)
-        if self.resistance.estimate()["n_turning_samples"] >= self.resistance.min_samples:
+        if self.turning.estimate()["n_turning_samples"] >= self.turning.min_samples:
             ctx.memory["turning_identified"] = True
+
+    def _plan_turns(self, t: float) -> bool:
+        """True while the plan turns the object: an identification wiggle, or a planned
+        heading change (the estimator then keeps the samples that really turn)."""
+        if self.path.segment_at(t) == "wiggle":
+            return True
+        a, b = self.path.pose_at(t - 0.02), self.path.pose_at(t + 0.02)
+        return abs(b[2] - a[2]) / 0.04 > 1e-3
 
     def _command_hands(self, ctx) -> None:
         from csgc.strategies import motion
@@ -402,10 +443,11 @@ class PushPull(ManipulationStrategy):
         values = {"resistance_force_n": est["resistance_force_n"],
                   "resistance_force_se_n": est["resistance_force_se_n"],
                   "resistance_samples": est["n_samples"]}
-        if est["resistance_moment_model"] is not None:
-            values.update(resistance_moment_nm=est["resistance_moment_nm"],
-                          resistance_moment_se_nm=est["resistance_moment_se_nm"],
-                          resistance_moment_model=est["resistance_moment_model"],
-                          resistance_turning_samples=est["n_turning_samples"])
+        turn = self.turning.estimate()
+        if turn["resistance_moment_model"] is not None:
+            values.update(resistance_moment_nm=turn["resistance_moment_nm"],
+                          resistance_moment_se_nm=turn["resistance_moment_se_nm"],
+                          resistance_moment_model=turn["resistance_moment_model"],
+                          resistance_turning_samples=turn["n_turning_samples"])
         ctx.publish(**values)
 

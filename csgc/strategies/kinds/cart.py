@@ -29,6 +29,9 @@ class CartBehaviour(ObjectBehaviour):
     """Amplitude of the identification wiggle (deg); 0 disables it."""
     identification_s = 4.0
     """Duration of the wiggle (s): peak turn rate about 1.9 * 2 A / (duration / 2)."""
+    rolls_along_x = True
+    """Wheels: the rolling resistance acts along the cart's forward axis (push-pull
+    estimates the resistance force from the hands' force along that axis)."""
     moment_model = "coulomb"
     """Moment model of the resistance estimator (see :mod:`csgc.estimators.resistance`)."""
 
