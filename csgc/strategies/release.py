@@ -17,6 +17,10 @@ from csgc.strategies.registry import register_strategy
 
 OPEN_WAIT_S = 0.5
 RETREAT_M = 0.10
+RAISED_M = 0.15
+"""A hand this much above its standing pose (m) withdraws horizontally before lowering."""
+WITHDRAW_FRACTION = 0.75
+"""Fraction of the horizontal way to the standing pose done at the raised height."""
 SWITCH_REASONS = frozenset({"tumbling"})
 """Errors answered by switching primitive rather than re-trying the same one."""
 
@@ -101,14 +105,29 @@ class Retreat(ManipulationStrategy):
         self.hands = motion.hands_of(ctx)
         motion.update_inputs(ctx, payload=None)
         self.motion = motion.HandMotion()
-        self.motion.move(ctx, {h: motion.standing_hand(ctx, h) for h in self.hands})
+        self.standing = {h: motion.standing_hand(ctx, h) for h in self.hands}
+        # raised hands (e.g. over a cart's deck after putting a basket on it) first draw
+        # back toward the body at their height, so that they do not sweep through the
+        # support on the straight way down
+        vias = {}
+        for h in self.hands:
+            T = motion.reference_hand(ctx, h).copy()
+            if T[2, 3] - self.standing[h][2, 3] > RAISED_M:
+                T[:2, 3] += WITHDRAW_FRACTION * (self.standing[h][:2, 3] - T[:2, 3])
+                vias[h] = T
+        self.stage = "withdraw" if vias else "lower"
+        self.motion.move(ctx, vias or self.standing)
         self.t0 = ctx.t
 
     def tick(self, ctx) -> str | None:
         from csgc.strategies import motion
 
         self.motion.tick(ctx)
-        if not self.motion.done(ctx) or ctx.t - self.t0 < 0.5:
+        if self.stage == "withdraw" and self.motion.done(ctx):
+            self.stage = "lower"
+            self.motion.move(ctx, self.standing)
+            return None
+        if self.stage != "lower" or not self.motion.done(ctx) or ctx.t - self.t0 < 0.5:
             return None
         motion.release_hand_targets(ctx, self.hands)
         reason = ctx.memory.pop("release_reason", None)
