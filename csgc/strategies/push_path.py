@@ -90,7 +90,7 @@ class ObjectPath:
 
     @staticmethod
     def _taus(duration_s: float) -> np.ndarray:
-        n = max(2, int(math.ceil(duration_s / SAMPLE_DT_S)) + 1)
+        n = max(2, math.ceil(duration_s / SAMPLE_DT_S) + 1)
         return np.linspace(0.0, duration_s, n)
 
     def hold(self, duration_s: float) -> ObjectPath:

@@ -9,6 +9,7 @@ strategies never read it).
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -17,7 +18,11 @@ import pytest
 from csgc.control.footsteps import LEFT, RIGHT, Footstep, StepLimits, mid_feet_pose
 from csgc.control.walking_schedule import GaitTiming
 from csgc.strategies.push_path import (
-    ObjectPath, T_planar, footsteps_following, planar_of, travel_duration,
+    ObjectPath,
+    T_planar,
+    footsteps_following,
+    planar_of,
+    travel_duration,
 )
 
 
@@ -76,7 +81,7 @@ def test_footsteps_follow_the_path_within_the_step_limits():
     steps = footsteps_following(path, T_object_mid, feet, 0.0, timing, lim.foot_spacing_m, 0.4)
     assert len(steps) >= 16
     sides = [s.side for s in steps]
-    assert all(a != b for a, b in zip(sides, sides[1:]))  # alternate
+    assert all(a != b for a, b in itertools.pairwise(sides))  # alternate
     prev = dict(feet)
     for s in steps:  # each step moves its foot at most two mid-feet increments
         d = np.hypot(s.x - prev[s.side].x, s.y - prev[s.side].y)
