@@ -40,26 +40,28 @@ import numpy as np
 
 ANGULAR_SPEED_RAD_S = math.radians(6.0)
 """Speed of the reference hinge angle (rad/s)."""
-MAX_LEAD_RAD = math.radians(4.0)
+MAX_LEAD_RAD = math.radians(3.0)
 """The reference angle leads the measured one by at most this (rad)."""
 HAND_STIFFNESS_N_M = 400.0
 """Hand impedance stiffness while holding the knob (N/m, every world axis)."""
 MAX_PUSH_FORCE_N = 60.0
 """Bound of the operational force (N)."""
-STANCE_TOLERANCE_M = 0.09
+STANCE_TOLERANCE_M = 0.07
 """Walk when the mid-feet point is this far from the stance of the current angle (m)."""
 STANCE_TOLERANCE_RAD = math.radians(10.0)
 """...or the heading this far from it (rad)."""
-WALK_AHEAD_RAD = math.radians(6.0)
+WALK_AHEAD_RAD = math.radians(7.0)
 """A walk goes to the stance of the measured angle plus this (rad)."""
 SETTLE_S = 0.3
 """Pause after a walk before pushing again (s)."""
-STOP_SPEED_M_S = 0.01
+STOP_SPEED_M_S = 0.03
 """The hand counts as stopped below this speed (m/s)."""
 DONE_HOLD_S = 0.3
 """The angle must stay converged and the hand still for this long (s)."""
 VELOCITY_TAU_S = 0.05
 """Low-pass time constant of the hand velocity from differentiated positions (s)."""
+MAX_TOUCH_SHIFT_M = 0.15
+"""The door frame is re-anchored on the grasped knob only if that moves it less (m)."""
 LOST_GRASP_S = 0.2
 """The fingers must read "no grasp" this long before the contact counts as lost (s)."""
 
@@ -84,9 +86,21 @@ class HingeOpening:
         grasp = ctx.memory.get("grasp", {})
         if self.hand not in grasp:
             raise RuntimeError("door opening entered without a grasp in ctx.memory['grasp']")
+        # The hand is on the knob now: that locates the door better than odometry did.
+        # Its believed angle is kept and the door frame is moved (in the floor plane) so
+        # that the model's knob is where the hand is.
+        T_wh = motion.measured_hand(ctx, self.hand)
+        knob = self.kind.knob_frame(self.model, self.belief, self.belief.hinge_rad)
+        shift = (T_wh[:3, 3] - knob[:3, 3])[:2]
+        if float(np.linalg.norm(shift)) <= MAX_TOUCH_SHIFT_M:
+            self.belief.x += float(shift[0])
+            self.belief.y += float(shift[1])
+            ctx.emit(ctx.t, "belief_relocalised", task=ctx.task.name, by="knob-touch",
+                     shift_m=[float(v) for v in shift])
+        T_object_hand = np.linalg.inv(self.belief.T_world_object()) @ T_wh
+        ctx.memory["grasp"] = {**grasp, self.hand: T_object_hand}
         # the hinge angle where the hand closed, and the hand in the leaf frame (fixed
         # while the grasp holds)
-        T_object_hand = np.asarray(grasp[self.hand], dtype=float)
         self.hinge_at_grasp = self._measure(ctx)
         self.T_leaf_hand = np.linalg.inv(
             self.kind.T_object_leaf(self.model, self.hinge_at_grasp)) @ T_object_hand
@@ -98,8 +112,8 @@ class HingeOpening:
         self.force.reset()
         self.grasp_check = GraspStateEstimator.for_hand(
             ctx.robot.grasp_references, self.hand, ctx.robot.hands[self.hand].joints)
-        motion.update_inputs(ctx, hand_gains={self.hand: ImpedanceGains.uniform(HAND_STIFFNESS_N_M)},
-                             follow_hands=False)
+        motion.update_inputs(ctx, hand_gains={self.hand: ImpedanceGains.uniform(
+            HAND_STIFFNESS_N_M, damping_ratio=motion.HOLD_DAMPING_RATIO)}, follow_hands=False)
         self.theta = self._measure(ctx)
         self.theta_ref = self.theta
         self._p_prev = motion.measured_hand(ctx, self.hand)[:3, 3].copy()
@@ -133,10 +147,28 @@ class HingeOpening:
         self._p_prev, self._t_prev = p.copy(), ctx.t
         return self.velocity
 
-    def _hand_goal(self, theta: float) -> np.ndarray:
-        """World pose of the hand with the leaf at ``theta``."""
-        return (self.belief.T_world_object() @ self.kind.T_object_leaf(self.model, theta)
-                @ self.T_leaf_hand)
+    def _hand_goal(self, ctx: Any, theta: float) -> np.ndarray:
+        """World pose for the hand that turns the leaf to ``theta`` from where it is.
+
+        Position: the measured hand turned about the (believed) hinge axis by ``theta``
+        minus the measured angle, so the target stays on the circle the knob really
+        follows (a believed hinge a few centimetres off would otherwise press the hand
+        radially against the door, more and more as the door opens). Orientation: the
+        model's at ``theta``.
+        """
+        from csgc.strategies import motion
+
+        T_model = (self.belief.T_world_object() @ self.kind.T_object_leaf(self.model, theta)
+                   @ self.T_leaf_hand)
+        hinge = (self.belief.T_world_object() @ self.kind.T_object_leaf(self.model, 0.0))[:3, 3]
+        p = motion.measured_hand(ctx, self.hand)[:3, 3]
+        turn = self.kind.opening_sign(self.model) * (theta - self.theta)
+        c, s = math.cos(turn), math.sin(turn)
+        r = p[:2] - hinge[:2]
+        goal = T_model.copy()
+        goal[:2, 3] = hinge[:2] + np.array([c * r[0] - s * r[1], s * r[0] + c * r[1]])
+        goal[2, 3] = T_model[2, 3]
+        return goal
 
     # ---------------------------------------------------------------- tick
     def tick(self, ctx: Any) -> str | None:
@@ -176,8 +208,9 @@ class HingeOpening:
         if self._needs_walk(ctx, theta):
             goal = min(theta + WALK_AHEAD_RAD, self.target)
             stance = self.kind.stance_at(self.model, self.belief, (self.hand,), goal)
-            # the hand stays where it is in the world while the feet move
-            motion.set_hand_targets(ctx, {self.hand: self._hand_goal(theta)})
+            # the hand holds the leaf where it is while the feet move: a fixed world target
+            # (the measured hand is no reference while walking: odometry shakes it)
+            motion.set_hand_targets(ctx, {self.hand: self._hand_goal(ctx, theta)})
             motion.walk_to(ctx, stance)
             self.walks += 1
             ctx.emit(ctx.t, "walk_planned", task=ctx.task.name, target=list(stance),
@@ -188,7 +221,7 @@ class HingeOpening:
         dt = ctx.controller.dt
         step = ANGULAR_SPEED_RAD_S * dt
         self.theta_ref = min(self.theta_ref + step, theta + MAX_LEAD_RAD, self.target)
-        motion.set_hand_targets(ctx, {self.hand: self._hand_goal(self.theta_ref)})
+        motion.set_hand_targets(ctx, {self.hand: self._hand_goal(ctx, self.theta_ref)})
 
         converged = abs(remaining) < self.tolerance / 3.0 and float(np.linalg.norm(v)) < STOP_SPEED_M_S
         if not converged:
@@ -211,7 +244,14 @@ class HingeOpening:
         stance = self.kind.stance_at(self.model, self.belief, (self.hand,), theta)
         far = math.hypot(stance[0] - here[0], stance[1] - here[1]) > STANCE_TOLERANCE_M
         turned = abs(math.remainder(stance[2] - here[2], math.tau)) > STANCE_TOLERANCE_RAD
-        return (far or turned) and self.target - theta > math.radians(2.0)
+        if not (far or turned) or self.target - theta <= math.radians(2.0):
+            return False
+        # ...and the walk would move it (right after a walk the body stands ahead of the
+        # stance of the angle the door is at, at the stance of a larger one)
+        ahead = self.kind.stance_at(self.model, self.belief, (self.hand,),
+                                    min(theta + WALK_AHEAD_RAD, self.target))
+        return (math.hypot(ahead[0] - here[0], ahead[1] - here[1]) > STANCE_TOLERANCE_M / 2
+                or abs(math.remainder(ahead[2] - here[2], math.tau)) > STANCE_TOLERANCE_RAD / 2)
 
     def _grasp_lost(self, ctx: Any) -> bool:
         self.grasp_check.update(ctx.t, np.asarray(ctx.frame.hand_q[self.hand], dtype=float))

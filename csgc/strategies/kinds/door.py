@@ -72,6 +72,11 @@ class DoorBehaviour(ObjectBehaviour):
         return T_object_hinge(model) @ make_T(rot_z(hinge_direction(model) * hinge_rad),
                                               [0.0, 0.0, 0.0])
 
+    @staticmethod
+    def opening_sign(model: Mapping[str, Any]) -> float:
+        """+1 if opening turns the leaf counter-clockwise seen from above, else -1."""
+        return hinge_direction(model)
+
     def knob_frame(self, model: Mapping[str, Any], belief: ObjectBelief,
                    hinge_rad: float) -> np.ndarray:
         """World pose (4x4) of the front knob's grasp frame at ``hinge_rad``."""
