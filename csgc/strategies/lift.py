@@ -266,6 +266,7 @@ class HoldForLift(_LiftPhase):
 
     def enter(self, ctx) -> None:
         from csgc.strategies import motion
+        from csgc.strategies.kinds import ObjectBelief
 
         nxt = ctx.task.next_phase(ctx.phase.name, "done")
         # the hold before releasing (dbl-f2) follows a landing; the one before rising does not
@@ -284,8 +285,6 @@ class HoldForLift(_LiftPhase):
             set_holding_gains(ctx, self.hands, True)
             self.oe = ctx.estimator("oe_reaction")
             b = ctx.beliefs[ctx.object_name]
-            from csgc.strategies.kinds import ObjectBelief
-
             ctx.memory["lifted_from"] = ObjectBelief(b.x, b.y, b.yaw, b.z)
 
     def tick(self, ctx) -> str | None:
