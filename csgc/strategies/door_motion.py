@@ -25,8 +25,8 @@ door frame, ``ctx.memory["grasp"]``). Opening is a loop over three stages:
 Manip. Info: the hinge angle is estimated from the measured hand (encoders + odometry)
 and the door model (:meth:`DoorBehaviour.hinge_angle_from_hand`), never from the
 simulator; it is written into ``ctx.beliefs[door].hinge_rad`` every tick. Transition
-Condition: ``done`` once the angle is within a third of the objective's tolerance and
-the hand has stopped; ``contact-lost`` when the fingers no longer read a grasp (the
+Condition: ``done`` once the angle is within half the objective's tolerance and the
+hand has (nearly) stopped; ``contact-lost`` when the fingers no longer read a grasp (the
 release arc then re-grasps). Published: ``operational_force_n`` (the pushing force
 along the knob's path, N) and ``hinge_deg`` (the estimated angle, deg).
 """
@@ -46,15 +46,15 @@ HAND_STIFFNESS_N_M = 400.0
 """Hand impedance stiffness while holding the knob (N/m, every world axis)."""
 MAX_PUSH_FORCE_N = 60.0
 """Bound of the operational force (N)."""
-STANCE_TOLERANCE_M = 0.07
+STANCE_TOLERANCE_M = 0.09
 """Walk when the mid-feet point is this far from the stance of the current angle (m)."""
 STANCE_TOLERANCE_RAD = math.radians(10.0)
 """...or the heading this far from it (rad)."""
-WALK_AHEAD_RAD = math.radians(7.0)
+WALK_AHEAD_RAD = math.radians(3.0)
 """A walk goes to the stance of the measured angle plus this (rad)."""
 SETTLE_S = 0.3
 """Pause after a walk before pushing again (s)."""
-STOP_SPEED_M_S = 0.03
+STOP_SPEED_M_S = 0.05
 """The hand counts as stopped below this speed (m/s)."""
 DONE_HOLD_S = 0.3
 """The angle must stay converged and the hand still for this long (s)."""
@@ -223,7 +223,7 @@ class HingeOpening:
         self.theta_ref = min(self.theta_ref + step, theta + MAX_LEAD_RAD, self.target)
         motion.set_hand_targets(ctx, {self.hand: self._hand_goal(ctx, self.theta_ref)})
 
-        converged = abs(remaining) < self.tolerance / 3.0 and float(np.linalg.norm(v)) < STOP_SPEED_M_S
+        converged = abs(remaining) < self.tolerance / 2.0 and float(np.linalg.norm(v)) < STOP_SPEED_M_S
         if not converged:
             self._converged_since = None
             return None

@@ -59,9 +59,9 @@ class DoorBehaviour(ObjectBehaviour):
     the grasp point and the leaf's face is 0.06 m behind the bar, so the tips touch the
     leaf when the bar is 8 mm past the grasp point (robot.yaml's hand)."""
     reach_m = 0.38
-    lateral_m = 0.22
-    turn_start_deg = 30.0
-    turn_gain = 1.25
+    lateral_m = 0.24
+    turn_start_deg = 25.0
+    turn_gain = 1.1
     max_turn_deg = 60.0
 
     # ---------------------------------------------------------------- leaf geometry
