@@ -27,8 +27,9 @@ from csgc.strategies.registry import register_strategy
 
 CLOSE_TIMEOUT_S = 2.0
 """Longest wait for the fingers to stop after closing (s)."""
-CONTACT_FORCE_N = 3.0
-"""Guarded approach: wrist force against the approach axis that means a touch (N)."""
+CONTACT_FORCE_N = 1.0
+"""Guarded approach: wrist force against the approach axis that means a touch (N); below
+the 1.2 N that starts a door with 1 N m of hinge friction moving."""
 
 
 @register_strategy
