@@ -43,7 +43,7 @@ TURN_RAD_PER_S = math.radians(8.0)
 """Mean turning rate about the corner (rad/s)."""
 SETTLE_S = 0.3
 """Hold after each motion before the phase reports (s)."""
-STANCE_TOLERANCE_M = 0.04
+STANCE_TOLERANCE_M = 0.02
 STANCE_TOLERANCE_RAD = math.radians(4.0)
 HAND_STIFFNESS_N_PER_M = 4000.0
 """Hand impedance while the hands carry the object's pose (N/m per axis)."""

@@ -147,3 +147,93 @@ def test_probe_pivoting_follows_the_plan(mass, friction):
     d0, _ = pose_error((1.0, 0.0, 0.0), (1.5, 0.1, 0.3))
     d1, _ = pose_error(true[-1], (1.5, 0.1, 0.3))
     assert d1 < d0 - 0.15  # it got much nearer
+
+
+# --------------------------------------------------------------------------- on the robot
+
+SHELF_TASK = """\
+csgc: 1
+robot: hrp2box
+objects:
+  shelf:
+    kind: shelf
+    pose: {{xyz: [1.0, 0.0, 0.0], yaw_deg: 0}}
+    size_m: [0.4, 0.8, 1.6]
+    grasp_height_m: 1.0
+    sim: {{mass_kg: 15.0, friction: 0.6, com_m: [0.0, 0.0, 0.95]}}
+tasks:
+  - name: move-shelf
+    object: shelf
+    primitives:
+{primitives}
+    objective:
+      pose: {{xyz: [{x:.4f}, {y:.4f}, 0.0], yaw_deg: {yaw_deg:.3f}}}
+      tolerance_m: 0.05
+      tolerance_deg: 5
+      time_limit_s: {time_limit}
+"""
+
+
+def run_shelf_task(tmp_path, primitives: str, goal, overrides=(), time_limit=60):
+    """Run a shelf task file written into ``tmp_path``; returns (summary, events)."""
+    import json
+
+    from csgc.compiler import CompileContext, compile_loaded, load_checked
+    from csgc.runtime.runner import Runner, RunOptions
+
+    path = tmp_path / "shelf.yaml"
+    path.write_text(SHELF_TASK.format(primitives=primitives, x=goal[0], y=goal[1],
+                                      yaw_deg=math.degrees(goal[2]), time_limit=time_limit))
+    ctx = CompileContext.default()
+    loaded = load_checked(str(path), tuple(overrides), ctx)
+    plan = compile_loaded(loaded, ctx)
+    out = tmp_path / "run"
+    summary = Runner(plan, loaded.model, RunOptions(out_dir=out, seed=0)).run()
+    events = [json.loads(line) for line in (out / "events.jsonl").read_text().splitlines()]
+    return summary, events
+
+
+PIVOT_ONLY = "      - {type: pivot, arms: dual, priority: 1}"
+PUSH_THEN_PIVOT = ("      - {type: push-pull, arms: dual, priority: 1}\n"
+                   "      - {type: pivot, arms: dual, priority: 2}")
+
+
+def _check_pivot_result(summary, events, goal):
+    task = summary["tasks"][0]
+    truth = task["truth"]["pose_xyz_yaw"] if "pose_xyz_yaw" in task["truth"] else None
+    assert not summary["fell"]
+    assert task["success"], task
+    est = task["estimates"]["object_pose"]
+    tx, ty, tyaw = truth[0], truth[1], math.radians(truth[3])
+    d, a = pose_error((tx, ty, tyaw), goal)
+    assert d < 0.05 and a < math.radians(5.0), (truth, goal)
+    de, ae = pose_error((est[0], est[1], math.radians(est[2])), (tx, ty, tyaw))
+    assert de < 0.03 and ae < math.radians(3.0), (est, truth)
+    tilts = [e["pivot_inclination_deg"] for e in events if "pivot_inclination_deg" in e]
+    assert tilts and max(tilts) < 6.0
+
+
+# one pivoting step about the back-left corner by 10 deg
+ONE_STEP_GOAL = pose_after_turn((1.0, 0.0, 0.0), bottom_corners(MODEL)[0], math.radians(10.0))
+
+
+@pytest.mark.physics
+@pytest.mark.parametrize("mass, friction", [(15.0, 0.6), (22.0, 0.45)])
+def test_robot_pivots_the_shelf_to_a_near_pose(tmp_path, mass, friction):
+    summary, events = run_shelf_task(
+        tmp_path, PIVOT_ONLY, ONE_STEP_GOAL,
+        overrides=(f"objects.shelf.sim.mass_kg={mass}", f"objects.shelf.sim.friction={friction}"))
+    _check_pivot_result(summary, events, ONE_STEP_GOAL)
+
+
+@pytest.mark.physics
+def test_push_tumbles_then_switches_to_pivot(tmp_path):
+    from csgc.strategies.push import PushPull
+
+    if not PushPull.implemented:
+        pytest.skip("push-pull behaviour (tumbling detection) not implemented yet")
+    summary, events = run_shelf_task(tmp_path, PUSH_THEN_PIVOT, ONE_STEP_GOAL, time_limit=90)
+    left = [(e["phase"], e.get("outcome")) for e in events if e["type"] == "phase_left"]
+    assert ("dual-push-pull/dbl-f-manip", "tumbling") in left
+    assert ("dual-push-pull/sep2-manip", "switch") in left
+    _check_pivot_result(summary, events, ONE_STEP_GOAL)

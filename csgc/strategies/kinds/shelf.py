@@ -117,6 +117,7 @@ class ShelfBehaviour(ObjectBehaviour):
         reach_m: stance distance (m): the bars are high and wide apart; from 0.34 and
             0.40 m the hands stopped 1-2 cm short of the bars, from 0.46 m within 5 mm.
         grip_inward_rad: how far each hand's approach turns inwards about its bar.
+        grip_back_m: how far in front of the bars' axes the hands' grasp points stay.
         pivot_corners: corners the robot tilts the shelf onto (back-left, back-right: the
             shelf leans away from the robot, tilted by pushing the bars, the cheap way
             since the hands are high).
@@ -127,27 +128,33 @@ class ShelfBehaviour(ObjectBehaviour):
 
     kind = "shelf"
     reach_m = 0.46
-    grip_inward_rad: float = math.radians(0.0)
+    grip_back_m: float = 0.0
+    grip_inward_rad: float = math.radians(35.0)
     pivot_corners: tuple[int, ...] = (0, 1)
-    max_turn_rad: float = math.radians(12.0)
+    max_turn_rad: float = math.radians(8.0)
     min_turn_rad: float = math.radians(3.0)
     turn_weight_m: float = 0.45
 
     def grasp_frames(self, model: Mapping[str, Any], belief: Any,
                      hands: tuple[str, ...]) -> dict[str, np.ndarray]:
         """The bars' grasp frames turned about the (vertical) bar axis so that each hand
-        comes from the outer front, pointing inwards by ``grip_inward_rad``: straight on,
-        the outer finger closing around the bar hits the front edge of the side panel,
-        6 cm behind the bar; turned, the fingertips reach into the open shelf. The bar is
-        round, so the grasp is as good."""
+        comes from the outer front, pointing inwards by ``grip_inward_rad``, and moved
+        back along the approach by ``grip_back_m``.
+
+        Straight on, the outer jaw's hinge lies over the side panel (the bar is 6 cm in
+        from the side, the jaws are hinged 5 cm off the hand's centre) and its tip
+        reaches the panel's front edge 6 cm behind the bar: the jaw stops on the panel
+        and the grasp reads ``fail2`` (measured: both hands blocked, encoders -0.24 rad).
+        Turned inwards, the outer jaw moves forward, clear of the panel, and the inner
+        jaw reaches into the open shelf. The bar is round, so the grasp is as good."""
         frames = super().grasp_frames(model, belief, hands)
         out = {}
         for h, T in frames.items():
-            sign = -1.0 if h.startswith("left") else 1.0
-            R = np.eye(4)
-            R[:3, :3] = axis_angle(np.array([0.0, 0.0, 1.0]), sign * self.grip_inward_rad)
             T2 = T.copy()
-            T2[:3, :3] = R[:3, :3] @ T[:3, :3]
+            sign = -1.0 if h.startswith("left") else 1.0
+            # about world +z: left hand turns clockwise, right counter-clockwise
+            T2[:3, :3] = axis_angle(np.array([0.0, 0.0, 1.0]), sign * self.grip_inward_rad) @ T[:3, :3]
+            T2[:3, 3] -= self.grip_back_m * T2[:3, 0]
             out[h] = T2
         return out
 
