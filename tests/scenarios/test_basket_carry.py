@@ -43,6 +43,9 @@ def test_basket_stance_faces_the_basket_from_its_minus_x_side():
     assert math.hypot(x - 0.8, y + 1.3) == pytest.approx(kind.reach_m)
     assert math.atan2(-1.3 - y, 0.8 - x) == pytest.approx(math.radians(30.0))
     assert yaw == pytest.approx(math.radians(30.0))
+    deep = dict(model, size_m=[0.5, 0.3, 0.25])  # the trunk keeps clear of a deep basket
+    x, y, _ = kind.stance(deep, ObjectBelief(0.8, 0.0, 0.0, 0.8), ("left_hand", "right_hand"))
+    assert 0.8 - 0.25 - x == pytest.approx(kind.body_clearance_m)
 
 
 def test_tilt_about_the_hands_line_keeps_the_hands_in_place():

@@ -39,12 +39,20 @@ class BasketBehaviour(ObjectBehaviour):
         """The handles face each other; the robot faces the basket's +x axis."""
         return belief.yaw
 
+    body_clearance_m = 0.09
+    """Room kept between the mid-feet point and the basket's near wall (m): the trunk's
+    front face is about 0.08 m ahead of the mid-feet point."""
+
+    def reach_for(self, model: Mapping[str, Any]) -> float:
+        """Mid-feet to bars distance (m): ``reach_m``, or more for a deep basket."""
+        return max(self.reach_m, float(model["size_m"][0]) / 2.0 + self.body_clearance_m)
+
     def stance(self, model, belief, hands):
         grasps = self.grasp_frames(model, belief, hands)
         yaw = self.heading(model, belief, grasps)
         mid = np.mean([T[:3, 3] for T in grasps.values()], axis=0)
-        return (float(mid[0] - self.reach_m * math.cos(yaw)),
-                float(mid[1] - self.reach_m * math.sin(yaw)), yaw)
+        reach = self.reach_for(model)
+        return (float(mid[0] - reach * math.cos(yaw)), float(mid[1] - reach * math.sin(yaw)), yaw)
 
     def place_pose(self, support: Mapping[str, Any], support_belief: ObjectBelief,
                    offset_xyz=(0.0, 0.0, 0.0), yaw_deg: float = 0.0) -> ObjectBelief:
