@@ -59,6 +59,8 @@ DEFAULT_TURN_RATE_RAD_S = math.radians(10.0)
 FOOT_LEAD_S = 0.4
 """A foot lands where the stance will be this long after the landing (s)."""
 MAX_CORRECTIONS = 3
+DISTANCE_CHORD_M = 0.02
+"""The travelled distance (velocity objectives) sums chords at least this long (m)."""
 PUBLISH_PERIOD_S = 1.0
 CONTACT_LOST_PERSIST_S = 0.2
 """A hand's fingers must read a non-success posture this long for ``contact-lost`` (s)."""
@@ -294,9 +296,12 @@ class PushPull(ManipulationStrategy):
         belief = ctx.beliefs[ctx.object_name]
         measured = {h: motion.measured_hand(ctx, h) for h in self.hands}
         self.kind.belief_from_hands(ctx.object, belief, measured, ctx.memory["grasp"])
+        # travelled distance as a chain of >= 2 cm chords (the hands' jitter would add up)
         xy = np.array([belief.x, belief.y])
-        self.distance_m += float(np.linalg.norm(xy - self._last_belief_xy))
-        self._last_belief_xy = xy
+        step = float(np.linalg.norm(xy - self._last_belief_xy))
+        if step >= DISTANCE_CHORD_M:
+            self.distance_m += step
+            self._last_belief_xy = xy
 
     def _update_estimators(self, ctx) -> None:
         from csgc.strategies import motion
