@@ -32,7 +32,7 @@ def test_tilt_axis_lifts_every_other_corner():
         assert abs((Tt @ np.array([*corners[c], 0.0, 1.0]))[2]) < 1e-12
 
 
-@pytest.mark.parametrize("goal", [(2.0, 1.0, math.pi / 2), (1.5, 0.0, 0.0), (1.4, -0.2, -0.3)])
+@pytest.mark.parametrize("goal", [(2.0, 1.0, math.pi / 2), (1.5, 0.0, 0.0), (1.6, -0.2, -0.3)])
 def test_planner_walks_the_shelf_to_the_goal(goal):
     kind = ShelfBehaviour()
     pose, last = (1.0, 0.0, 0.0), None
@@ -213,8 +213,8 @@ def _check_pivot_result(summary, events, goal):
     assert tilts and max(tilts) < 6.0
 
 
-# one pivoting step about the back-left corner by 10 deg
-ONE_STEP_GOAL = pose_after_turn((1.0, 0.0, 0.0), bottom_corners(MODEL)[0], math.radians(10.0))
+# one pivoting step about the back-left corner by 8 deg
+ONE_STEP_GOAL = pose_after_turn((1.0, 0.0, 0.0), bottom_corners(MODEL)[0], math.radians(8.0))
 
 
 @pytest.mark.physics

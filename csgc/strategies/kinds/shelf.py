@@ -122,6 +122,8 @@ class ShelfBehaviour(ObjectBehaviour):
             shelf leans away from the robot, tilted by pushing the bars, the cheap way
             since the hands are high).
         max_turn_rad, min_turn_rad: the largest and smallest turn of one pivoting step.
+        backward_weight: cost per metre a step moves the shelf backwards (toward the
+            robot, which must then step back): allowed, not preferred.
         turn_weight_m: metres of position error one radian of yaw error is worth when
             choosing a step.
     """
@@ -133,6 +135,7 @@ class ShelfBehaviour(ObjectBehaviour):
     pivot_corners: tuple[int, ...] = (0, 1)
     max_turn_rad: float = math.radians(8.0)
     min_turn_rad: float = math.radians(3.0)
+    backward_weight: float = 1.0
     turn_weight_m: float = 0.45
 
     def grasp_frames(self, model: Mapping[str, Any], belief: Any,
@@ -183,20 +186,26 @@ class ShelfBehaviour(ObjectBehaviour):
             d, a = pose_error(p, target)
             return d + self.turn_weight_m * a
 
-        def forward_turns(c):
-            # no tiny turns (a step costs seconds); backward ones (centre toward -x of
-            # the object) only when the cost says so
+        def candidates(c):
             return [float(t) for t in turns if abs(t) >= self.min_turn_rad]
+
+        def backward_m(p0, c, t):
+            # how far a step moves the centre toward -x of the object (walking back)
+            p1 = pose_after_turn(p0, corners[c], t)
+            d = np.array(p1[:2]) - np.array(p0[:2])
+            return max(0.0, -float(d @ np.array([math.cos(p0[2]), math.sin(p0[2])])))
 
         best = None
         for c in self.pivot_corners:
-            for t in forward_turns(c):
+            for t in candidates(c):
                 p1 = pose_after_turn(pose, corners[c], t)
                 second = min(cost(pose_after_turn(p1, corners[c2], t2))
-                             for c2 in self.pivot_corners for t2 in forward_turns(c2) if c2 != c)
-                score = min(cost(p1), second) + (1e-3 if c == last_corner else 0.0)
+                             + self.backward_weight * backward_m(p1, c2, t2)
+                             for c2 in self.pivot_corners for t2 in candidates(c2) if c2 != c)
+                score = (min(cost(p1), second) + self.backward_weight * backward_m(pose, c, t)
+                         + (1e-3 if c == last_corner else 0.0))
                 if best is None or score < best[0]:
-                    best = (score, c, float(t), p1)
+                    best = (score, c, t, p1)
         _, c, t, p = best
         toward = 1 - c if c in (0, 1) else 5 - c
         u = tilt_axis(model, c, toward)
