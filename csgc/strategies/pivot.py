@@ -182,24 +182,19 @@ class PivotCheck(ManipulationStrategy):
         _stiff_hands(ctx)
         _update_belief(ctx)
         belief = ctx.beliefs[ctx.object_name]
-        if self.first or "T_object" not in self.mem:
-            # the object stands on its face: hold it where the hands say it is
-            T = belief.T_world_object()
-            T[2, 3] = 0.0
-            self.mem["T_object"] = T
+        if self.first or "inclination" not in self.mem:
             incl = create("inclination", threshold_deg=3 * TILT_DEG)
             incl.set_reference(np.array([motion.measured_hand(ctx, h)[:3, :3]
                                          for h in ctx.memory["grasp"]]))
             self.mem["inclination"] = incl
-        else:
-            # back on the face: level the planned pose, keep the belief's planar pose
-            T = self.mem["T_object"].copy()
-            yaw = math.atan2(T[1, 0], T[0, 0])
-            c, s = math.cos(yaw), math.sin(yaw)
-            T[:3, :3] = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
-            T[2, 3] = 0.0
-            self.mem["T_object"] = T
-        motion.set_hand_targets(ctx, _hands_for_object(ctx, self.mem["T_object"]))
+        # the object stands on its face where the hands say it is (not where the plan
+        # said it would be: the hands lag under load, by up to 3 cm measured); the hands
+        # hold still where they are, so the arms do not pull against the floor
+        T = belief.T_world_object()
+        T[2, 3] = 0.0
+        self.mem["T_object"] = T
+        motion.set_hand_targets(ctx, {h: motion.measured_hand(ctx, h)
+                                      for h in ctx.memory["grasp"]})
         pose = (belief.x, belief.y, belief.yaw)
         goal = _objective_pose(ctx)
         if "path" not in self.mem:
