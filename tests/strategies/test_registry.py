@@ -60,8 +60,12 @@ def test_sep_manip_roles_bind_reach_and_retreat():
 
 
 def test_declared_only_strategies_say_so_when_run():
-    cls = REGISTRY.get("carry")
-    if cls.implemented:
-        pytest.skip("carry has a behaviour now")
+    cls = _strategy("sketch", PhasePattern("co-manip"))
+    assert cls.implemented is False
     with pytest.raises(StrategyNotImplemented, match="declared"):
         cls().tick(None)
+
+
+def test_every_builtin_strategy_has_a_behaviour():
+    missing = [cls.name for cls in REGISTRY if not cls.implemented]
+    assert missing == [], f"declared but not implemented: {missing}"
