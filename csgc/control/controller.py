@@ -473,11 +473,7 @@ class ContactForceController:
                 den += f
         zmp_meas = num / den if den >= cfg.contact_force_n else None
         # ---- stabilizer (DCM + ZMP feedback on the COM target)
-        if self.inputs.balance_feedback:
-            offset = self.stabilizer.update(com_ref, self.preview.com_vel, zmp_now, est.com[:2], zmp_meas)
-        else:  # held to the environment by the hands (see ControllerInputs.balance_feedback)
-            self.stabilizer.reset()
-            offset = np.zeros(2)
+        offset = self.stabilizer.update(com_ref, self.preview.com_vel, zmp_now, est.com[:2], zmp_meas)
         com_cmd = com_ref + offset
         # ---- sole tilts: gyro damping of the rocking mode + ankle damping control
         R_world_imu = est.T_world_trunk[:3, :3] @ self.est.R_imu_trunk.T

@@ -65,10 +65,6 @@ class ControllerInputs:
         payload: mass properties of the carried object, or None.
         follow_hands: footstep modifier on (footsteps follow the hands' displacement).
         finger_targets: hand name -> finger angles (rad), or None (open).
-        balance_feedback: the walking stabilizer's DCM feedback of the measured COM on
-            (default). A phase may switch it off while the hands hold an object the
-            environment also holds, where the measured COM no longer moves like a
-            free-standing robot's; the stabilizer restarts from zero when it comes back.
         hand_force_in_zmp: shift the ZMP reference for the measured hand forces (the
             Harada term, if the configuration enables it). A phase whose hands hold an
             object that the ground holds (a grasped cart, door, resting basket) turns it
@@ -83,5 +79,4 @@ class ControllerInputs:
     payload: Payload | None = None
     follow_hands: bool = False
     finger_targets: dict[str, np.ndarray] | None = None
-    balance_feedback: bool = True
     hand_force_in_zmp: bool = True
