@@ -26,9 +26,15 @@ def test_the_expected_files_are_bundled():
 
 
 @pytest.mark.parametrize("path", TASK_FILES, ids=lambda p: p.name)
+SCENERY = {"objects.stand"}
+
+
 def test_bundled_file_loads_cleanly(path: Path):
     loaded = load_task_file(path)
-    assert loaded.warnings == ()
+    # the only warning allowed: scenery objects no task moves (the basket's stand)
+    unexpected = [w for w in loaded.warnings
+                  if not (w.yaml_path in SCENERY and "not used by any task" in w.message)]
+    assert unexpected == []
     assert loaded.model.robot == "hrp2box"
     assert check_references(loaded, STAND_IN_PRIMITIVES, ["hrp2box"]) == []
     first_line = path.read_text(encoding="utf-8").splitlines()[0]
