@@ -25,10 +25,10 @@ def test_the_expected_files_are_bundled():
             "shelf-move.yaml", "door-open.yaml"} <= names
 
 
-@pytest.mark.parametrize("path", TASK_FILES, ids=lambda p: p.name)
 SCENERY = {"objects.stand"}
 
 
+@pytest.mark.parametrize("path", TASK_FILES, ids=lambda p: p.name)
 def test_bundled_file_loads_cleanly(path: Path):
     loaded = load_task_file(path)
     # the only warning allowed: scenery objects no task moves (the basket's stand)
