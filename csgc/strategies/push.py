@@ -237,7 +237,8 @@ class PushPull(ManipulationStrategy):
         self.inclination = ctx.estimator(
             "inclination",
             threshold_deg=float(getattr(self.kind, "tumbling_threshold_deg",
-                                        DEFAULT_TUMBLING_THRESHOLD_DEG)))
+                                        DEFAULT_TUMBLING_THRESHOLD_DEG)),
+            release_deg=float(getattr(self.kind, "tumbling_release_deg", 3.0)))
         self.inclination.reset()
         self.inclination.set_reference(
             np.array([motion.measured_hand(ctx, h)[:3, :3] for h in self.hands]))
