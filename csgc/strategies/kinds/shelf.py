@@ -114,6 +114,12 @@ class ShelfBehaviour(ObjectBehaviour):
     """The shelf: grasped on its two front bars; pivoted on its back corners.
 
     Attributes:
+        tumbling_threshold_deg, tumbling_release_deg: the push-pull's tumbling detector
+            (inclination from the hands' orientations). The hands hold the bars firmly,
+            so a shelf pushed above its tipping height tilts only as far as the arms
+            yield: measured 0.4 deg, 1.0 deg, 1.5 deg one second apart, and the
+            whole-body solve fails at 1.5 deg (arms strained); the default 5 deg never
+            fires.
         reach_m: stance distance (m): the bars are high and wide apart; from 0.34 and
             0.40 m the hands stopped 1-2 cm short of the bars, from 0.46 m within 5 mm.
         grip_inward_rad: how far each hand's approach turns inwards about its bar.
@@ -130,6 +136,8 @@ class ShelfBehaviour(ObjectBehaviour):
 
     kind = "shelf"
     reach_m = 0.46
+    tumbling_threshold_deg = 1.0
+    tumbling_release_deg = 0.6
     grip_back_m: float = 0.0
     grip_inward_rad: float = math.radians(35.0)
     pivot_corners: tuple[int, ...] = (0, 1)
