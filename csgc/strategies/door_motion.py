@@ -25,8 +25,8 @@ door frame, ``ctx.memory["grasp"]``). Opening is a loop over three stages:
 Manip. Info: the hinge angle is estimated from the measured hand (encoders + odometry)
 and the door model (:meth:`DoorBehaviour.hinge_angle_from_hand`), never from the
 simulator; it is written into ``ctx.beliefs[door].hinge_rad`` every tick. Transition
-Condition: ``done`` once the angle is within half the objective's tolerance and the
-hand has (nearly) stopped; ``contact-lost`` when the fingers no longer read a grasp (the
+Condition: ``done`` once the hand, held still near the target, keeps the angle (mean
+over ``DONE_HOLD_S``) within half the objective's tolerance; ``contact-lost`` when the fingers no longer read a grasp (the
 release arc then re-grasps). Published: ``operational_force_n`` (the pushing force
 along the knob's path, N) and ``hinge_deg`` (the estimated angle, deg).
 """
@@ -44,6 +44,12 @@ MAX_LEAD_RAD = math.radians(3.0)
 """The reference angle leads the measured one by at most this (rad)."""
 HAND_STIFFNESS_N_M = 400.0
 """Hand impedance stiffness while holding the knob (N/m, every world axis)."""
+PUSH_VIRTUAL_MASS_KG = 8.0
+"""Virtual mass of that impedance while pushing and walking (kg)."""
+HOLD_VIRTUAL_MASS_KG = 1.0
+"""...and while the door is held at the target before the release (kg): light, so the
+admittance damps the few-hertz ringing of the door's inertia against the stiff arm
+servos (tens of newtons), which the release would otherwise throw into the door."""
 MAX_PUSH_FORCE_N = 60.0
 """Bound of the operational force (N)."""
 STANCE_TOLERANCE_M = 0.09
@@ -54,10 +60,10 @@ WALK_AHEAD_RAD = math.radians(3.0)
 """A walk goes to the stance of the measured angle plus this (rad)."""
 SETTLE_S = 0.3
 """Pause after a walk before pushing again (s)."""
-STOP_SPEED_M_S = 0.05
-"""The hand counts as stopped below this speed (m/s)."""
-DONE_HOLD_S = 0.3
-"""The angle must stay converged and the hand still for this long (s)."""
+DONE_HOLD_S = 1.0
+"""The hand is held still this long and the angle averaged over it before ``done`` (s)."""
+HOLD_BEFORE_TARGET_RAD = math.radians(0.5)
+"""The push stops and the hand is held once the angle is this close below the target."""
 VELOCITY_TAU_S = 0.05
 """Low-pass time constant of the hand velocity from differentiated positions (s)."""
 MAX_TOUCH_SHIFT_M = 0.15
@@ -74,7 +80,6 @@ class HingeOpening:
     """
 
     def enter(self, ctx: Any) -> None:
-        from csgc.control.hand_impedance import ImpedanceGains
         from csgc.estimators import GraspStateEstimator
         from csgc.strategies import motion
         from csgc.strategies.kinds import behaviour_for
@@ -112,19 +117,27 @@ class HingeOpening:
         self.force.reset()
         self.grasp_check = GraspStateEstimator.for_hand(
             ctx.robot.grasp_references, self.hand, ctx.robot.hands[self.hand].joints)
-        motion.update_inputs(ctx, hand_gains={self.hand: ImpedanceGains.uniform(
-            HAND_STIFFNESS_N_M, damping_ratio=motion.HOLD_DAMPING_RATIO)}, follow_hands=False)
+        self._set_gains(ctx, PUSH_VIRTUAL_MASS_KG)
+        motion.update_inputs(ctx, follow_hands=False)
         self.theta = self._measure(ctx)
         self.theta_ref = self.theta
         self._p_prev = motion.measured_hand(ctx, self.hand)[:3, 3].copy()
         self._t_prev = ctx.t
         self.velocity = np.zeros(3)
         self.stage, self.t_stage = "push", ctx.t
-        self._converged_since: float | None = None
+        self._held: list[float] = []
         self._lost_since: float | None = None
         self.walks = 0
         ctx.emit(ctx.t, "door_opening_started", task=ctx.task.name,
                  hinge_deg=math.degrees(self.theta), target_deg=math.degrees(self.target))
+
+    def _set_gains(self, ctx: Any, virtual_mass_kg: float) -> None:
+        from csgc.control.hand_impedance import ImpedanceGains
+        from csgc.strategies import motion
+
+        motion.update_inputs(ctx, hand_gains={self.hand: ImpedanceGains.uniform(
+            HAND_STIFFNESS_N_M, damping_ratio=motion.HOLD_DAMPING_RATIO,
+            virtual_mass_kg=virtual_mass_kg)})
 
     # ---------------------------------------------------------------- estimation
     def _measure(self, ctx: Any) -> float:
@@ -218,21 +231,33 @@ class HingeOpening:
             self.stage, self.t_stage = "walk", ctx.t
             return None
 
+        if self.stage == "hold":
+            return self._hold(ctx, theta, push_n)
         dt = ctx.controller.dt
         step = ANGULAR_SPEED_RAD_S * dt
         self.theta_ref = min(self.theta_ref + step, theta + MAX_LEAD_RAD, self.target)
         motion.set_hand_targets(ctx, {self.hand: self._hand_goal(ctx, self.theta_ref)})
+        if remaining < HOLD_BEFORE_TARGET_RAD:
+            # close enough: stop steering on the measurement and hold the hand still
+            motion.set_hand_targets(ctx, {self.hand: self._hand_goal(ctx, theta)})
+            self._set_gains(ctx, HOLD_VIRTUAL_MASS_KG)
+            self.stage, self.t_stage, self._held = "hold", ctx.t, []
+        return None
 
-        converged = abs(remaining) < self.tolerance / 2.0 and float(np.linalg.norm(v)) < STOP_SPEED_M_S
-        if not converged:
-            self._converged_since = None
+    def _hold(self, ctx: Any, theta: float, push_n: float) -> str | None:
+        """Hand held still: ``done`` if the angle, averaged over ``DONE_HOLD_S``, is within
+        half the tolerance; else back to pushing (or pulling) towards the target."""
+        self._held.append(theta)
+        if ctx.t - self.t_stage < DONE_HOLD_S:
             return None
-        if self._converged_since is None:
-            self._converged_since = ctx.t
-        if ctx.t - self._converged_since < DONE_HOLD_S:
+        mean = float(np.mean(self._held))
+        if abs(self.target - mean) >= self.tolerance / 2.0:
+            self._set_gains(ctx, PUSH_VIRTUAL_MASS_KG)
+            self.stage, self.t_stage = "push", ctx.t
+            self.theta_ref = theta
             return None
-        ctx.publish(hinge_deg=math.degrees(theta), operational_force_n=float(push_n))
-        ctx.emit(ctx.t, "door_opened", task=ctx.task.name, hinge_deg=math.degrees(theta),
+        ctx.publish(hinge_deg=math.degrees(mean), operational_force_n=float(push_n))
+        ctx.emit(ctx.t, "door_opened", task=ctx.task.name, hinge_deg=math.degrees(mean),
                  walks=self.walks)
         return "done"
 
