@@ -16,8 +16,10 @@ located in the task file (file:line:col), raised as one
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import difflib
+import gc
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Sequence
@@ -68,7 +70,27 @@ def compile_file(path: str | Path, overrides: Sequence[str] = (),
                  ctx: CompileContext | None = None) -> Plan:
     """Load, validate and compile ``path``; raises SpecError with every problem found."""
     ctx = ctx or CompileContext.default()
-    return compile_loaded(load_checked(path, overrides, ctx), ctx)
+    with _cyclic_gc_paused():
+        return compile_loaded(load_checked(path, overrides, ctx), ctx)
+
+
+@contextlib.contextmanager
+def _cyclic_gc_paused():
+    """Pause Python's cyclic garbage collector while compiling.
+
+    Compiling builds many small acyclic containers (YAML nodes, pydantic models, graph
+    dicts) that stay alive until the Plan is built; the collector's repeated scans of
+    them made compile time grow faster than the file (13x time for 10x tasks, measured
+    with bench/compile_scaling.py). Reference counting still frees everything; the
+    collector is restored on exit.
+    """
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_enabled:
+            gc.enable()
 
 
 def compile_loaded(loaded: LoadedTaskFile, ctx: CompileContext) -> Plan:
