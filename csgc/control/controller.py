@@ -307,6 +307,26 @@ class ContactForceController:
         self._zmp_grid_t0 = t_start
         self._zmp_grid = self.schedule.zmp_reference(t_start + self.dt * np.arange(n))
 
+    def stop_walk(self) -> None:
+        """Stop walking as soon as possible: the step under way (or, before the first
+        swing, the first step) is finished, the others and any queued walks are dropped.
+        A strategy calls it when its phase ends early (e.g. a tumbling object released
+        while the footsteps still followed its planned path)."""
+        self._pending_walks.clear()
+        sch = self.schedule
+        if sch is None:
+            return
+        first = sch.first_future_step(self.t)
+        if first is None:
+            return
+        keep = max(first, 1)
+        for s in (sch, getattr(self, "_schedule_orig", None)):
+            if s is not None and len(s.steps) > keep:
+                s.steps = s.steps[:keep]
+                s._build()
+        n = int(np.ceil((sch.t_end - self._zmp_grid_t0) / self.dt)) + self._gains.horizon + 2
+        self._zmp_grid = sch.zmp_reference(self._zmp_grid_t0 + self.dt * np.arange(n))
+
     def _zmp_horizon(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """(reference now (2,), references at t+dt .. t+N dt (N, 2)) of the footstep ZMP."""
         N = self._gains.horizon
