@@ -261,6 +261,7 @@ class PushPull(ManipulationStrategy):
             self._publish(ctx)
             return lost
         if self.can_tumble and self.inclination.tumbling:
+            ctx.controller.stop_walk()  # the footsteps followed the object's planned path
             ctx.memory["release_reason"] = "tumbling"
             ctx.publish(inclination_deg=self.inclination.inclination_deg,
                         tumbling_time_s=self.inclination.estimate()["tumbling_time_s"])
