@@ -27,8 +27,10 @@ and the door model (:meth:`DoorBehaviour.hinge_angle_from_hand`), never from the
 simulator; it is written into ``ctx.beliefs[door].hinge_rad`` every tick. Transition
 Condition: ``done`` once the hand, held still near the target, keeps the angle (mean
 over ``DONE_HOLD_S``) within half the objective's tolerance; ``contact-lost`` when the fingers no longer read a grasp (the
-release arc then re-grasps). Published: ``operational_force_n`` (the pushing force
-along the knob's path, N) and ``hinge_deg`` (the estimated angle, deg).
+release arc then re-grasps). Published: ``hinge_deg`` (the estimated angle, deg, mean
+over the final hold), ``operational_force_n`` (the operational force reference along
+the knob's path, N, mean over the pushing) and ``pushing_force_measured_n`` (the
+measured force the hand applied along the path, N, mean over the pushing).
 """
 
 from __future__ import annotations
@@ -126,6 +128,7 @@ class HingeOpening:
         self.velocity = np.zeros(3)
         self.stage, self.t_stage = "push", ctx.t
         self._held: list[float] = []
+        self._push_time = self._push_ref_sum = self._push_meas_sum = 0.0
         self._lost_since: float | None = None
         self.walks = 0
         ctx.emit(ctx.t, "door_opening_started", task=ctx.task.name,
@@ -201,6 +204,10 @@ class HingeOpening:
         self.force.update(ctx.t, f_on_door, tangent, v, desired_speed)
         push_n = self.force.reference_force_n
         motion.update_inputs(ctx, hand_forces_ref={self.hand: -push_n * tangent})
+        if pushing:
+            self._push_time += ctx.controller.dt
+            self._push_ref_sum += push_n * ctx.controller.dt
+            self._push_meas_sum += self.force.measured_force_n * ctx.controller.dt
 
         if self.stage == "walk":
             if ctx.controller.walking or ctx.t - self.t_stage < 0.05:
@@ -232,7 +239,7 @@ class HingeOpening:
             return None
 
         if self.stage == "hold":
-            return self._hold(ctx, theta, push_n)
+            return self._hold(ctx, theta)
         dt = ctx.controller.dt
         step = ANGULAR_SPEED_RAD_S * dt
         self.theta_ref = min(self.theta_ref + step, theta + MAX_LEAD_RAD, self.target)
@@ -244,7 +251,7 @@ class HingeOpening:
             self.stage, self.t_stage, self._held = "hold", ctx.t, []
         return None
 
-    def _hold(self, ctx: Any, theta: float, push_n: float) -> str | None:
+    def _hold(self, ctx: Any, theta: float) -> str | None:
         """Hand held still: ``done`` if the angle, averaged over ``DONE_HOLD_S``, is within
         half the tolerance; else back to pushing (or pulling) towards the target."""
         self._held.append(theta)
@@ -256,7 +263,10 @@ class HingeOpening:
             self.stage, self.t_stage = "push", ctx.t
             self.theta_ref = theta
             return None
-        ctx.publish(hinge_deg=math.degrees(mean), operational_force_n=float(push_n))
+        T = max(self._push_time, 1e-9)
+        ctx.publish(hinge_deg=math.degrees(mean),
+                    operational_force_n=self._push_ref_sum / T,
+                    pushing_force_measured_n=self._push_meas_sum / T)
         ctx.emit(ctx.t, "door_opened", task=ctx.task.name, hinge_deg=math.degrees(mean),
                  walks=self.walks)
         return "done"

@@ -22,7 +22,8 @@ Frames: the controller's world (odometry) frame, z up, metres and radians.
 from __future__ import annotations
 
 import math
-from typing import Any, Mapping
+from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 
