@@ -87,8 +87,8 @@ tasks:
     objective: {{hinge_deg: 30, tolerance_deg: 5, time_limit_s: 80}}
 {faults}"""
 FAULT = "faults:\n  - {task: open-door, phase: \"sep1->dbl-f\", kind: early-grasp}\n"
-RUNS = {"fault": dict(friction=1.0, damping=2.0, faults=FAULT),
-        "stiff": dict(friction=3.0, damping=6.0, faults="")}
+RUNS = {"fault": {"friction": 1.0, "damping": 2.0, "faults": FAULT},
+        "stiff": {"friction": 3.0, "damping": 6.0, "faults": ""}}
 
 
 def run_door(tmp_path, friction: float, damping: float, faults: str) -> tuple[dict, list]:
