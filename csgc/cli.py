@@ -46,6 +46,20 @@ SetOption = typer.Option(
 )
 
 
+PluginsOption = typer.Option(
+    False, "--plugins",
+    help="Also load Manipulation Strategies installed under the 'csgc.strategies' entry "
+    "point group (third-party code: off unless asked).")
+
+
+def _load_plugins(enabled: bool) -> None:
+    if enabled:
+        from csgc.strategies import load_entry_point_strategies
+
+        for name in load_entry_point_strategies():
+            err.print(f"loaded strategy plug-in '{name}'", markup=False)
+
+
 class DiagFormat(str, Enum):
     text = "text"
     json = "json"
@@ -103,11 +117,14 @@ def validate(
     files: List[Path] = typer.Argument(..., help="Task files to check."),
     fmt: DiagFormat = typer.Option(DiagFormat.text, "--format", help="Diagnostics format."),
     sets: Optional[List[str]] = SetOption,
+    plugins: bool = PluginsOption,
 ) -> None:
     """Check task files (schema, references, graphs, strategies); for CI and pre-commit."""
 
     def body() -> None:
         from csgc.compiler import CompileContext, compile_file
+
+        _load_plugins(plugins)
         from csgc.spec.diagnostics import SpecError, format_github, format_text, to_json
 
         ctx = CompileContext.default()
@@ -145,6 +162,7 @@ def compile_cmd(
     output: Optional[Path] = typer.Option(None, "-o", "--output", help="Write the plan JSON here."),
     as_json: bool = typer.Option(False, "--json", help="Print the plan JSON on stdout."),
     sets: Optional[List[str]] = SetOption,
+    plugins: bool = PluginsOption,
 ) -> None:
     """Compile a task file into a Plan: one CSG per task with a strategy on every phase."""
 
@@ -152,6 +170,7 @@ def compile_cmd(
         from csgc.atomic_write import write_atomic
         from csgc.compiler import compile_file
 
+        _load_plugins(plugins)
         plan = compile_file(file, sets or ())
         text = json.dumps(plan.to_json_dict(), indent=2, sort_keys=False) + "\n"
         if output:
@@ -271,17 +290,15 @@ def schema(
 @app.command()
 def strategies(
     as_json: bool = typer.Option(False, "--json", help="Machine-readable output."),
-    plugins: bool = typer.Option(False, "--plugins",
-                                 help="Also load strategies from installed entry points."),
+    plugins: bool = PluginsOption,
 ) -> None:
     """List the registered Manipulation Strategies and the phases they serve."""
 
     def body() -> None:
-        from csgc.strategies import REGISTRY, load_entry_point_strategies
+        from csgc.strategies import REGISTRY
         from csgc.strategies.registry import strategy_table
 
-        if plugins:
-            load_entry_point_strategies()
+        _load_plugins(plugins)
         rows = strategy_table(REGISTRY)
         if as_json:
             sys.stdout.write(json.dumps(rows, indent=2) + "\n")
@@ -314,6 +331,7 @@ def run(
     noise: bool = typer.Option(False, "--noise", help="Add the default sensor noise model."),
     plots: bool = typer.Option(True, "--plots/--no-plots",
                                help="Write phase, force and estimate plots into DIR/plots."),
+    plugins: bool = PluginsOption,
 ) -> None:
     """Execute the task file on the simulated humanoid (MuJoCo + PlaCo)."""
 
@@ -323,6 +341,7 @@ def run(
 
         from csgc.compiler import CompileContext, compile_loaded, load_checked
 
+        _load_plugins(plugins)
         ctx = CompileContext.default()
         loaded = load_checked(file, sets or (), ctx)
         plan = compile_loaded(loaded, ctx)
