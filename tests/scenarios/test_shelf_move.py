@@ -232,8 +232,12 @@ def test_push_tumbles_then_switches_to_pivot(tmp_path):
 
     if not PushPull.implemented:
         pytest.skip("push-pull behaviour (tumbling detection) not implemented yet")
-    summary, events = run_shelf_task(tmp_path, PUSH_THEN_PIVOT, ONE_STEP_GOAL, time_limit=90)
+    # 0.4 m ahead: the push tips the shelf (detected at 1 deg) long before it gets there
+    goal = (1.4, 0.0, 0.0)
+    summary, events = run_shelf_task(tmp_path, PUSH_THEN_PIVOT, goal, time_limit=150)
     left = [(e["phase"], e.get("outcome")) for e in events if e["type"] == "phase_left"]
     assert ("dual-push-pull/dbl-f-manip", "tumbling") in left
     assert ("dual-push-pull/sep2-manip", "switch") in left
-    _check_pivot_result(summary, events, ONE_STEP_GOAL)
+    detected = [e for e in events if e["type"] == "estimate" and "inclination_deg" in e]
+    assert detected and detected[0]["inclination_deg"] < 3.0  # stopped early
+    _check_pivot_result(summary, events, goal)
