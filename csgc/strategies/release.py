@@ -46,6 +46,10 @@ class Release(ManipulationStrategy):
         self.hands = motion.hands_of(ctx)
         update = {"hand_forces_ref": {}, "follow_hands": False}
         motion.update_inputs(ctx, **update)
+        # hold the hands where they are: a phase that pushed kept its targets ahead of
+        # the hands (force / stiffness); freed by the opening, they jumped forward and
+        # shoved the object (a pushed shelf tipped to 10 deg after the release, measured)
+        motion.set_hand_targets(ctx, {h: motion.measured_hand(ctx, h) for h in self.hands})
         motion.free_hands(ctx, self.hands)
         self.motion = motion.HandMotion()
         ctx.memory.pop("grasp", None)
