@@ -308,10 +308,12 @@ class ContactForceController:
         self._zmp_grid = self.schedule.zmp_reference(t_start + self.dt * np.arange(n))
 
     def stop_walk(self) -> None:
-        """Stop walking as soon as possible: the step under way (or, before the first
-        swing, the first step) is finished, the others and any queued walks are dropped.
-        A strategy calls it when its phase ends early (e.g. a tumbling object released
-        while the footsteps still followed its planned path)."""
+        """Stop walking soon: the step under way is finished, the next two land where
+        their foot already stands (marking time), the rest and any queued walks are
+        dropped. A strategy calls it when its phase ends early (e.g. a tumbling object
+        released while the footsteps still followed its planned path). The two steps in
+        place keep the ZMP sway the COM preview (1.6 s) already rides on; dropping every
+        step at once jumped the ZMP reference (whole-body COM error > 3 cm, measured)."""
         self._pending_walks.clear()
         sch = self.schedule
         if sch is None:
@@ -319,11 +321,16 @@ class ContactForceController:
         first = sch.first_future_step(self.t)
         if first is None:
             return
-        keep = max(first, 1)
+        keep = max(first + 2, 1)
         for s in (sch, getattr(self, "_schedule_orig", None)):
-            if s is not None and len(s.steps) > keep:
-                s.steps = s.steps[:keep]
-                s._build()
+            if s is None:
+                continue
+            steps = s.steps[:keep]
+            for i in range(first, len(steps)):
+                placed = [fs for fs in steps[:i] if fs.side == steps[i].side]
+                steps[i] = placed[-1] if placed else s.start_feet[steps[i].side]
+            s.steps = steps
+            s._build()
         n = int(np.ceil((sch.t_end - self._zmp_grid_t0) / self.dt)) + self._gains.horizon + 2
         self._zmp_grid = sch.zmp_reference(self._zmp_grid_t0 + self.dt * np.arange(n))
 
