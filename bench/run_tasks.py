@@ -91,6 +91,12 @@ def _print(r: dict) -> None:
           f"rtf {s.get('rtf') or 0:.2f}, fell {s['fell']}")
     for t in s["tasks"]:
         print(f"  {t['name']}: {'success' if t['success'] else 'FAILED'} ({t['reason']})")
+        check = t.get("objective_truth") or {}
+        if "met" in check:
+            errs = {k: round(v, 4) for k, v in check.items()
+                    if k in ("position_error_m", "angle_error_deg", "distance_m", "tilt_deg")
+                    and v is not None}
+            print(f"    objective (simulator truth): {'met' if check['met'] else 'NOT met'} {errs}")
         for key, err in t.get("errors", {}).items():
             rel = f"{100 * err['rel']:.2f}%" if err.get("rel") is not None else "-"
             print(f"    {key}: estimate {_fmt(t['estimates'][key])}  truth {_fmt(t['truth'][key])}"

@@ -86,20 +86,33 @@ class RichProgress(_Display):
         from rich.table import Table
 
         table = Table(title=f"run {out_dir}", title_justify="left")
-        for col in ("task", "success", "phases", "estimates vs truth", "reason"):
+        for col in ("task", "success", "objective (truth)", "phases", "estimates vs truth",
+                    "reason"):
             table.add_column(col)
         for t in summary["tasks"]:
             rows = []
             for key, err in t.get("errors", {}).items():
                 rel = f" ({100 * err['rel']:.2f}%)" if err.get("rel") is not None else ""
                 rows.append(f"{key}: {_fmt(t['estimates'][key])} vs {_fmt(t['truth'][key])}{rel}")
-            table.add_row(t["name"], "yes" if t["success"] else "NO", str(len(t["phases"])),
+            table.add_row(t["name"], "yes" if t["success"] else "NO",
+                          _objective_text(t.get("objective_truth", {})), str(len(t["phases"])),
                           "\n".join(rows), t["reason"])
         self.console.print(table)
         rtf = summary.get("rtf") or 0.0
         self.console.print(f"sim {summary['sim_time_s']:.2f} s, wall {summary['wall_time_s']:.2f} s, "
                            f"{rtf:.1f}x real time; fell: {summary['fell']}"
                            + ("; INTERRUPTED" if summary["interrupted"] else ""), markup=False)
+
+
+def _objective_text(check: dict[str, Any]) -> str:
+    if "met" not in check:
+        return "-"
+    parts = []
+    if "position_error_m" in check:
+        parts.append(f"{100 * check['position_error_m']:.1f} cm")
+    if "angle_error_deg" in check:
+        parts.append(f"{check['angle_error_deg']:.1f} deg")
+    return ("met" if check["met"] else "NOT met") + (" (" + ", ".join(parts) + ")" if parts else "")
 
 
 def _fmt(v: Any) -> str:

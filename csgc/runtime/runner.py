@@ -28,6 +28,7 @@ import numpy as np
 
 from csgc.plan import Plan, TaskPlan
 from csgc.runtime.context import PhaseContext
+from csgc.runtime.evaluation import objective_check
 from csgc.runtime.executor import ExecutorLimits, TaskExecutor, TaskResult
 from csgc.runtime.fault_schedule import FaultSchedule
 from csgc.runtime.run_log import RunLog
@@ -123,6 +124,7 @@ class Runner:
         self.beliefs = {name: ObjectBelief.from_model(obj.known_model())
                         for name, obj in loaded_model.objects.items()}
         self.results: list[TaskResult] = []
+        self.objective_checks: dict[str, dict] = {}
         self.task_estimates: dict[str, dict] = {}
         self.fell = False
         self.interrupted = False
@@ -197,6 +199,7 @@ class Runner:
             limits = dataclasses.replace(limits, task_time_limit_s=float(objective.time_limit_s))
         executor = TaskExecutor(task, self._make_strategy, ctx, self._emit, limits,
                                 fell=lambda: self._check_fall(ctx.frame))
+        truth_start = self.world.truth().get(task.object, {})
         executor.start(ctx.t)
         result = None
         while result is None:
@@ -212,6 +215,11 @@ class Runner:
             self._report_progress(executor.current_phase or "")
             self._sync_viewer()
         self.task_estimates[task.name] = dict(ctx.estimates)
+        truth_end = self.world.truth()
+        self.objective_checks[task.name] = objective_check(
+            objective, truth_start, truth_end.get(task.object, {}), truth_end)
+        self._emit(self.world.time, "objective_check", task=task.name,
+                   **self.objective_checks[task.name])
         return result
 
     def _make_strategy(self, phase):
@@ -284,6 +292,7 @@ class Runner:
                 "estimates": estimates,
                 "truth": {k: truth[k] for k in truth},
                 "errors": _estimate_errors(estimates, truth),
+                "objective_truth": self.objective_checks.get(r.name, {}),
             })
         wall = time.monotonic() - self._wall0
         return {

@@ -1,0 +1,43 @@
+"""The truth-side objective check used in the summary."""
+
+import pytest
+
+from csgc.runtime.evaluation import objective_check
+from csgc.spec.models import Objective
+
+
+def _obj(**kw):
+    return Objective.model_validate(kw)
+
+
+def test_move_by_in_world_and_object_frames():
+    start = {"pose_xyz_yaw": [1.0, 0.0, 0.0, 90.0]}
+    end = {"pose_xyz_yaw": [1.02, 1.5, 0.0, 91.0]}
+    world = objective_check(_obj(move_by={"xyz": [0.0, 1.5, 0.0]}), start, end, {})
+    assert world["position_error_m"] == pytest.approx(0.02) and world["met"]
+    obj = objective_check(_obj(move_by={"xyz": [1.5, 0.0, 0.0], "frame": "object"}),
+                          start, end, {})
+    assert obj["position_error_m"] == pytest.approx(0.02, abs=1e-9)
+    far = objective_check(_obj(move_by={"xyz": [1.5, 0.0, 0.0]}), start, end, {})
+    assert not far["met"] and far["position_error_m"] > 1.0
+
+
+def test_hinge_and_pose_and_velocity():
+    h = objective_check(_obj(hinge_deg=70.0, tolerance_deg=5.0), {}, {"hinge_deg": 66.0}, {})
+    assert h["angle_error_deg"] == pytest.approx(4.0) and h["met"]
+    p = objective_check(_obj(pose={"xyz": [2.0, 1.0, 0.0], "yaw_deg": 90.0}),
+                        {"pose_xyz_yaw": [0, 0, 0, 0]}, {"pose_xyz_yaw": [2.0, 1.0, 0, 80.0]}, {})
+    assert p["angle_error_deg"] == pytest.approx(10.0) and not p["met"]
+    v = objective_check(_obj(velocity={"vx_mps": 0.1, "after_s": 10.0}),
+                        {"pose_xyz_yaw": [0, 0, 0, 0]}, {"pose_xyz_yaw": [0.99, 0, 0, 0]}, {})
+    assert v["distance_m"] == pytest.approx(0.99) and v["met"]
+
+
+def test_place_on_needs_the_object_off_the_floor_near_the_target():
+    cart = {"pose_xyz_yaw": [1.0, -1.0, 0.0, 90.0]}
+    on = objective_check(_obj(place_on={"object": "cart", "offset_xyz": [0.0, 0.2, 0.0]}),
+                         {}, {"pose_xyz_yaw": [0.8, -1.0, 0.8, 90.0]}, {"cart": cart})
+    assert on["position_error_m"] == pytest.approx(0.0, abs=1e-9) and on["met"]
+    floor = objective_check(_obj(place_on={"object": "cart"}), {},
+                            {"pose_xyz_yaw": [1.0, -1.0, 0.0, 90.0]}, {"cart": cart})
+    assert not floor["met"]
