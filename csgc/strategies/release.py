@@ -49,7 +49,10 @@ class Release(ManipulationStrategy):
         # hold the hands where they are: a phase that pushed kept its targets ahead of
         # the hands (force / stiffness); freed by the opening, they jumped forward and
         # shoved the object (a pushed shelf tipped to 10 deg after the release, measured)
-        motion.set_hand_targets(ctx, {h: motion.measured_hand(ctx, h) for h in self.hands})
+        # (the impedance's displacement is part of the measured pose: zero it with them)
+        motion.set_hand_targets(ctx, {h: motion.reference_hand(ctx, h) for h in self.hands})
+        for h in self.hands:
+            ctx.controller.admittance[h].reset()
         motion.free_hands(ctx, self.hands)
         self.motion = motion.HandMotion()
         ctx.memory.pop("grasp", None)
