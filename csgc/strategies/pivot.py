@@ -154,6 +154,10 @@ class _RigidObjectPhase(ManipulationStrategy):
         return self.finish(ctx)
 
     def finish(self, ctx) -> str | None:
+        """At the end of the motion: ``contact-lost`` if the hands no longer grip."""
+        if _grip_force(ctx) < MIN_GRIP_FORCE_N:
+            ctx.memory["release_reason"] = "contact-lost"
+            return "contact-lost"
         return "done"
 
 
@@ -274,10 +278,7 @@ class Tilt(_RigidObjectPhase):
 
     def finish(self, ctx):
         ctx.publish(pivot_inclination_deg=round(self.max_inclination, 2))
-        if _grip_force(ctx) < MIN_GRIP_FORCE_N:
-            ctx.memory["release_reason"] = "contact-lost"
-            return "contact-lost"
-        return "done"
+        return super().finish(ctx)
 
 
 @register_strategy
@@ -295,12 +296,6 @@ class Pivot(_RigidObjectPhase):
         duration = max(0.6, 1.875 * abs(step.turn_rad) / TURN_RAD_PER_S)
         return _ObjectMotion(mem["T_object"], mem["corner_world"], np.array([0.0, 0.0, 1.0]),
                              step.turn_rad, ctx.t, duration)
-
-    def finish(self, ctx):
-        if _grip_force(ctx) < MIN_GRIP_FORCE_N:
-            ctx.memory["release_reason"] = "contact-lost"
-            return "contact-lost"
-        return "done"
 
 
 @register_strategy

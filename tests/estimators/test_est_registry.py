@@ -75,7 +75,7 @@ def test_estimates_are_strict_json_before_and_after_updates():
     for name in EXPECTED:
         kwargs = {"references": {"success": [0.0], "fail1": [1.0]}} if name == "grasp_state" else {}
         est = estimators.create(name, **kwargs)
-        json.dumps(est.estimate(), allow_nan=False)
+        assert isinstance(json.loads(json.dumps(est.estimate(), allow_nan=False)), dict)
         for k in range(3):
             t = 0.01 * k
             p = np.array([[0.0, 0.2, 1.0 + 0.001 * k], [0.0, -0.2, 1.0 + 0.001 * k]])
@@ -91,7 +91,8 @@ def test_estimates_are_strict_json_before_and_after_updates():
                 est.update(t, [0.1])
             else:
                 est.update(t, f, [1.0, 0.0, 0.0])
-        json.dumps(est.estimate(), allow_nan=False)
+        # allow_nan=False raises on NaN/inf: the estimate must stay strict JSON
+        assert isinstance(json.loads(json.dumps(est.estimate(), allow_nan=False)), dict)
 
 
 def test_layering_estimators_import_numpy_and_stdlib_only():
