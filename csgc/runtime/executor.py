@@ -141,6 +141,12 @@ class TaskExecutor:
             return None
         return self._follow(t, outcome)
 
+    def abort(self, t: float, reason: str) -> TaskResult:
+        """End the task now as failed (e.g. the controller could not go on)."""
+        if self.result is not None:
+            return self.result
+        return self._finish(t, False, reason)
+
     def _follow(self, t: float, outcome: str) -> TaskResult | None:
         source = self._current.name
         target = self.task.next_phase(source, outcome)

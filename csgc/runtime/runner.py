@@ -26,6 +26,7 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
+from csgc.control.errors import ControllerError
 from csgc.plan import Plan, TaskPlan
 from csgc.runtime.context import PhaseContext
 from csgc.runtime.evaluation import objective_check
@@ -127,6 +128,7 @@ class Runner:
         self.objective_checks: dict[str, dict] = {}
         self.task_estimates: dict[str, dict] = {}
         self.fell = False
+        self.controller_failed = False
         self.interrupted = False
         self._wall0 = time.monotonic()
         self._next_log_t = 0.0
@@ -160,7 +162,7 @@ class Runner:
                 result = self._run_task(task)
                 self.results.append(result)
                 self.log.write_summary(self._summary(status="running"))
-                if self.fell:
+                if self.fell or self.controller_failed:
                     break
         except Interrupted as exc:
             self.interrupted = True
@@ -206,7 +208,16 @@ class Runner:
             ctx.t, ctx.frame = self.world.time, self.world.sensors()
             self.faults.tick(ctx.t, task.name, executor.current_phase)
             result = executor.tick(ctx.t)
-            q = self.controller.step(ctx.frame)
+            try:
+                q = self.controller.step(ctx.frame)
+            except ControllerError as exc:
+                # the robot cannot be driven on: end the task (and the run) with the evidence
+                self._emit(ctx.t, "controller_failed", task=task.name,
+                           phase=executor.current_phase, error=str(exc))
+                self.controller_failed = True
+                result = executor.abort(ctx.t, f"controller failed in phase "
+                                        f"'{executor.current_phase}': {exc}")
+                break
             events = self.world.step(q, self.controller.finger_targets(), self.substeps)
             for ev in events:  # simulator-side firm-grasp switches, for the log only
                 info = ev.as_dict()
@@ -305,6 +316,7 @@ class Runner:
             "wall_time_s": wall,
             "rtf": self.world.time / wall if wall > 0 else None,
             "fell": self.fell,
+            "controller_failed": self.controller_failed,
             "tasks": tasks,
         }
 

@@ -81,3 +81,31 @@ def test_viewer_without_display_is_a_clear_error(tmp_path, monkeypatch):
     assert proc.returncode == 2
     assert "needs a display" in proc.stderr
     assert not (tmp_path / "r").exists()
+
+
+def test_a_controller_failure_ends_the_run_as_a_failed_task(tmp_path):
+    from csgc.compiler import CompileContext, compile_loaded, load_checked
+    from csgc.control.errors import WholeBodySolveError
+    from csgc.runtime.runner import Runner, RunOptions
+
+    ctx = CompileContext.default()
+    loaded = load_checked(CART, (), ctx)
+    runner = Runner(compile_loaded(loaded, ctx), loaded.model, RunOptions(out_dir=tmp_path))
+    real_step, calls = runner.controller.step, {"n": 0}
+
+    def failing_step(frame):
+        calls["n"] += 1
+        if calls["n"] > 200:
+            raise WholeBodySolveError("com error 0.031 m > 0.03 m", {"com": 0.031}, t=frame.t)
+        return real_step(frame)
+
+    runner.controller.step = failing_step
+    summary = runner.run()
+    assert summary["controller_failed"] is True and summary["interrupted"] is False
+    (task,) = summary["tasks"]
+    assert task["success"] is False
+    assert "controller failed in phase 'sep1-manip'" in task["reason"]
+    assert "com error 0.031 m" in task["reason"]
+    events = [json.loads(line) for line in (tmp_path / "events.jsonl").read_text().splitlines()]
+    assert any(e["type"] == "controller_failed" for e in events)
+    _check_run_dir(tmp_path)
