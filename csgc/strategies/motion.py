@@ -71,14 +71,19 @@ def walk_to(ctx: Any, pose: tuple[float, float, float]) -> None:
     update_inputs(ctx, walk=WalkCommand(target_pose=tuple(float(v) for v in pose)))
 
 
-def measured_hand(ctx: Any, hand: str) -> np.ndarray:
-    """The hand (grasp) frame from the encoders, IMU and odometry (4x4, world)."""
+def measured_frame(ctx: Any, frame: str) -> np.ndarray:
+    """A robot frame from the encoders, IMU and odometry (4x4, world): the controller's
+    last state estimate; before its first tick, the pose the solver commands."""
     ctl = ctx.controller
     est = getattr(ctl, "estimated", None)
-    frame = ctl.frames[hand]
     if est is not None and frame in est.frames:
         return np.asarray(est.frames[frame])
     return np.asarray(ctl.wb.T_world(frame))
+
+
+def measured_hand(ctx: Any, hand: str) -> np.ndarray:
+    """The hand (grasp) frame from the encoders, IMU and odometry (4x4, world)."""
+    return measured_frame(ctx, ctx.controller.frames[hand])
 
 
 def reference_hand(ctx: Any, hand: str) -> np.ndarray:
@@ -148,26 +153,14 @@ def position_error(T_a: np.ndarray, T_b: np.ndarray) -> float:
 def hand_force_world(ctx: Any, hand: str) -> np.ndarray:
     """Force the environment applies on the hand (N, world), from the wrist F/T sensor,
     rotated with the measured sensor frame."""
-    ctl = ctx.controller
-    raw = np.asarray(ctx.frame.wrench[hand], dtype=float)
-    sensor_frame = ctl.sensor_frames[hand]
-    est = getattr(ctl, "estimated", None)
-    if est is not None and sensor_frame in est.frames:
-        R = np.asarray(est.frames[sensor_frame])[:3, :3]
-    else:
-        R = np.asarray(ctl.wb.T_world(sensor_frame))[:3, :3]
-    return R @ raw[:3]
+    return hand_wrench_world(ctx, hand)[1]
 
 
 def hand_wrench_world(ctx: Any, hand: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(p_sensor (3,), f (3,), n (3,)): the wrist wrench the environment applies on the
     hand, world axes, moment about the sensor point."""
-    ctl = ctx.controller
     raw = np.asarray(ctx.frame.wrench[hand], dtype=float)
-    sensor_frame = ctl.sensor_frames[hand]
-    est = getattr(ctl, "estimated", None)
-    T = np.asarray(est.frames[sensor_frame]) if est is not None and sensor_frame in est.frames \
-        else np.asarray(ctl.wb.T_world(sensor_frame))
+    T = measured_frame(ctx, ctx.controller.sensor_frames[hand])
     return T[:3, 3].copy(), T[:3, :3] @ raw[:3], T[:3, :3] @ raw[3:]
 
 
