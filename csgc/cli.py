@@ -112,6 +112,19 @@ def _usage_error(message: str, hint: str | None = None) -> None:
     raise typer.Exit(EXIT_INVALID)
 
 
+def _require_tasks(plan, requested, file: Path) -> None:
+    """Exit 2 with a did-you-mean hint if a requested task is not in the plan."""
+    names = [t.name for t in plan.tasks]
+    for name in requested:
+        if name not in names:
+            import difflib
+
+            close = difflib.get_close_matches(name, names, n=1)
+            _usage_error(f"no task '{name}' in {file}",
+                         (f"did you mean '{close[0]}'? " if close else "")
+                         + f"tasks: {', '.join(names)}")
+
+
 @app.command()
 def validate(
     files: List[Path] = typer.Argument(..., help="Task files to check."),
@@ -219,14 +232,7 @@ def graph_export(
         plan = compile_file(file, sets or ())
         tasks = list(plan.tasks)
         if task is not None:
-            names = [t.name for t in tasks]
-            if task not in names:
-                import difflib
-
-                close = difflib.get_close_matches(task, names, n=1)
-                _usage_error(f"no task '{task}' in {file}",
-                             (f"did you mean '{close[0]}'? " if close else "")
-                             + f"tasks: {', '.join(names)}")
+            _require_tasks(plan, [task], file)
             tasks = [plan.task(task)]
         rendered = {t.name: _render_graph(export, t.graph(), fmt) for t in tasks}
         binary = fmt in (GraphFormat.svg, GraphFormat.png)
@@ -346,14 +352,7 @@ def run(
         loaded = load_checked(file, sets or (), ctx)
         plan = compile_loaded(loaded, ctx)
         names = [t.name for t in plan.tasks]
-        for name in task or ():
-            if name not in names:
-                import difflib
-
-                close = difflib.get_close_matches(name, names, n=1)
-                _usage_error(f"no task '{name}' in {file}",
-                             (f"did you mean '{close[0]}'? " if close else "")
-                             + f"tasks: {', '.join(names)}")
+        _require_tasks(plan, task or (), file)
         if viewer and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
             _usage_error("--viewer needs a display, and none was found (DISPLAY and "
                          "WAYLAND_DISPLAY are unset)",
