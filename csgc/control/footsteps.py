@@ -16,6 +16,7 @@ them so the robot follows the object's actual motion.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -25,12 +26,15 @@ from csgc.control.errors import PlanningError
 LEFT, RIGHT = "left", "right"
 
 
+_EYE4 = np.eye(4)
+
+
 def wrap_angle(a: float) -> float:
-    return float((a + np.pi) % (2.0 * np.pi) - np.pi)
+    return (float(a) + math.pi) % (2.0 * math.pi) - math.pi
 
 
 def rot2(yaw: float) -> np.ndarray:
-    c, s = np.cos(yaw), np.sin(yaw)
+    c, s = math.cos(yaw), math.sin(yaw)
     return np.array([[c, -s], [s, c]])
 
 
@@ -49,9 +53,10 @@ class Footstep:
 
     def T_world_sole(self, z: float = 0.0) -> np.ndarray:
         """4x4 pose of the sole frame (flat on the ground at height z)."""
-        T = np.eye(4)
-        T[:2, :2] = rot2(self.yaw)
-        T[:2, 3] = (self.x, self.y)
+        c, s = math.cos(self.yaw), math.sin(self.yaw)
+        T = _EYE4.copy()
+        T[0, 0], T[0, 1], T[0, 3] = c, -s, self.x
+        T[1, 0], T[1, 1], T[1, 3] = s, c, self.y
         T[2, 3] = z
         return T
 

@@ -16,6 +16,7 @@ update is stable for any time step and any positive gains.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from scipy.linalg import expm
@@ -47,6 +48,14 @@ class ImpedanceGains:
 
 def _zoh_msd(k: float, d: float, m: float, dt: float) -> tuple[np.ndarray, np.ndarray]:
     """Exact discretisation of x'' = (u - d x' - k x)/m; returns (Ad 2x2, Bd 2)."""
+    ad, bd = _zoh_msd_cached(float(k), float(d), float(m), float(dt))
+    return ad.copy(), bd.copy()
+
+
+@lru_cache(maxsize=256)
+def _zoh_msd_cached(k: float, d: float, m: float, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    # gains are switched by the strategies at phase changes, often back to the same
+    # values: the matrix exponential (~50 us) is computed once per gain set
     a = np.array([[0.0, 1.0], [-k / m, -d / m]])
     b = np.array([0.0, 1.0 / m])
     aug = np.zeros((3, 3))
@@ -96,6 +105,10 @@ class HandAdmittance:
             self._ad[i], self._bd[i] = _zoh_msd(k, d, m, self.dt)
         self._x[self._rigid] = 0.0
         self._v[self._rigid] = 0.0
+        # per axis (rigid, x <- a00 x + a01 v + b0 e, v <- a10 x + a11 v + b1 e) as floats:
+        # the tick's update runs on Python floats (numpy costs more on 3-vectors)
+        self._axes = [(bool(self._rigid[i]), *self._ad[i].ravel().tolist(), *self._bd[i].tolist())
+                      for i in range(3)]
 
     def reset(self) -> None:
         self._x[:] = 0.0
@@ -117,16 +130,23 @@ class HandAdmittance:
 
     def update(self, f_meas_world: np.ndarray, f_ref_world: np.ndarray) -> np.ndarray:
         """Advance one period with the force error; returns the displacement (m, world)."""
-        err = np.asarray(f_meas_world, dtype=float) - np.asarray(f_ref_world, dtype=float)
-        x_new = self._ad[:, 0, 0] * self._x + self._ad[:, 0, 1] * self._v + self._bd[:, 0] * err
-        v_new = self._ad[:, 1, 0] * self._x + self._ad[:, 1, 1] * self._v + self._bd[:, 1] * err
+        f_meas = np.asarray(f_meas_world, dtype=float).tolist()
+        f_ref = np.asarray(f_ref_world, dtype=float).tolist()
         lim = self._gains.max_displacement_m
-        clipped = np.abs(x_new) > lim
-        if clipped.any():
-            x_new = np.minimum(np.maximum(x_new, -lim), lim)
-        v_new[clipped] = 0.0
-        if self._any_rigid:
-            x_new[self._rigid] = 0.0
-            v_new[self._rigid] = 0.0
-        self._x, self._v = x_new, v_new
+        xs, vs = [], []
+        for (rigid, a00, a01, a10, a11, b0, b1), x, v, fm, fr in zip(
+                self._axes, self._x.tolist(), self._v.tolist(), f_meas, f_ref):
+            if rigid:
+                xs.append(0.0)
+                vs.append(0.0)
+                continue
+            err = fm - fr
+            x_new = a00 * x + a01 * v + b0 * err
+            v_new = a10 * x + a11 * v + b1 * err
+            if abs(x_new) > lim:  # at the limit the spring stops there
+                x_new = min(max(x_new, -lim), lim)
+                v_new = 0.0
+            xs.append(x_new)
+            vs.append(v_new)
+        self._x, self._v = np.array(xs), np.array(vs)
         return self._x.copy()

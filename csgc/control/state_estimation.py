@@ -15,16 +15,26 @@ World frame: the controller's odometry frame, z up, ground at z = 0.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 import placo
 
-from csgc.control.footsteps import rot2
+
+# The helpers below run several times per control tick on 3x3 matrices: they work on
+# Python floats (math) and fill preallocated arrays, which is several times faster than
+# numpy's per-call overhead on arrays this small.
+
+
+_EYE3 = np.eye(3)
+_EYE4 = np.eye(4)
 
 
 def quat_wxyz_to_matrix(q: np.ndarray) -> np.ndarray:
-    w, x, y, z = np.asarray(q, dtype=float) / np.linalg.norm(q)
+    w, x, y, z = np.asarray(q, dtype=float).tolist()
+    n = math.sqrt(w * w + x * x + y * y + z * z)
+    w, x, y, z = w / n, x / n, y / n, z / n
     return np.array([
         [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
         [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
@@ -33,12 +43,14 @@ def quat_wxyz_to_matrix(q: np.ndarray) -> np.ndarray:
 
 
 def yaw_of(R: np.ndarray) -> float:
-    return float(np.arctan2(R[1, 0], R[0, 0]))
+    return math.atan2(R[1, 0], R[0, 0])
 
 
 def rot_z(yaw: float) -> np.ndarray:
-    c, s = np.cos(yaw), np.sin(yaw)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    c, s = math.cos(yaw), math.sin(yaw)
+    R = _EYE3.copy()
+    R[0, 0], R[0, 1], R[1, 0], R[1, 1] = c, -s, s, c
+    return R
 
 
 def replace_yaw(R: np.ndarray, yaw: float) -> np.ndarray:
@@ -97,45 +109,55 @@ class KinematicStateEstimator:
                 0 are ignored; all zero falls back to equal weights.
         """
         r = self.robot
-        q = r.state.q
+        q = r.state.q  # one copy out of PlaCo, one copy back in
         q[self._q_idx] = q_joints
         R_imu = quat_wxyz_to_matrix(imu_quat_wxyz) @ self.R_imu_trunk
         if yaw_ref is None:
             R_world_trunk = rot_z(self.yaw_offset) @ R_imu
         else:
             R_world_trunk = replace_yaw(R_imu, yaw_ref)
-        T = np.eye(4)
-        T[:3, :3] = R_world_trunk
         q[:3] = 0.0
         q[3:7] = _matrix_to_quat_xyzw(R_world_trunk)
         r.state.q = q
         r.update_kinematics()
-        frames = {name: r.get_T_world_frame(name) for name in self.frame_names}
+        frames = {}
+        for name in self.frame_names:
+            frames[name] = r.get_T_world_frame(name)  # a fresh 4x4 array each
+        # leg odometry: translate so the weighted feet sit on their anchors
         sides = [s for s in foot_anchors if foot_weights.get(s, 0.0) > 0.0] or list(foot_anchors)
-        total = sum(max(foot_weights.get(s, 1.0), 1e-9) for s in sides)
-        shift = np.zeros(3)
-        for s in sides:
-            wi = max(foot_weights.get(s, 1.0), 1e-9) / total
-            shift += wi * (foot_anchors[s] - frames[self.foot_frames[s]][:3, 3])
+        side_weights = [max(foot_weights.get(s, 1.0), 1e-9) for s in sides]
+        total = sum(side_weights)
+        sx = sy = sz = 0.0
+        for s, weight in zip(sides, side_weights):
+            wi = weight / total
+            ax, ay, az = np.asarray(foot_anchors[s], dtype=float).tolist()
+            Tf = frames[self.foot_frames[s]]
+            sx += wi * (ax - Tf[0, 3])
+            sy += wi * (ay - Tf[1, 3])
+            sz += wi * (az - Tf[2, 3])
+        shift = np.array([sx, sy, sz])
         for Tf in frames.values():
             Tf[:3, 3] += shift
+        T = _EYE4.copy()
+        T[:3, :3] = R_world_trunk
         T[:3, 3] = shift
         return EstimatedState(com=r.com_world() + shift, T_world_trunk=T, frames=frames)
 
 
 def _matrix_to_quat_xyzw(R: np.ndarray) -> np.ndarray:
-    tr = np.trace(R)
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R.tolist()
+    tr = r00 + r11 + r22
     if tr > 0:
-        s = np.sqrt(tr + 1.0) * 2
-        w, x, y, z = 0.25 * s, (R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s
-    elif R[0, 0] > R[1, 1] and R[0, 0] > R[2, 2]:
-        s = np.sqrt(1.0 + R[0, 0] - R[1, 1] - R[2, 2]) * 2
-        w, x, y, z = (R[2, 1] - R[1, 2]) / s, 0.25 * s, (R[0, 1] + R[1, 0]) / s, (R[0, 2] + R[2, 0]) / s
-    elif R[1, 1] > R[2, 2]:
-        s = np.sqrt(1.0 + R[1, 1] - R[0, 0] - R[2, 2]) * 2
-        w, x, y, z = (R[0, 2] - R[2, 0]) / s, (R[0, 1] + R[1, 0]) / s, 0.25 * s, (R[1, 2] + R[2, 1]) / s
+        s = math.sqrt(tr + 1.0) * 2
+        w, x, y, z = 0.25 * s, (r21 - r12) / s, (r02 - r20) / s, (r10 - r01) / s
+    elif r00 > r11 and r00 > r22:
+        s = math.sqrt(1.0 + r00 - r11 - r22) * 2
+        w, x, y, z = (r21 - r12) / s, 0.25 * s, (r01 + r10) / s, (r02 + r20) / s
+    elif r11 > r22:
+        s = math.sqrt(1.0 + r11 - r00 - r22) * 2
+        w, x, y, z = (r02 - r20) / s, (r01 + r10) / s, 0.25 * s, (r12 + r21) / s
     else:
-        s = np.sqrt(1.0 + R[2, 2] - R[0, 0] - R[1, 1]) * 2
-        w, x, y, z = (R[1, 0] - R[0, 1]) / s, (R[0, 2] + R[2, 0]) / s, (R[1, 2] + R[2, 1]) / s, 0.25 * s
-    q = np.array([x, y, z, w])
-    return q / np.linalg.norm(q)
+        s = math.sqrt(1.0 + r22 - r00 - r11) * 2
+        w, x, y, z = (r10 - r01) / s, (r02 + r20) / s, (r12 + r21) / s, 0.25 * s
+    n = math.sqrt(x * x + y * y + z * z + w * w)
+    return np.array([x / n, y / n, z / n, w / n])

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from csgc.control.footsteps import LEFT, RIGHT, Footstep, rot2, wrap_angle
+from csgc.control.footsteps import LEFT, RIGHT, Footstep, wrap_angle
 
 
 @dataclass(frozen=True)
@@ -187,9 +187,8 @@ class WalkingSchedule:
                 break
             else:
                 break
-        out = {side: fs.T_world_sole() for side, fs in feet.items()}
-        if swing_side is not None:
-            out[swing_side] = T_swing
+        out = {side: T_swing if side == swing_side else fs.T_world_sole()
+               for side, fs in feet.items()}
         return out, swing_side
 
     def planar_feet_at(self, t: float) -> dict[str, Footstep]:
@@ -201,13 +200,8 @@ class WalkingSchedule:
         return feet
 
     def _swing_pose(self, a: Footstep, b: Footstep, tau: float) -> np.ndarray:
-        tau = float(np.clip(tau, 0.0, 1.0))
-        s = _smooth(np.clip((tau - 0.1) / 0.8, 0.0, 1.0))
-        xy = a.xy + s * (b.xy - a.xy)
+        tau = min(1.0, max(0.0, float(tau)))
+        s = _smooth(min(1.0, max(0.0, (tau - 0.1) / 0.8)))
         yaw = a.yaw + s * wrap_angle(b.yaw - a.yaw)
         z = self.timing.swing_height_m * 16.0 * tau * tau * (1.0 - tau) ** 2
-        T = np.eye(4)
-        T[:2, :2] = rot2(yaw)
-        T[:2, 3] = xy
-        T[2, 3] = z
-        return T
+        return Footstep(b.side, a.x + s * (b.x - a.x), a.y + s * (b.y - a.y), yaw).T_world_sole(z)

@@ -61,16 +61,20 @@ def foot_pressure_centre(wrench: np.ndarray, T_world_sensor: np.ndarray,
     """(x, y, fz) of one foot: its centre of pressure on the ground plane (m, world) and
     vertical force (N); x, y are NaN when fz <= 0. The ZMP of several feet is the
     fz-weighted mean of their centres of pressure (same plane)."""
-    R = T_world_sensor[:3, :3]
-    f = R @ np.asarray(wrench[:3], dtype=float)
-    tau = R @ np.asarray(wrench[3:6], dtype=float)
-    px, py = float(T_world_sensor[0, 3]), float(T_world_sensor[1, 3])
-    pz = float(T_world_sensor[2, 3]) - ground_z
-    fx, fy, fz = float(f[0]), float(f[1]), float(f[2])
+    # Python floats: numpy's per-call cost dominates on 3-vectors (this runs every tick)
+    (r00, r01, r02, px), (r10, r11, r12, py), (r20, r21, r22, pz) = \
+        np.asarray(T_world_sensor, dtype=float)[:3].tolist()
+    wfx, wfy, wfz, wtx, wty, wtz = np.asarray(wrench, dtype=float)[:6].tolist()
+    pz -= ground_z
+    fx = r00 * wfx + r01 * wfy + r02 * wfz
+    fy = r10 * wfx + r11 * wfy + r12 * wfz
+    fz = r20 * wfx + r21 * wfy + r22 * wfz
     if fz <= 0.0:
         return float("nan"), float("nan"), fz
-    mx = py * fz - pz * fy + float(tau[0])
-    my = pz * fx - px * fz + float(tau[1])
+    tx = r00 * wtx + r01 * wty + r02 * wtz
+    ty = r10 * wtx + r11 * wty + r12 * wtz
+    mx = py * fz - pz * fy + tx
+    my = pz * fx - px * fz + ty
     return -my / fz, mx / fz, fz
 
 
@@ -79,16 +83,19 @@ def _hand_terms(
     ground_z: float,
 ) -> tuple[np.ndarray, float]:
     """(moment-like numerator terms (2,), total vertical hand force) of the Harada ZMP."""
-    h = np.atleast_2d(np.asarray(hand_points, dtype=float)).copy()
-    f = np.atleast_2d(np.asarray(hand_forces, dtype=float))
-    h[:, 2] -= ground_z
-    nx = np.sum(h[:, 2] * f[:, 0] - h[:, 0] * f[:, 2])
-    ny = np.sum(h[:, 2] * f[:, 1] - h[:, 1] * f[:, 2])
+    h = np.atleast_2d(np.asarray(hand_points, dtype=float)).tolist()
+    f = np.atleast_2d(np.asarray(hand_forces, dtype=float)).tolist()
+    nx = ny = fz_total = 0.0
+    for (hx, hy, hz), (fx, fy, fz) in zip(h, f):
+        hz -= ground_z
+        nx += hz * fx - hx * fz
+        ny += hz * fy - hy * fz
+        fz_total += fz
     if hand_torques is not None:
-        t = np.atleast_2d(np.asarray(hand_torques, dtype=float))
-        nx += np.sum(t[:, 1])
-        ny -= np.sum(t[:, 0])
-    return np.array([nx, ny]), float(np.sum(f[:, 2]))
+        for tx, ty, _ in np.atleast_2d(np.asarray(hand_torques, dtype=float)).tolist():
+            nx += ty
+            ny -= tx
+    return np.array([nx, ny]), fz_total
 
 
 def zmp_with_hand_forces(
