@@ -16,6 +16,15 @@ stop at the first touch (the wrist force against the approach rises by
 ``CONTACT_FORCE_N``); they then back off by the kind's ``touch_backoff_m`` (where the
 first touch happens relative to a centred handle is the kind's geometry), and close. A handle the believed pose misplaces a little
 (a door pushed open by a failed grasp) is found by touch.
+
+Search along the handle (object kinds with ``bar_search_m > 0``, e.g. the basket, whose
+long bars fix the hands across the bar but not along it): with the jaws open around the
+bars the hands slide together along the kind's ``bar_search_dir`` (object frame) by up
+to that distance and stop at the first touch (the wrist force against the slide rises
+by ``CONTACT_FORCE_N``); where the hand is then, relative to a centred grasp, is the
+kind's geometry (``bar_touch_m``), so the belief of the object is moved by the
+difference (its position along the bars was known only through the robot's odometry),
+and the hands go to the corrected grasp frames and close.
 """
 
 from __future__ import annotations
@@ -63,6 +72,8 @@ class Grasp(ManipulationStrategy):
             # the wrist reading along the approach before any touch (hand weight, bias)
             self.force_bias = {h: self._push_on_hand(ctx, h) for h in self.hands}
             self.touched: dict[str, float] = {}
+        self.bar_search_m = float(getattr(self.kind, "bar_search_m", 0.0))
+        self.bar_searched = False
         self.motion.move(ctx, goals, speed_mps=0.08)
         self.classifiers = {
             h: GraspStateEstimator.for_hand(ctx.robot.grasp_references, h,
@@ -73,9 +84,16 @@ class Grasp(ManipulationStrategy):
         from csgc.strategies import motion
 
         self.motion.tick(ctx)
+        if self.stage == "bar-search":
+            self._bar_search(ctx)
+            return None
         if self.stage == "approach":
             if self.search_m > 0.0:
                 self._guard(ctx)
+            if self.motion.done(ctx) and ctx.t - self.t_stage > 0.2 and \
+                    self.bar_search_m > 0.0 and not self.bar_searched:
+                self._start_bar_search(ctx)
+                return None
             if self.motion.done(ctx) and ctx.t - self.t_stage > 0.2:
                 errors = {h: motion.position_error(motion.measured_hand(ctx, h), self.grasps[h])
                           for h in self.hands}
@@ -126,6 +144,64 @@ class Grasp(ManipulationStrategy):
             self.motion.move(ctx, {h: back}, speed_mps=0.08, min_s=0.3)
             ctx.emit(ctx.t, "grasp_touch", task=ctx.task.name, hand=h, force_n=push,
                      beyond_grasp_m=float((back[:3, 3] - self.grasps[h][:3, 3]) @ back[:3, 0]))
+
+
+    # ------------------------------------------------------------ search along the bars
+    def _bar_direction(self, ctx) -> np.ndarray:
+        R = ctx.beliefs[ctx.object_name].T_world_object()[:3, :3]
+        d = R @ np.asarray(getattr(self.kind, "bar_search_dir", (1.0, 0.0, 0.0)), dtype=float)
+        return d / np.linalg.norm(d)
+
+    def _push_along(self, ctx, hand: str, d: np.ndarray) -> float:
+        """Wrist force against the slide direction ``d`` (N; > 0 pushes the hand back)."""
+        from csgc.strategies import motion
+
+        return -float(motion.hand_force_world(ctx, hand) @ d)
+
+    def _start_bar_search(self, ctx) -> None:
+        d = self._bar_direction(ctx)
+        self.bar_dir = d
+        self.bar_bias = {h: self._push_along(ctx, h, d) for h in self.hands}
+        self.bar_touch: dict[str, float] = {}
+        goals = {}
+        for h, T in self.grasps.items():
+            G = T.copy()
+            G[:3, 3] += self.bar_search_m * d
+            goals[h] = G
+        speed = float(getattr(self.kind, "bar_search_speed_mps", 0.02))
+        self.motion.move(ctx, goals, speed_mps=speed, min_s=0.5)
+        self.stage, self.t_stage = "bar-search", ctx.t
+
+    def _bar_search(self, ctx) -> None:
+        """Stop each sliding hand at its first touch; when all touched (or the slide is
+        over), move the belief by the measured offset and go to the corrected grasps."""
+        from csgc.strategies import motion
+
+        d = self.bar_dir
+        for h in self.hands:
+            if h in self.bar_touch:
+                continue
+            if self._push_along(ctx, h, d) - self.bar_bias[h] < CONTACT_FORCE_N:
+                continue
+            T = motion.measured_hand(ctx, h)
+            self.bar_touch[h] = float((T[:3, 3] - self.grasps[h][:3, 3]) @ d)
+            self.motion.move(ctx, {h: T}, speed_mps=0.02, min_s=0.2)  # stop there
+        if len(self.bar_touch) < len(self.hands) and not self.motion.done(ctx):
+            return
+        belief = ctx.beliefs[ctx.object_name]
+        if self.bar_touch:
+            shift = float(np.mean(list(self.bar_touch.values()))) - float(self.kind.bar_touch_m)
+            belief.x += shift * float(d[0])
+            belief.y += shift * float(d[1])
+            ctx.emit(ctx.t, "belief_relocalised", task=ctx.task.name, by="bar-touch",
+                     touched_at_m=dict(self.bar_touch), shift_m=shift, belief=belief.as_list())
+        else:
+            ctx.emit(ctx.t, "bar_touch_not_found", task=ctx.task.name,
+                     searched_m=self.bar_search_m)
+        self.grasps = self.kind.grasp_frames(ctx.object, belief, self.hands)
+        self.motion.move(ctx, self.grasps, speed_mps=0.03, min_s=0.5)
+        self.bar_searched = True
+        self.stage, self.t_stage = "approach", ctx.t
 
 
 def _moved_along_approach(T: np.ndarray, distance_m: float) -> np.ndarray:

@@ -69,6 +69,19 @@ rigid. Two hands welded to one rigid object close a loop through the arms' stiff
 a compliant admittance then reacts to the grasp's internal force, which its own motion
 creates, and rings (measured: growing +-300 N squeeze oscillations at 400 N/m)."""
 PAYLOAD_RAMP_WAIT_S = 1.2
+WALK_SEGMENT_M = 0.3
+"""The carry walk goes to the place stance in legs of at most this length (m). Between
+legs, standing, the robot compares its IMU heading with its odometry heading: feet that
+twist on the floor under the load turn the real robot away from its plan (measured: 29
+deg over a 1.3 m sideways walk with 12 kg, which left the basket 0.5 m from the cart).
+The support's belief is re-expressed for the drift and the rest of the walk re-planned,
+so the drift of one leg (a few degrees) is all that bends the path."""
+WALK_SEGMENT_YAW_RAD = math.radians(30.0)
+"""...and turns of at most this much per leg (rad)."""
+ARRIVE_TOL_M = 0.02
+ARRIVE_TOL_RAD = math.radians(2.0)
+"""The carry walk has arrived when the stance is this close (m, rad)."""
+MAX_WALK_LEGS = 12
 
 
 # ---------------------------------------------------------------------- helpers
@@ -285,7 +298,9 @@ class HoldForLift(_LiftPhase):
             set_holding_gains(ctx, self.hands, True)
             self.oe = ctx.estimator("oe_reaction")
             b = ctx.beliefs[ctx.object_name]
-            ctx.memory["lifted_from"] = ObjectBelief(b.x, b.y, b.yaw, b.z)
+            # expressed now in the odometry frame (from the hands): the heading drift so far
+            ctx.memory["lifted_from"] = ObjectBelief(b.x, b.y, b.yaw, b.z,
+                                                     heading_drift_rad=motion.heading_drift(ctx))
 
     def tick(self, ctx) -> str | None:
         lost = self._lost(ctx)
@@ -404,11 +419,45 @@ class Carry(_LiftPhase):
             current[h] = HandTarget(np.linalg.inv(F) @ T, "walk")
         motion.update_inputs(ctx, hand_targets=current)
         self.motion = motion.HandMotion()
-        stance = self.kind.stance(ctx.object, self.goal, self.hands)
-        motion.walk_to(ctx, stance)
-        ctx.emit(ctx.t, "walk_planned", task=ctx.task.name, target=list(stance),
-                 place=self.goal.as_list())
         self.walk_from = motion.mid_feet_pose(ctx)
+        self.walk_legs = 0
+        self._walk_leg(ctx)
+
+    def _relocalised_goal(self, ctx) -> Any:
+        """The place pose again, after re-expressing its reference (the support's belief,
+        or the pose the object was lifted from) for the heading drift measured so far."""
+        from csgc.strategies import motion
+
+        place = getattr(ctx.objective, "place_on", None)
+        ref = ctx.beliefs.get(place.object) if place is not None else ctx.memory.get("lifted_from")
+        if ref is not None:
+            change = motion.relocalise_by_heading(ctx, ref)
+            if abs(change) > 1e-4:
+                ctx.emit(ctx.t, "belief_relocalised", task=ctx.task.name, by="imu-heading",
+                         object=place.object if place is not None else "lifted_from",
+                         change_deg=math.degrees(change))
+        return place_target(ctx, self.kind)
+
+    def _walk_leg(self, ctx) -> bool:
+        """Plan the next leg of the carry walk (True), or False if the stance is reached."""
+        from csgc.strategies import motion
+
+        self.goal = self._relocalised_goal(ctx)
+        stance = self.kind.stance(ctx.object, self.goal, self.hands)
+        here = motion.mid_feet_pose(ctx)
+        d = np.array(stance[:2]) - np.array(here[:2])
+        dyaw = math.remainder(stance[2] - here[2], math.tau)
+        dist = float(np.linalg.norm(d))
+        if (dist <= ARRIVE_TOL_M and abs(dyaw) <= ARRIVE_TOL_RAD) or self.walk_legs >= MAX_WALK_LEGS:
+            return False
+        frac = min(1.0, WALK_SEGMENT_M / max(dist, 1e-9), WALK_SEGMENT_YAW_RAD / max(abs(dyaw), 1e-9))
+        target = (float(here[0] + frac * d[0]), float(here[1] + frac * d[1]),
+                  float(here[2] + frac * dyaw))
+        motion.walk_to(ctx, target)
+        self.walk_legs += 1
+        ctx.emit(ctx.t, "walk_planned", task=ctx.task.name, target=list(target),
+                 stance=list(stance), place=self.goal.as_list(), leg=self.walk_legs)
+        return True
 
     def tick(self, ctx) -> str | None:
         from csgc.strategies import motion
@@ -450,6 +499,9 @@ class Carry(_LiftPhase):
                 self._stage(ctx, "walk")
         elif self.stage == "walk":
             if ctx.controller.walking or dt_stage < 0.05:
+                return None
+            if self._walk_leg(ctx):  # standing between two legs: re-plan the rest
+                self.t_stage = ctx.t
                 return None
             # stop riding on the walking frame: the hands stay where they are
             motion.set_hand_targets(ctx, world_hand_targets(ctx, self.hands))

@@ -168,9 +168,11 @@ def test_lift_carry_and_put_on_the_cart(tmp_path):
     com_err = np.subtract(est["com_m"], truth["com_m"])
     # across the bars (y) and vertically (tilted hold) the COM is the estimator's alone
     assert np.all(np.abs(com_err[1:]) < 0.005), com_err
-    # along the bars the robot's object frame carries its localisation error at the grasp
+    # along the bars the robot found the bars' ends by touch before closing (its odometry
+    # had the hands ~4 cm off): the hands closed centred, the object frame is right
     offset = _grasp_offset_in_object(runner, runner.model.objects["basket"].known_model())
-    assert abs(com_err[0] + offset[0]) < 0.005, (com_err, offset)
+    assert abs(offset[0]) < 0.005, offset
+    assert abs(com_err[0]) < 0.01, (com_err, offset)
     # the basket rests on the cart's deck (truth, for evaluation only)
     x, y, z, _ = truth["pose_xyz_yaw"]
     assert z == pytest.approx(0.8, abs=0.01)

@@ -39,6 +39,20 @@ class BasketBehaviour(ObjectBehaviour):
         """The handles face each other; the robot faces the basket's +x axis."""
         return belief.yaw
 
+    # Along the bars the grasp is placed only by the robot's odometry (the jaws centre
+    # the bar across it, not along it): before closing, the open hands slide along the
+    # basket's +x until a finger touches the end of the wall's notch under the bar
+    # (csgc.strategies.grasp). Notch 0.14 m wide centred on the bar (the kind's
+    # convention, docs/sim-model.md); the lower jaw's two fingers span +/-0.031 m along
+    # the bar (hrp2box: at +/-0.022 m, radius 0.009 m): a finger meets the notch's end
+    # with the hand 0.039 m past a centred grasp.
+    bar_search_m = 0.08
+    bar_search_dir = (1.0, 0.0, 0.0)
+    bar_search_speed_mps = 0.02
+    NOTCH_HALF_WIDTH_M = 0.07
+    FINGER_HALF_SPAN_M = 0.031
+    bar_touch_m = NOTCH_HALF_WIDTH_M - FINGER_HALF_SPAN_M
+
     body_clearance_m = 0.09
     """Room kept between the mid-feet point and the basket's near wall (m): the trunk's
     front face is about 0.08 m ahead of the mid-feet point."""
