@@ -16,6 +16,9 @@ from csgc.strategies.base import ManipulationStrategy, PhasePattern
 from csgc.strategies.registry import register_strategy
 
 OPEN_WAIT_S = 0.5
+EASE_MIN_S = 0.5
+EASE_SPEED_MPS = 0.25
+"""Shortest time the references take to come back to the measured hands (s)."""
 RETREAT_M = 0.10
 RAISED_M = 0.15
 """A hand this much above its standing pose (m) withdraws horizontally before lowering."""
@@ -53,9 +56,19 @@ class Release(ManipulationStrategy):
         motion.set_hand_targets(ctx, {h: motion.reference_hand(ctx, h) for h in self.hands})
         for h in self.hands:
             ctx.controller.admittance[h].reset()
-        motion.free_hands(ctx, self.hands)
         self.motion = motion.HandMotion()
         ctx.memory.pop("grasp", None)
+        if _eases_to_measured(ctx) and ctx.memory.get("release_reason") != "grasp-failed":
+            # the hands' references ran ahead of the hands (10-13 cm after pushing a
+            # shelf: the arms yield under the load): still closed (and still holding a
+            # grounded object: no hand-force ZMP term, damped impedance, freed only as
+            # they open), the references first come back to the measured hands, so the
+            # opening hands do not spring forward
+            self.motion.move(ctx, {h: motion.measured_hand(ctx, h) for h in self.hands},
+                             speed_mps=EASE_SPEED_MPS, min_s=EASE_MIN_S)
+            self.stage, self.t_stage = "ease", ctx.t
+            return
+        motion.free_hands(ctx, self.hands)
         if ctx.memory.get("release_reason") == "grasp-failed":
             # the hands hold nothing: draw them back first, so that jaws that closed in
             # front of a handle do not strike it (and move it) as they open
@@ -66,13 +79,15 @@ class Release(ManipulationStrategy):
         self.stage, self.t_stage = "open", ctx.t
 
     def _backed_off(self, ctx) -> dict:
-        """The hands' commanded poses drawn back by ``RETREAT_M`` along their approach."""
+        """The hands' commanded poses drawn back by ``RETREAT_M`` along their approach
+        (or as the object kind says: :func:`_kind_back_off`)."""
         from csgc.strategies import motion
 
         goals = {}
         for h in self.hands:
             T = motion.reference_hand(ctx, h).copy()
-            T[:3, 3] -= RETREAT_M * T[:3, 0]
+            direction, distance = _kind_back_off(ctx, T)
+            T[:3, 3] -= distance * direction
             goals[h] = T
         return goals
 
@@ -80,6 +95,12 @@ class Release(ManipulationStrategy):
         from csgc.strategies import motion
 
         self.motion.tick(ctx)
+        if self.stage == "ease":
+            if self.motion.done(ctx):
+                motion.free_hands(ctx, self.hands)
+                motion.set_fingers(ctx, self.hands, closed=False)
+                self.stage, self.t_stage = "open", ctx.t
+            return None
         if self.stage == "back-first":
             if self.motion.done(ctx):
                 motion.set_fingers(ctx, self.hands, closed=False)
@@ -94,6 +115,49 @@ class Release(ManipulationStrategy):
             self.stage = "back"
             return None
         return "released" if self.motion.done(ctx) else None
+
+
+def _kind_of(ctx):
+    from csgc.strategies.kinds import behaviour_for
+
+    try:
+        return behaviour_for(ctx.object["kind"])
+    except (KeyError, TypeError):
+        return None
+
+
+def _kind_back_off(ctx, T_hand) -> tuple:
+    """(unit direction (3,), distance (m)) the released hand draws back along (world):
+    its approach axis by ``RETREAT_M``, unless the object kind gives its own
+    ``release_back_off(model, belief, T_hand) -> (direction, distance)`` (e.g. the
+    shelf, whose bars are gripped turned inwards: along the approach, the open outer
+    jaw dragged the side panel outwards)."""
+    kind = _kind_of(ctx)
+    fn = getattr(kind, "release_back_off", None)
+    if fn is None:
+        return T_hand[:3, 0], RETREAT_M
+    return fn(ctx.object, ctx.beliefs[ctx.object_name], T_hand)
+
+
+def _eases_to_measured(ctx) -> bool:
+    """Whether the hands' references come back to the measured hands before they open
+    (the object kind's ``release_eases_to_measured``, default False)."""
+    return bool(getattr(_kind_of(ctx), "release_eases_to_measured", False))
+
+
+def _withdraws_raised_hands(ctx) -> bool:
+    """Whether raised hands draw back at their height first (the object kind's
+    ``retreat_withdraws_raised_hands``, default True).
+
+    A kind says False when nothing lies under its released hands and their grasp
+    orientation cannot be held close to the body: the shelf's bars are gripped with the
+    approach axis horizontal and turned 35 deg inwards; drawn back at 1 m with that
+    orientation, the shoulders and wrists reached their joint limits, and the whole-body
+    solve moved the trunk for the hands until the COM error passed 3 cm (measured, the
+    retreat after the tumbling release). Such hands go straight to the standing pose,
+    position and orientation together."""
+    kind = _kind_of(ctx)
+    return bool(getattr(kind, "retreat_withdraws_raised_hands", True))
 
 
 @register_strategy
@@ -112,16 +176,33 @@ class Retreat(ManipulationStrategy):
         self.hands = motion.hands_of(ctx)
         motion.update_inputs(ctx, payload=None)
         self.motion = motion.HandMotion()
+        self.t0 = ctx.t
+        if ctx.controller.walking:
+            # a phase that ended early (tumbling) left its walk finishing its steps in
+            # place: the standing poses are on the feet where that walk ends, which the
+            # controller knows only once it has ended (standing poses taken now were on
+            # the feet of the walk's start: 20-35 cm behind and turned from the real
+            # ones after a pushed shelf turned the stance, measured; the hands pulled to
+            # them strained the arms, and the jump back at the next phase failed the
+            # whole-body solve). The hands hold their poses until the walk ends.
+            self.stage = "wait-walk"
+            return
+        self._start(ctx)
+
+    def _start(self, ctx) -> None:
+        from csgc.strategies import motion
+
         self.standing = {h: motion.standing_hand(ctx, h) for h in self.hands}
         # raised hands (e.g. over a cart's deck after putting a basket on it) first draw
         # back toward the body at their height, so that they do not sweep through the
         # support on the straight way down
         vias = {}
-        for h in self.hands:
-            T = motion.reference_hand(ctx, h).copy()
-            if T[2, 3] - self.standing[h][2, 3] > RAISED_M:
-                T[:2, 3] += WITHDRAW_FRACTION * (self.standing[h][:2, 3] - T[:2, 3])
-                vias[h] = T
+        if _withdraws_raised_hands(ctx):
+            for h in self.hands:
+                T = motion.reference_hand(ctx, h).copy()
+                if T[2, 3] - self.standing[h][2, 3] > RAISED_M:
+                    T[:2, 3] += WITHDRAW_FRACTION * (self.standing[h][:2, 3] - T[:2, 3])
+                    vias[h] = T
         self.stage = "withdraw" if vias else "lower"
         self.motion.move(ctx, vias or self.standing)
         self.t0 = ctx.t
@@ -129,6 +210,10 @@ class Retreat(ManipulationStrategy):
     def tick(self, ctx) -> str | None:
         from csgc.strategies import motion
 
+        if self.stage == "wait-walk":
+            if not ctx.controller.walking:
+                self._start(ctx)
+            return None
         self.motion.tick(ctx)
         if self.stage == "withdraw" and self.motion.done(ctx):
             self.stage = "lower"

@@ -136,6 +136,10 @@ class ShelfBehaviour(ObjectBehaviour):
 
     kind = "shelf"
     reach_m = 0.46
+    retreat_withdraws_raised_hands = False
+    """After the release the hands go straight to the standing pose (see
+    :func:`csgc.strategies.release._withdraws_raised_hands`): held at the bars' grasp
+    orientation while drawn back at 1 m, the arms reached their joint limits."""
     tumbling_threshold_deg = 1.0
     tumbling_release_deg = 0.6
     grip_back_m: float = 0.0
@@ -168,6 +172,28 @@ class ShelfBehaviour(ObjectBehaviour):
             T2[:3, 3] -= self.grip_back_m * T2[:3, 0]
             out[h] = T2
         return out
+
+    release_eases_to_measured = True
+    """Before opening, the hands' references come back to the measured hands (see
+    :class:`csgc.strategies.release.Release`): after the push the references were
+    10-13 cm ahead of the hands; kept there, the opened hands sprang forward, shoved the
+    tipping shelf (7 deg) and the 15 cm back-off left them at the bars."""
+    release_back_off_m: float = 0.15
+    """How far the opened hands draw back from the bars (m)."""
+
+    def release_back_off(self, model: Mapping[str, Any], belief: Any,
+                         T_hand: np.ndarray) -> tuple[np.ndarray, float]:
+        """(direction, distance) the opened hands draw back along: the shelf's own +x
+        (straight away from its front), ``release_back_off_m``.
+
+        Along the hand's approach axis (turned ``grip_inward_rad`` inwards) the hand
+        also moves outwards, and the open outer jaw, whose tip wraps round the side
+        panel's front edge, dragged the panel with it (measured: 10-20 N on the panels
+        through the release and the retreat, and the pushed shelf, rocking at 3 deg,
+        tipped over). Straight back, both open jaws clear the bar and the panel (the
+        outer jaw's tip leaves the panel's edge within 2 cm)."""
+        yaw = float(belief.yaw)
+        return np.array([math.cos(yaw), math.sin(yaw), 0.0]), float(self.release_back_off_m)
 
     def pivot_path(self, start: Sequence[float], goal: Sequence[float]) -> "PivotPath":
         """The reference path of the shelf's origin from ``start`` to ``goal`` (planar poses)."""
