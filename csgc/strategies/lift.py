@@ -18,8 +18,11 @@ z up; forces are the hands' forces ON the object, from the wrist F/T sensors):
 - ``co-manip`` (:class:`Carry`): lift clear, hold level then tilted about the line
   through the hands (the tilt makes the vertical COM observable), estimate mass and COM
   (published as ``mass_kg``, ``com_m`` in the object's frame), put them in the
-  whole-body model, walk to the stance of the objective's place pose with the hands
-  riding on the walking frame, ``done`` on arrival.
+  whole-body model, walk with the hands riding on the walking frame to the stance that
+  puts the object, where the hands hold it, on the objective's place pose: in legs of at
+  most ``WALK_SEGMENT_M`` (facing the way to go, turning in place before and after),
+  re-expressing the place's support for the IMU-measured heading drift between legs;
+  ``done`` on arrival.
 - ``co->dbl-f2`` (:class:`Land`): lower the hands at ``LAND_SPEED_M_S`` until the OE
   reaction reappears (``landing``).
 - ``dbl-f2-manip`` (:class:`HoldForLift` again): take the payload out of the model,
@@ -81,7 +84,12 @@ WALK_SEGMENT_YAW_RAD = math.radians(30.0)
 ARRIVE_TOL_M = 0.02
 ARRIVE_TOL_RAD = math.radians(2.0)
 """The carry walk has arrived when the stance is this close (m, rad)."""
-MAX_WALK_LEGS = 12
+MAX_WALK_LEGS = 16
+FORWARD_WALK = True
+"""Carry walks longer than ``SIDESTEP_MAX_M`` face the way to go and walk forwards,
+turning in place before and after."""
+SIDESTEP_MAX_M = 0.3
+FACE_TOL_RAD = math.radians(5.0)
 
 
 # ---------------------------------------------------------------------- helpers
@@ -245,6 +253,23 @@ def place_target(ctx, kind) -> Any:
     lifted = ctx.memory.get("lifted_from")
     b = ctx.beliefs[ctx.object_name]
     return lifted or ObjectBelief(b.x, b.y, b.yaw, b.z)
+
+
+def held_stance(held: Any, here: tuple[float, float, float], goal: Any) -> tuple[float, float, float]:
+    """The mid-feet pose (x, y, yaw) that puts the held object (belief ``held``, carried
+    rigidly from the mid-feet pose ``here``) on the pose ``goal``.
+
+    The object is where the hands hold it, not where a stance rule would have put it: the
+    grasp was made from wherever the odometry had the robot, and the touch along the bars
+    moved the belief of the object by what the odometry missed (a 4 cm shorter reach than
+    planned put a 12 kg basket 4.6 cm short of its place on the cart, on the deck's edge).
+    """
+    c, s = math.cos(here[2]), math.sin(here[2])
+    dx, dy = held.x - here[0], held.y - here[1]
+    rel = (c * dx + s * dy, -s * dx + c * dy)  # the object in the mid-feet frame
+    yaw = math.remainder(goal.yaw - (held.yaw - here[2]), math.tau)
+    c, s = math.cos(yaw), math.sin(yaw)
+    return (goal.x - (c * rel[0] - s * rel[1]), goal.y - (s * rel[0] + c * rel[1]), yaw)
 
 
 class _LiftPhase(ManipulationStrategy):
@@ -443,16 +468,30 @@ class Carry(_LiftPhase):
         from csgc.strategies import motion
 
         self.goal = self._relocalised_goal(ctx)
-        stance = self.kind.stance(ctx.object, self.goal, self.hands)
         here = motion.mid_feet_pose(ctx)
+        stance = held_stance(ctx.beliefs[ctx.object_name], here, self.goal)
         d = np.array(stance[:2]) - np.array(here[:2])
         dyaw = math.remainder(stance[2] - here[2], math.tau)
         dist = float(np.linalg.norm(d))
         if (dist <= ARRIVE_TOL_M and abs(dyaw) <= ARRIVE_TOL_RAD) or self.walk_legs >= MAX_WALK_LEGS:
             return False
-        frac = min(1.0, WALK_SEGMENT_M / max(dist, 1e-9), WALK_SEGMENT_YAW_RAD / max(abs(dyaw), 1e-9))
-        target = (float(here[0] + frac * d[0]), float(here[1] + frac * d[1]),
-                  float(here[2] + frac * dyaw))
+        if FORWARD_WALK and dist > SIDESTEP_MAX_M:
+            # far: face the way to go and walk forwards (turns are legs of their own)
+            face = math.remainder(math.atan2(d[1], d[0]) - here[2], math.tau)
+            if abs(face) > FACE_TOL_RAD:
+                turn = max(-WALK_SEGMENT_YAW_RAD, min(WALK_SEGMENT_YAW_RAD, face))
+                target = (float(here[0]), float(here[1]), float(here[2] + turn))
+            else:
+                frac = min(1.0, WALK_SEGMENT_M / dist)
+                target = (float(here[0] + frac * d[0]), float(here[1] + frac * d[1]),
+                          float(here[2] + face))
+        elif FORWARD_WALK and dist <= ARRIVE_TOL_M:
+            turn = max(-WALK_SEGMENT_YAW_RAD, min(WALK_SEGMENT_YAW_RAD, dyaw))
+            target = (float(here[0]), float(here[1]), float(here[2] + turn))
+        else:
+            frac = min(1.0, WALK_SEGMENT_M / max(dist, 1e-9), WALK_SEGMENT_YAW_RAD / max(abs(dyaw), 1e-9))
+            target = (float(here[0] + frac * d[0]), float(here[1] + frac * d[1]),
+                      float(here[2] + frac * dyaw))
         motion.walk_to(ctx, target)
         self.walk_legs += 1
         ctx.emit(ctx.t, "walk_planned", task=ctx.task.name, target=list(target),

@@ -62,6 +62,20 @@ def test_tilt_about_the_hands_line_keeps_the_hands_in_place():
     assert np.linalg.norm(moved - [0.3, 0.0, 1.0]) == pytest.approx(0.2)  # distance to the line kept
 
 
+def test_carry_stance_puts_the_held_basket_on_its_place():
+    from csgc.strategies.lift import held_stance
+
+    here = (0.56, 0.0, math.radians(10.0))
+    # held 0.20 m ahead of the mid-feet (not the stance rule's 0.24 m), turned 5 deg more
+    c, s = math.cos(here[2]), math.sin(here[2])
+    held = ObjectBelief(0.56 + 0.2 * c, 0.2 * s, here[2] + math.radians(5.0), 0.9)
+    goal = ObjectBelief(0.85, -1.3, 0.0, 0.8)
+    x, y, yaw = held_stance(held, here, goal)
+    assert yaw == pytest.approx(math.radians(-5.0))
+    # from that stance the basket, carried rigidly, is on the goal
+    assert (x + 0.2 * math.cos(yaw), y + 0.2 * math.sin(yaw)) == pytest.approx((0.85, -1.3))
+
+
 def test_grip_is_lost_when_the_fingers_close_on_air():
     robot = SimpleNamespace(hands={"left_hand": SimpleNamespace(closed=[1.2, 1.2])})
     grasp = {"left_hand": np.array([0.46, 0.46])}
@@ -101,7 +115,7 @@ tasks:
       - {{type: lift-up, arms: dual}}
     objective:
       place_on: {{object: {support}, offset_xyz: {offset}, yaw_deg: {yaw}}}
-      time_limit_s: 90
+      time_limit_s: 120
 """
 
 
