@@ -107,6 +107,11 @@ class ZmpPreviewController:
         self._x = np.zeros((3, 2))  # rows: pos, vel, acc; columns: x, y
         self._err_sum = np.zeros(2)
         self._gd_sum = float(gains.gd.sum())
+        # the 3-state model as floats: the per-tick update runs on Python floats
+        self._A = gains.A.tolist()
+        self._B = gains.B.tolist()
+        self._C = gains.C.tolist()
+        self._gx = np.asarray(gains.gx, dtype=float).tolist()
         if com_xy is not None:
             self.reset(com_xy)
 
@@ -155,12 +160,22 @@ class ZmpPreviewController:
             pad = np.repeat(fut[-1:] if fut.shape[0] else np.atleast_2d(zmp_ref_now),
                             n - fut.shape[0], axis=0)
             fut = np.concatenate([fut, pad], axis=0)
-        off = np.zeros(2) if offset is None else offset
-        now = scale * np.asarray(zmp_ref_now, dtype=float) + off
-        preview = scale * (g.gd @ fut[:n]) + self._gd_sum * off
-        self._err_sum += g.C @ self._x - now
-        u = -g.gi * self._err_sum - g.gx @ self._x - preview
-        self._x = g.A @ self._x + np.outer(g.B, u)
+        off = [0.0, 0.0] if offset is None else np.asarray(offset, dtype=float).tolist()
+        ref_now = np.asarray(zmp_ref_now, dtype=float).tolist()
+        # the horizon's weighted sum is the one sizeable product (N x 2)
+        preview = (g.gd @ fut[:n]).tolist()
+        A, B, C, gx, gi = self._A, self._B, self._C, self._gx, g.gi
+        x = self._x.T.tolist()  # per axis: [position, velocity, acceleration]
+        err_sum = self._err_sum.tolist()
+        for j in range(2):
+            xj = x[j]
+            now = scale * ref_now[j] + off[j]
+            err_sum[j] += (C[0] * xj[0] + C[1] * xj[1] + C[2] * xj[2]) - now
+            u = (-gi * err_sum[j] - (gx[0] * xj[0] + gx[1] * xj[1] + gx[2] * xj[2])
+                 - (scale * preview[j] + self._gd_sum * off[j]))
+            x[j] = [A[r][0] * xj[0] + A[r][1] * xj[1] + A[r][2] * xj[2] + B[r] * u for r in range(3)]
+        self._err_sum = np.array(err_sum)
+        self._x = np.array(x).T.copy()
         return self._x[0]
 
     def offset(self, delta_xy: np.ndarray) -> None:

@@ -20,6 +20,7 @@ The controller never reads simulator truth: only a :class:`csgc.sim.sensors.Sens
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -41,6 +42,7 @@ from csgc.control.zmp import GRAVITY, HandForceZmpCompensation, foot_pressure_ce
 
 HANDS = ("left_hand", "right_hand")
 FEET = {LEFT: "left_foot", RIGHT: "right_foot"}
+_EYE4 = np.eye(4)
 
 
 @dataclass(frozen=True)
@@ -97,10 +99,12 @@ def _planar(T: np.ndarray, side: str) -> Footstep:
 
 def walk_frame(T_left: np.ndarray, T_right: np.ndarray) -> np.ndarray:
     """Walking frame: on the ground between the soles, yaw the soles' mean (4x4)."""
-    yl, yr = yaw_of(T_left[:3, :3]), yaw_of(T_right[:3, :3])
-    T = np.eye(4)
-    T[:3, :3] = rot_z(yl + 0.5 * wrap_angle(yr - yl))
-    T[:2, 3] = (T_left[:2, 3] + T_right[:2, 3]) / 2.0
+    yl, yr = yaw_of(T_left), yaw_of(T_right)
+    yaw = yl + 0.5 * wrap_angle(yr - yl)
+    c, s = math.cos(yaw), math.sin(yaw)
+    T = _EYE4.copy()  # element-wise fill: this runs several times per tick
+    T[0, 0], T[0, 1], T[0, 3] = c, -s, (T_left[0, 3] + T_right[0, 3]) / 2.0
+    T[1, 0], T[1, 1], T[1, 3] = s, c, (T_left[1, 3] + T_right[1, 3]) / 2.0
     return T
 
 
@@ -431,7 +435,7 @@ class ContactForceController:
         # ---- estimation (encoders + IMU + odometry on the placed feet)
         w = frame.wrench
         fz = {LEFT: float(w["left_foot"][2]), RIGHT: float(w["right_foot"][2])}
-        anchors = {s: np.array([placed[s].x, placed[s].y, 0.0]) for s in (LEFT, RIGHT) if s != swing}
+        anchors = {s: (placed[s].x, placed[s].y, 0.0) for s in (LEFT, RIGHT) if s != swing}
         weights = {s: max(fz[s], 0.0) for s in anchors}
         T_walk = walk_frame(feet_T[LEFT], feet_T[RIGHT])
         yaw_ref = yaw_of(T_walk[:3, :3])
@@ -491,14 +495,15 @@ class ContactForceController:
         com_ref = self.preview.com
         # ---- measured centres of pressure and ZMP (foot F/T on the estimated soles)
         cops = {}
-        num, den = np.zeros(2), 0.0
+        num_x = num_y = den = 0.0
         for s_, key in ((LEFT, "left_foot"), (RIGHT, "right_foot")):
             x, y, f = foot_pressure_centre(w[key], est.frames[self.sensor_frames[key]])
             cops[s_] = np.array([x, y]) if f > cfg.contact_force_n else None
             if f > 0.0:
-                num += f * np.array([x, y])
+                num_x += f * x
+                num_y += f * y
                 den += f
-        zmp_meas = num / den if den >= cfg.contact_force_n else None
+        zmp_meas = np.array([num_x / den, num_y / den]) if den >= cfg.contact_force_n else None
         # ---- stabilizer (DCM + ZMP feedback on the COM target)
         offset = self.stabilizer.update(com_ref, self.preview.com_vel, zmp_now, est.com[:2], zmp_meas)
         com_cmd = com_ref + offset
@@ -539,9 +544,11 @@ class ContactForceController:
             if swing is not None:
                 share_left = 0.0 if swing == LEFT else 1.0
             else:
-                pl, pr = feet_T[LEFT][:2, 3], feet_T[RIGHT][:2, 3]
-                d = pl - pr
-                share_left = min(1.0, max(0.0, float(np.dot(zmp_now - pr, d)) / max(float(np.dot(d, d)), 1e-9)))
+                plx, ply = feet_T[LEFT][0, 3], feet_T[LEFT][1, 3]
+                prx, pry = feet_T[RIGHT][0, 3], feet_T[RIGHT][1, 3]
+                dx, dy = plx - prx, ply - pry
+                zx, zy = zmp_now[0] - prx, zmp_now[1] - pry
+                share_left = min(1.0, max(0.0, float(zx * dx + zy * dy) / max(float(dx * dx + dy * dy), 1e-9)))
             shares = {self.frames["left_foot"]: share_left, self.frames["right_foot"]: 1 - share_left}
             tau = self.wb.gravity_torques(shares)
             # the arms also hold the measured hand forces (else they yield on top of the
@@ -562,8 +569,8 @@ class ContactForceController:
             self.schedule = None
         st = self.status
         st.t, st.walking, st.swing = t, self.schedule is not None, swing
-        st.com_ref = np.array([*com_ref, self.com_height])
-        st.com_cmd = np.array([*com_cmd, self.com_height])
+        st.com_ref = np.array((com_ref[0], com_ref[1], self.com_height))
+        st.com_cmd = np.array((com_cmd[0], com_cmd[1], self.com_height))
         st.com_meas = est.com
         st.zmp_ref, st.zmp_meas, st.stabilizer_offset = zmp_now, zmp_meas, offset
         st.hand_forces_world = {h: self._hand_force_f[h].copy() for h in HANDS}

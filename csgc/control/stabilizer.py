@@ -22,6 +22,7 @@ change smoothly.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -31,12 +32,12 @@ from csgc.control.zmp import GRAVITY
 
 def rotation_from_vector(r: np.ndarray) -> np.ndarray:
     """Rodrigues: the rotation matrix of rotation vector ``r`` (rad)."""
-    rx, ry, rz = (float(v) for v in r)
+    rx, ry, rz = np.asarray(r, dtype=float).tolist()
     th = (rx * rx + ry * ry + rz * rz) ** 0.5
     if th < 1e-12:
         return np.eye(3)
     kx, ky, kz = rx / th, ry / th, rz / th
-    s, c = np.sin(th), np.cos(th)
+    s, c = math.sin(th), math.cos(th)
     v = 1.0 - c
     return np.array([
         [c + kx * kx * v, kx * ky * v - kz * s, kx * kz * v + ky * s],
@@ -72,16 +73,20 @@ class TiltDamper:
 
     def update(self, omega_world: np.ndarray) -> np.ndarray:
         """Returns the sole tilt (rotation vector x, y components, rad, world)."""
-        self._omega += self._alpha * (np.asarray(omega_world, dtype=float)[:2] - self._omega)
-        m = self.max_tilt_rad
-        self.tilt = np.minimum(np.maximum(self.gain_s * self._omega, -m), m)
+        wx, wy = np.asarray(omega_world, dtype=float)[:2].tolist()
+        ox, oy = self._omega.tolist()
+        a, k, m = self._alpha, self.gain_s, self.max_tilt_rad
+        ox += a * (wx - ox)
+        oy += a * (wy - oy)
+        self._omega = np.array([ox, oy])
+        self.tilt = np.array([min(max(k * ox, -m), m), min(max(k * oy, -m), m)])
         return self.tilt.copy()
 
     @staticmethod
     def tilt_sole(T_world_sole: np.ndarray, tilt_xy: np.ndarray, weight: float) -> np.ndarray:
         """The sole target turned by ``weight * tilt`` about world x, y (4x4)."""
-        T = T_world_sole.copy()
-        T[:3, :3] = rotation_from_vector([weight * tilt_xy[0], weight * tilt_xy[1], 0.0]) @ T[:3, :3]
+        T = np.array(T_world_sole, dtype=float)
+        T[:3, :3] = rotation_from_vector((weight * tilt_xy[0], weight * tilt_xy[1], 0.0)) @ T[:3, :3]
         return T
 
 
@@ -146,31 +151,47 @@ class WalkingStabilizer:
         zmp_meas_xy: np.ndarray | None,
     ) -> np.ndarray:
         """One period; returns the COM target offset (2,) world (m)."""
-        c = np.asarray(com_meas_xy, dtype=float)[:2]
-        if self._prev_com is None:
-            self._prev_com = c.copy()
-        raw_v = (c - self._prev_com) / self.dt
-        self._prev_com = c.copy()
-        self._vel += self._alpha * (raw_v - self._vel)
-        xi_meas = c + self._vel / self.omega
-        xi_ref = np.asarray(com_ref_xy)[:2] + np.asarray(com_vel_ref_xy)[:2] / self.omega
-        self.dcm_error = xi_meas - xi_ref
-        g = self.gains
-        delta_dcm = -g.dcm_gain * self.dcm_error
-        if zmp_meas_xy is not None and g.zmp_gain > 0.0:
-            self.zmp_error = np.asarray(zmp_meas_xy)[:2] - np.asarray(zmp_ref_xy)[:2]
-            self._zmp_offset += self.dt * (g.zmp_gain * self.zmp_error
-                                           - g.leak_per_s * self._zmp_offset)
-        else:
-            self._zmp_offset *= max(0.0, 1.0 - g.leak_per_s * self.dt)
+        # per axis on Python floats (numpy's per-call cost dominates on 2-vectors)
+        c = _xy(com_meas_xy)
+        c_ref, v_ref, p_ref = _xy(com_ref_xy), _xy(com_vel_ref_xy), _xy(zmp_ref_xy)
+        p_meas = None if zmp_meas_xy is None else _xy(zmp_meas_xy)
+        prev = c if self._prev_com is None else self._prev_com.tolist()
+        self._prev_com = np.array(c)
+        g, dt, omega, alpha, wn = self.gains, self.dt, self.omega, self._alpha, self._wn
         m = g.max_offset_m
-        self._zmp_offset = np.minimum(np.maximum(self._zmp_offset, -m), m)
-        raw = np.minimum(np.maximum(delta_dcm + self._zmp_offset, -m), m)
-        # critically damped 2nd-order filter, semi-implicit Euler (stable for wn*dt < 1)
-        acc = self._wn ** 2 * (raw - self.offset) - 2.0 * self._wn * self._offset_rate
-        self._offset_rate = self._offset_rate + self.dt * acc
-        self.offset = self.offset + self.dt * self._offset_rate
+        use_zmp = p_meas is not None and g.zmp_gain > 0.0
+        decay = max(0.0, 1.0 - g.leak_per_s * dt)
+        vel, zmp_offset = self._vel.tolist(), self._zmp_offset.tolist()
+        offset, rate = self.offset.tolist(), self._offset_rate.tolist()
+        dcm_error, zmp_error = [0.0, 0.0], [0.0, 0.0]
+        for i in range(2):
+            vel[i] += alpha * ((c[i] - prev[i]) / dt - vel[i])
+            dcm_error[i] = (c[i] + vel[i] / omega) - (c_ref[i] + v_ref[i] / omega)
+            z = zmp_offset[i]
+            if use_zmp:
+                zmp_error[i] = p_meas[i] - p_ref[i]
+                z += dt * (g.zmp_gain * zmp_error[i] - g.leak_per_s * z)
+            else:
+                z *= decay
+            z = zmp_offset[i] = min(max(z, -m), m)
+            raw = min(max(-g.dcm_gain * dcm_error[i] + z, -m), m)
+            # critically damped 2nd-order filter, semi-implicit Euler (stable for wn*dt < 1)
+            acc = wn ** 2 * (raw - offset[i]) - 2.0 * wn * rate[i]
+            rate[i] = rate[i] + dt * acc
+            offset[i] = offset[i] + dt * rate[i]
+        self._vel = np.array(vel)
+        self.dcm_error = np.array(dcm_error)
+        if use_zmp:
+            self.zmp_error = np.array(zmp_error)
+        self._zmp_offset = np.array(zmp_offset)
+        self._offset_rate = np.array(rate)
+        self.offset = np.array(offset)
         return self.offset.copy()
+
+
+def _xy(v) -> list[float]:
+    """The first two components of a vector as Python floats."""
+    return np.asarray(v, dtype=float)[:2].tolist()
 
 
 class FootDampingControl:
@@ -196,10 +217,14 @@ class FootDampingControl:
         self.tilt = np.zeros(2)
 
     def update(self, cop_xy: np.ndarray | None, cop_desired_xy: np.ndarray | None) -> np.ndarray:
-        rate = -self.tilt / self.leak_s
+        roll, pitch = self.tilt.tolist()
+        rate_roll, rate_pitch = -roll / self.leak_s, -pitch / self.leak_s
         if cop_xy is not None and cop_desired_xy is not None:
-            e = np.asarray(cop_xy, dtype=float) - np.asarray(cop_desired_xy, dtype=float)
-            rate = rate + self.gain * np.array([e[1], -e[0]])
-        m = self.max_tilt_rad
-        self.tilt = np.minimum(np.maximum(self.tilt + self.dt * rate, -m), m)
+            cx, cy = np.asarray(cop_xy, dtype=float)[:2].tolist()
+            dx, dy = np.asarray(cop_desired_xy, dtype=float)[:2].tolist()
+            rate_roll = rate_roll + self.gain * (cy - dy)
+            rate_pitch = rate_pitch + self.gain * -(cx - dx)
+        m, dt = self.max_tilt_rad, self.dt
+        self.tilt = np.array([min(max(roll + dt * rate_roll, -m), m),
+                              min(max(pitch + dt * rate_pitch, -m), m)])
         return self.tilt.copy()

@@ -131,13 +131,15 @@ class KinematicStateEstimator:
         for s, weight in zip(sides, side_weights):
             wi = weight / total
             ax, ay, az = np.asarray(foot_anchors[s], dtype=float).tolist()
-            Tf = frames[self.foot_frames[s]]
-            sx += wi * (ax - Tf[0, 3])
-            sy += wi * (ay - Tf[1, 3])
-            sz += wi * (az - Tf[2, 3])
+            (_, _, _, fx), (_, _, _, fy), (_, _, _, fz), _ = frames[self.foot_frames[s]].tolist()
+            sx += wi * (ax - fx)
+            sy += wi * (ay - fy)
+            sz += wi * (az - fz)
+        for Tf in frames.values():  # element-wise: cheaper than a slice op on 3 numbers
+            Tf[0, 3] += sx
+            Tf[1, 3] += sy
+            Tf[2, 3] += sz
         shift = np.array([sx, sy, sz])
-        for Tf in frames.values():
-            Tf[:3, 3] += shift
         T = _EYE4.copy()
         T[:3, :3] = R_world_trunk
         T[:3, 3] = shift

@@ -16,6 +16,7 @@ Without hand forces this is the cart-table ZMP ``c - c_z a / g``.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from functools import lru_cache
 
 import numpy as np
 
@@ -44,13 +45,19 @@ def zmp_from_foot_wrenches(
     mx = 0.0  # moments about the world point (0, 0, ground_z)
     my = 0.0
     for w, T in zip(wrenches, T_world_sensors):
-        f = T[:3, :3] @ np.asarray(w[:3], dtype=float)
-        tau = T[:3, :3] @ np.asarray(w[3:6], dtype=float)
-        px, py, pz = float(T[0, 3]), float(T[1, 3]), float(T[2, 3]) - ground_z
-        fx, fy, fz = float(f[0]), float(f[1]), float(f[2])
+        # Python floats: numpy's per-call cost dominates on 3-vectors
+        (r00, r01, r02, px), (r10, r11, r12, py), (r20, r21, r22, pz) = \
+            np.asarray(T, dtype=float)[:3].tolist()
+        wfx, wfy, wfz, wtx, wty, wtz = np.asarray(w, dtype=float)[:6].tolist()
+        pz -= ground_z
+        fx = r00 * wfx + r01 * wfy + r02 * wfz
+        fy = r10 * wfx + r11 * wfy + r12 * wfz
+        fz = r20 * wfx + r21 * wfy + r22 * wfz
+        tx = r00 * wtx + r01 * wty + r02 * wtz
+        ty = r10 * wtx + r11 * wty + r12 * wtz
         fz_tot += fz
-        mx += py * fz - pz * fy + float(tau[0])
-        my += pz * fx - px * fz + float(tau[1])
+        mx += py * fz - pz * fy + tx
+        my += pz * fx - px * fz + ty
     if fz_tot < min_normal_force_n:
         return None, fz_tot
     return np.array([-my / fz_tot, mx / fz_tot]), fz_tot
@@ -162,8 +169,8 @@ def support_polygon_margin(point_xy: np.ndarray, polygon_xy: np.ndarray) -> floa
     (n, 2) in counter-clockwise order.
     """
     px, py = float(point_xy[0]), float(point_xy[1])
-    poly = np.asarray(polygon_xy, dtype=float)
-    n = poly.shape[0]
+    poly = np.asarray(polygon_xy, dtype=float).tolist()  # Python floats in the loops
+    n = len(poly)
     inside_margin = np.inf
     outside = False
     for i in range(n):
@@ -190,7 +197,7 @@ def support_polygon_margin(point_xy: np.ndarray, polygon_xy: np.ndarray) -> floa
 
 def convex_hull_ccw(points_xy: np.ndarray) -> np.ndarray:
     """Convex hull (counter-clockwise, monotone chain) of 2-D points, shape (m, 2)."""
-    pts = sorted(set(map(tuple, np.round(np.asarray(points_xy, dtype=float), 12))))
+    pts = sorted(set(map(tuple, np.round(np.asarray(points_xy, dtype=float), 12).tolist())))
     if len(pts) <= 2:
         return np.array(pts)
 
@@ -212,6 +219,13 @@ def convex_hull_ccw(points_xy: np.ndarray) -> np.ndarray:
 
 def foot_corners_world(T_world_sole: np.ndarray, length_m: float, width_m: float) -> np.ndarray:
     """The four sole corners (4, 2) in world xy for a sole frame at the sole centre."""
+    return (T_world_sole[:2] @ _sole_corners_local(float(length_m), float(width_m))).T
+
+
+@lru_cache(maxsize=32)
+def _sole_corners_local(length_m: float, width_m: float) -> np.ndarray:
+    """(4, 4) homogeneous sole corners as columns (a constant per foot size)."""
     hx, hy = length_m / 2.0, width_m / 2.0
-    local = np.array([[hx, hy, 0, 1], [-hx, hy, 0, 1], [-hx, -hy, 0, 1], [hx, -hy, 0, 1.0]])
-    return (T_world_sole @ local.T).T[:, :2]
+    local = np.array([[hx, hy, 0, 1], [-hx, hy, 0, 1], [-hx, -hy, 0, 1], [hx, -hy, 0, 1.0]]).T
+    local.setflags(write=False)
+    return local

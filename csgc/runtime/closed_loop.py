@@ -10,6 +10,7 @@ base path.
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -83,6 +84,10 @@ class ClosedLoop:
         self._foot_body = {k: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY,
                                                 handles.name(getattr(desc.frames, k)))
                            for k in FOOT_KEYS}
+        # evaluation reads: the feet's sensor sites and sole bodies as index arrays, so
+        # each tick does one vectorised read of mjData per quantity
+        self._foot_sites = np.array([self._site_ids[k] for k in FOOT_KEYS])
+        self._foot_bodies = np.array([self._foot_body[k] for k in FOOT_KEYS])
         self._settle()
 
     def _settle(self, seconds: float = 0.3) -> None:
@@ -95,36 +100,28 @@ class ClosedLoop:
     def base_pose(self) -> tuple[np.ndarray, float]:
         """True base position and yaw (evaluation only)."""
         a = self.handles.free_qpos_adr
-        q = self.data.qpos[a + 3 : a + 7]
-        yaw = float(np.arctan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] ** 2 + q[3] ** 2)))
+        q0, q1, q2, q3 = self.data.qpos[a + 3 : a + 7].tolist()
+        yaw = math.atan2(2 * (q0 * q3 + q1 * q2), 1 - 2 * (q2 ** 2 + q3 ** 2))
         return self.data.qpos[a : a + 3].copy(), yaw
 
     def _fallen(self) -> bool:
         a = self.handles.free_qpos_adr
-        q = self.data.qpos[a + 3 : a + 7]
-        up_z = 1 - 2 * (q[1] ** 2 + q[2] ** 2)  # z component of the base z axis
-        return bool(self.data.qpos[a + 2] < 0.5 * self.desc.standing.trunk_height_m or up_z < 0.7)
+        z, _, q1, q2, _ = self.data.qpos[a + 2 : a + 7].tolist()
+        up_z = 1 - 2 * (q1 ** 2 + q2 ** 2)  # z component of the base z axis
+        return bool(z < 0.5 * self.desc.standing.trunk_height_m or up_z < 0.7)
 
     def _evaluate_zmp(self, frame) -> tuple[np.ndarray | None, float]:
         d = self.data
-        Ts, corners = [], []
-        for k in FOOT_KEYS:
-            T = np.eye(4)
-            T[:3, :3] = d.site_xmat[self._site_ids[k]].reshape(3, 3)
-            T[:3, 3] = d.site_xpos[self._site_ids[k]]
-            Ts.append(T)
+        Ts = _poses(d.site_xmat[self._foot_sites], d.site_xpos[self._foot_sites])
         zmp, _ = zmp_from_foot_wrenches([frame.wrench[k] for k in FOOT_KEYS], Ts)
         if zmp is None:
             return None, float("nan")
-        for k in FOOT_KEYS:
-            if frame.wrench[k][2] > self.contact_threshold_n:
-                b = self._foot_body[k]
-                Tf = np.eye(4)
-                Tf[:3, :3] = d.xmat[b].reshape(3, 3)
-                Tf[:3, 3] = d.xpos[b]
-                corners.append(foot_corners_world(Tf, self.desc.foot.length_m, self.desc.foot.width_m))
-        if not corners:
+        in_contact = [i for i, k in enumerate(FOOT_KEYS) if frame.wrench[k][2] > self.contact_threshold_n]
+        if not in_contact:
             return zmp, float("nan")
+        bodies = self._foot_bodies[in_contact]
+        length, width = self.desc.foot.length_m, self.desc.foot.width_m
+        corners = [foot_corners_world(Tf, length, width) for Tf in _poses(d.xmat[bodies], d.xpos[bodies])]
         # one sole's corners are already convex and counter-clockwise
         poly = corners[0] if len(corners) == 1 else convex_hull_ccw(np.vstack(corners))
         return zmp, support_polygon_margin(zmp, poly)
@@ -170,6 +167,15 @@ class ClosedLoop:
                     break
         rec.wall_time_s += time.perf_counter() - wall0
         return rec
+
+
+def _poses(xmat: np.ndarray, xpos: np.ndarray) -> np.ndarray:
+    """(n, 4, 4) homogeneous poses from MuJoCo's (n, 9) rotations and (n, 3) positions."""
+    T = np.zeros((xmat.shape[0], 4, 4))
+    T[:, :3, :3] = xmat.reshape(-1, 3, 3)
+    T[:, :3, 3] = xpos
+    T[:, 3, 3] = 1.0
+    return T
 
 
 def build_payload_world(desc, mass_kg: float, size_x_m: float = 0.2, size_z_m: float = 0.2):

@@ -65,11 +65,17 @@ def environment_wrenches(
     rot = data.site_xmat[sites].reshape(-1, 3, 3)  # world <- sensor
     weight = model.body_subtreemass[bodies][:, None] * model.opt.gravity  # world, N
     lever = data.subtree_com[bodies] - data.site_xpos[sites]  # world, m
-    weight_torque = np.cross(lever, weight)
-    # express in the sensor frames: v_s = R^T v_w
-    weight_s = np.einsum("kji,kj->ki", rot, weight)
-    weight_torque_s = np.einsum("kji,kj->ki", rot, weight_torque)
-    return -raw - np.concatenate([weight_s, weight_torque_s], axis=1)
+    # weight torque = lever x weight, per row (written out: np.cross costs ~10x more here)
+    lx, ly, lz = lever.T
+    wx, wy, wz = weight.T
+    weight_wrench = np.empty((rot.shape[0], 2, 3))  # [force, torque] per sensor, world
+    weight_wrench[:, 0] = weight
+    weight_wrench[:, 1, 0] = ly * wz - lz * wy
+    weight_wrench[:, 1, 1] = lz * wx - lx * wz
+    weight_wrench[:, 1, 2] = lx * wy - ly * wx
+    # express in the sensor frames: v_s = R^T v_w (rows: v_w^T R)
+    weight_s = np.matmul(weight_wrench, rot).reshape(-1, 6)
+    return -raw - weight_s
 
 
 def environment_wrench(
@@ -95,7 +101,7 @@ def read_sensors(
         q=sd[handles.q_sensor_idx],
         dq=sd[handles.dq_sensor_idx],
         hand_q={h: sd[idx] for h, idx in handles.hand_q_sensor_idx.items()},
-        wrench={k: wrenches[i] for i, k in enumerate(handles.wrench_keys)},
+        wrench=dict(zip(handles.wrench_keys, wrenches)),  # rows of the (4, 6) array
         imu_quat_wxyz=sd[quat_i],
         imu_gyro=sd[gyro_i],
         imu_acc=sd[acc_i],
