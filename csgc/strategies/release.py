@@ -57,7 +57,7 @@ class Release(ManipulationStrategy):
         for h in self.hands:
             ctx.controller.admittance[h].reset()
         self.motion = motion.HandMotion()
-        ctx.memory.pop("grasp", None)
+        self.held = ctx.memory.pop("grasp", None)
         if _eases_to_measured(ctx) and ctx.memory.get("release_reason") != "grasp-failed":
             # the hands' references ran ahead of the hands (10-13 cm after pushing a
             # shelf: the arms yield under the load): still closed (and still holding a
@@ -96,6 +96,13 @@ class Release(ManipulationStrategy):
 
         self.motion.tick(ctx)
         if self.stage == "ease":
+            if self.held:
+                # still holding: the belief follows the hands (the object moves as the
+                # push force fades: 2.5 cm for a pushed shelf, measured)
+                kind = _kind_of(ctx)
+                measured = {h: motion.measured_hand(ctx, h) for h in self.held}
+                kind.belief_from_hands(ctx.object, ctx.beliefs[ctx.object_name], measured,
+                                       self.held)
             if self.motion.done(ctx):
                 motion.free_hands(ctx, self.hands)
                 motion.set_fingers(ctx, self.hands, closed=False)
