@@ -3,6 +3,14 @@
 # Move a tall shelf to a new pose: push it with both hands first; if it starts to tumble
 # (its centre of mass is high), switch to pivoting it (dual-arm pivot).
 # World frame: z up; the robot starts at the origin facing +x.
+#
+# Status (seed 0): the push tips the shelf, the detector fires at 0.9 deg, the hands
+# let go without shoving it (it stands upright), the robot retreats, switches to the
+# pivot, re-grasps and pivots step after step (8 deg each); between steps it re-places
+# its feet while holding the shelf, and that walk drags the shelf (its true pose slid
+# metres while the robot's belief stayed put: odometry assumes no foot slip), so the
+# goal below (~31 pivot steps away) is not reached; the run ends in a whole-body COM
+# failure at ~131 s. tests/scenarios/test_shelf_move.py checks the part that works.
 csgc: 1
 robot: hrp2box
 

@@ -218,9 +218,9 @@ ONE_STEP_GOAL = pose_after_turn((1.0, 0.0, 0.0), bottom_corners(MODEL)[0], math.
 
 
 KNOWN_WHOLE_BODY_FAILURE = (
-    "known failure, not run: the whole-body solve loses the COM (> 3 cm) while the robot "
-    "retreats/walks after a pivot step with a heavier shelf or after the tumbling release; "
-    "controller work (issue 4 note)")
+    "known failure, not run: the whole-body solve lost the COM (> 3 cm) in the retreat "
+    "after a pivot step with a 22 kg shelf (measured before the release/retreat fixes of "
+    "f9d7292; not re-measured)")
 
 
 @pytest.mark.physics
@@ -236,14 +236,30 @@ def test_robot_pivots_the_shelf_to_a_near_pose(tmp_path, mass, friction):
 
 
 @pytest.mark.physics
-@pytest.mark.xfail(run=False, reason=KNOWN_WHOLE_BODY_FAILURE)
-def test_push_tumbles_then_switches_to_pivot(tmp_path):
-    # 0.4 m ahead: the push tips the shelf (detected at 1 deg) long before it gets there
-    goal = (1.4, 0.0, 0.0)
-    summary, events = run_shelf_task(tmp_path, PUSH_THEN_PIVOT, goal, time_limit=150)
+def test_push_tumbles_releases_upright_and_switches_to_pivot(tmp_path):
+    """The bundled task's goal (2, 1, 90 deg), cut at 50 s: the push tips the shelf,
+    the detector fires early, the hands let go without shoving it (it stands upright),
+    the robot retreats and switches to the dual-arm pivot, re-grasps and starts
+    pivoting. (The whole run does not reach the goal yet: see the task file.)"""
+    goal = (2.0, 1.0, math.pi / 2)
+    summary, events = run_shelf_task(tmp_path, PUSH_THEN_PIVOT, goal, time_limit=50)
+    assert not summary["fell"]
+    assert not any(e["type"] == "controller_failed" for e in events), [
+        e for e in events if e["type"] == "controller_failed"]
     left = [(e["phase"], e.get("outcome")) for e in events if e["type"] == "phase_left"]
     assert ("dual-push-pull/dbl-f-manip", "tumbling") in left
     assert ("dual-push-pull/sep2-manip", "switch") in left
+    assert ("dual-pivot/sep1->dbl-f1", "contact") in left  # re-grasped on the first try
     detected = [e for e in events if e["type"] == "estimate" and "inclination_deg" in e]
     assert detected and detected[0]["inclination_deg"] < 3.0  # stopped early
-    _check_pivot_result(summary, events, goal)
+    steps = [e for e in events if e["type"] == "pivot_step"]
+    assert steps and all(abs(e["turn_deg"]) <= 8.0 + 1e-6 for e in steps)
+    # the released shelf stood: the simulator's tilt between the switch and the re-grasp
+    import numpy as np
+
+    ts = np.load(tmp_path / "run" / "timeseries.npz")
+    tilt = ts["truth/shelf/tilt_deg"]
+    t_switch = next(e["t"] for e in events if e["type"] == "phase_left"
+                    and e["phase"] == "dual-push-pull/sep2-manip")
+    after = tilt[(tilt[:, 0] > t_switch - 5.0) & (tilt[:, 0] < t_switch)]
+    assert after.size and after[:, 1].max() < 1.0
