@@ -136,6 +136,7 @@ class ContactForceController:
             extra_frames=(*self.sensor_frames.values(), fr.left_hand, fr.right_hand))
         self._kp = np.array([desc.gains_for(j).kp for j in desc.joint_names])
         self.admittance = {h: HandAdmittance(self.dt, self.cfg.hand_gains) for h in HANDS}
+        self._open_fingers = {h: np.asarray(desc.hands[h].open, dtype=float) for h in HANDS}
         self.modifier = FootstepModifier()
         self.inputs = ControllerInputs()
         self.status = ControllerStatus()
@@ -199,7 +200,7 @@ class ContactForceController:
         self.preview = ZmpPreviewController(self._gains, com[:2])
         self.stabilizer = WalkingStabilizer(self.dt, self.com_height, self.cfg.stabilizer)
         self.tilt_damper = TiltDamper(self.dt, self.cfg.tilt_damping_s)
-        self._sole_tilt = {LEFT: np.zeros(2), RIGHT: np.zeros(2)}
+        self._sole_tilt = {LEFT: (0.0, 0.0), RIGHT: (0.0, 0.0)}  # smoothed gyro tilt per sole (rad)
         self.foot_damping = {s_: FootDampingControl(self.dt, self.cfg.foot_damping_gain) for s_ in (LEFT, RIGHT)}
         self._tilt_alpha = 1.0 - np.exp(-2 * np.pi * 10.0 * self.dt)
         Tw = walk_frame(feet[LEFT].T_world_sole(), feet[RIGHT].T_world_sole())
@@ -286,7 +287,8 @@ class ContactForceController:
     def finger_targets(self) -> dict[str, np.ndarray]:
         """Finger servo targets per hand (rad); open unless the inputs say otherwise."""
         ft = self.inputs.finger_targets or {}
-        return {h: np.asarray(ft.get(h, self.desc.hands[h].open), dtype=float) for h in HANDS}
+        return {h: np.array(ft[h], dtype=float) if h in ft else self._open_fingers[h].copy()
+                for h in HANDS}
 
     # ------------------------------------------------------------------ walking
     def _start_walk(self, cmd: WalkCommand, t_start: float) -> None:
@@ -498,7 +500,7 @@ class ContactForceController:
         num_x = num_y = den = 0.0
         for s_, key in ((LEFT, "left_foot"), (RIGHT, "right_foot")):
             x, y, f = foot_pressure_centre(w[key], est.frames[self.sensor_frames[key]])
-            cops[s_] = np.array([x, y]) if f > cfg.contact_force_n else None
+            cops[s_] = (x, y) if f > cfg.contact_force_n else None
             if f > 0.0:
                 num_x += f * x
                 num_y += f * y
@@ -512,27 +514,36 @@ class ContactForceController:
         tilt = self.tilt_damper.update(R_world_imu @ np.asarray(frame.imu_gyro, dtype=float))
         fz_tot = max(fz[LEFT], 0.0) + max(fz[RIGHT], 0.0)
         feet_T = dict(feet_T)
+        # (per sole, on Python floats: two components each)
+        tilt_x, tilt_y = tilt.tolist()
+        zmp_x, zmp_y = zmp_now[0], zmp_now[1]
+        box_x, box_y = self._cop_box.tolist()
         for s_, key in ((LEFT, "left_foot"), (RIGHT, "right_foot")):
-            total_tilt = np.zeros(2)
+            total_x = total_y = 0.0
             if cfg.tilt_damping_s > 0:
                 share = max(fz[s_], 0.0) / fz_tot if (s_ != swing and fz_tot > cfg.contact_force_n) else 0.0
                 # each sole's tilt is smoothed (10 Hz) so load transfers do not jerk the ankles
-                self._sole_tilt[s_] += self._tilt_alpha * (share * tilt - self._sole_tilt[s_])
-                total_tilt += self._sole_tilt[s_]
+                sx, sy = self._sole_tilt[s_]
+                sx += self._tilt_alpha * (share * tilt_x - sx)
+                sy += self._tilt_alpha * (share * tilt_y - sy)
+                self._sole_tilt[s_] = (sx, sy)
+                total_x, total_y = total_x + sx, total_y + sy
             if cfg.foot_damping_gain > 0:
                 cop, desired = cops[s_], None
                 if cop is not None and s_ != swing:
-                    centre = np.array([placed[s_].x, placed[s_].y])
+                    cx, cy = placed[s_].x, placed[s_].y
                     if swing is None:
-                        desired = centre
+                        desired = (cx, cy)
                     else:  # single support: the stance sole carries the whole reference ZMP
-                        desired = centre + np.minimum(np.maximum(zmp_now - centre, -self._cop_box),
-                                                      self._cop_box)
+                        desired = (cx + min(max(zmp_x - cx, -box_x), box_x),
+                                   cy + min(max(zmp_y - cy, -box_y), box_y))
                     # CoP measured on the estimated sole; compare in the plan's frame
-                    cop = cop - (est.frames[self.frames[key]][:2, 3] - centre)
-                total_tilt += self.foot_damping[s_].update(cop, desired)
-            if total_tilt[0] != 0.0 or total_tilt[1] != 0.0:
-                feet_T[s_] = TiltDamper.tilt_sole(feet_T[s_], total_tilt, 1.0)
+                    T_sole = est.frames[self.frames[key]]
+                    cop = (cop[0] - (T_sole[0, 3] - cx), cop[1] - (T_sole[1, 3] - cy))
+                dx, dy = self.foot_damping[s_].update(cop, desired).tolist()
+                total_x, total_y = total_x + dx, total_y + dy
+            if total_x != 0.0 or total_y != 0.0:
+                feet_T[s_] = TiltDamper.tilt_sole(feet_T[s_], (total_x, total_y), 1.0)
         # ---- whole body
         targets = self._targets(feet_T, com_cmd, disp, com_ref, T_walk)
         self.q_ref = self.wb.solve(targets, t)

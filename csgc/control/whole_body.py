@@ -201,7 +201,7 @@ class WholeBodySolver:
                                       np.array(r.state.q), t) from exc
         r.update_kinematics()
         q = r.state.q
-        if not np.all(np.isfinite(q)):
+        if not np.isfinite(q).all():
             raise WholeBodySolveError("non-finite configuration", {}, np.array(q), t)
         if check:
             w = self.w

@@ -152,7 +152,7 @@ class ClosedLoop:
             base, yaw = self.base_pose()
             rec.t.append(frame.t)
             rec.zmp.append(zmp if zmp is not None else np.full(2, np.nan))
-            if np.isfinite(margin):
+            if math.isfinite(margin):
                 rec.zmp_margin.append(margin)
             rec.base_xyz.append(base)
             rec.base_yaw.append(yaw)
