@@ -90,8 +90,8 @@ def _hand_terms(
     ground_z: float,
 ) -> tuple[np.ndarray, float]:
     """(moment-like numerator terms (2,), total vertical hand force) of the Harada ZMP."""
-    h = np.atleast_2d(np.asarray(hand_points, dtype=float)).tolist()
-    f = np.atleast_2d(np.asarray(hand_forces, dtype=float)).tolist()
+    h = np.asarray(hand_points, dtype=float).reshape(-1, 3).tolist()  # (n, 3), n >= 1
+    f = np.asarray(hand_forces, dtype=float).reshape(-1, 3).tolist()
     nx = ny = fz_total = 0.0
     for (hx, hy, hz), (fx, fy, fz) in zip(h, f):
         hz -= ground_z
@@ -99,7 +99,7 @@ def _hand_terms(
         ny += hz * fy - hy * fz
         fz_total += fz
     if hand_torques is not None:
-        for tx, ty, _ in np.atleast_2d(np.asarray(hand_torques, dtype=float)).tolist():
+        for tx, ty, _ in np.asarray(hand_torques, dtype=float).reshape(-1, 3).tolist():
             nx += ty
             ny -= tx
     return np.array([nx, ny]), fz_total
