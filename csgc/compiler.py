@@ -7,7 +7,7 @@ statically:
 - every phase has exactly one strategy that serves it;
 - every arc's outcome label is an outcome its phase's strategy can return;
 - every phase is reachable from ``start`` and ``final`` is reachable from every phase;
-- every fault names a phase the task's graph has.
+- every fault names a phase the task's graph has (and a grasp-slip, one of its hands).
 
 All problems of a file are reported together as :class:`~csgc.spec.diagnostics.Diagnostic`
 located in the task file (file:line:col), raised as one
@@ -222,7 +222,19 @@ def _check_faults(loaded: LoadedTaskFile, tasks: dict[str, TaskPlan]) -> list[Di
                 f"phases of task '{task.name}': {', '.join(names)}"
             diags.append(_diag(loaded, ("faults", fi, "phase"),
                                f"task '{task.name}' has no phase '{fault.phase}'", hint))
+        hand = getattr(fault, "hand", None)
+        if fault.kind == "grasp-slip" and hand is not None:
+            hands = _primitive_hands(task.primitives[0]) if task.primitives else ()
+            if hand not in hands:
+                diags.append(_diag(loaded, ("faults", fi, "hand"),
+                                   f"task '{task.name}' does not grasp with the {hand} hand",
+                                   f"its hands: {', '.join(hands)}"))
     return diags
+
+
+def _primitive_hands(primitive: dict) -> tuple[str, ...]:
+    """Hands (``left``/``right``) a plan primitive grasps with."""
+    return ("left", "right") if primitive.get("arms") == "dual" else (str(primitive.get("hand")),)
 
 
 def _diag(loaded: LoadedTaskFile, path: tuple, message: str, hint: str | None) -> Diagnostic:

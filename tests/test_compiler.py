@@ -89,3 +89,22 @@ def test_unknown_robot_is_reported_with_known_ones(tmp_path, ctx):
         compile_file(f, (), ctx)
     d = err.value.diagnostics[0]
     assert "hrp2bx" in d.message and "hrp2box" in (d.hint or "") + d.message
+
+
+def test_grasp_slip_must_name_a_hand_the_task_grasps_with(tmp_path, ctx):
+    text = PAPER.read_text()
+    anchor = '  - {task: open-door, phase: "sep1->dbl-f", kind: early-grasp}\n'
+    assert anchor in text
+    line = text[: text.index(anchor) + len(anchor)].count("\n") + 1  # the inserted line
+    slip = "  - {task: open-door, phase: dbl-f-manip, kind: grasp-slip, hand: %s}\n"
+    ok = tmp_path / "slip.yaml"
+    ok.write_text(text.replace(anchor, anchor + slip % "right"))
+    plan = compile_file(ok, (), ctx)
+    assert plan.simulation.faults[-1]["kind"] == "grasp-slip"
+    bad = tmp_path / "slip-left.yaml"
+    bad.write_text(text.replace(anchor, anchor + slip % "left"))
+    with pytest.raises(SpecError) as err:
+        compile_file(bad, (), ctx)
+    d = err.value.diagnostics[0]
+    assert "does not grasp with the left hand" in d.message and d.hint == "its hands: right"
+    assert d.line == line and d.yaml_path.endswith(".hand")

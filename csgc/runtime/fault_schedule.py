@@ -71,7 +71,11 @@ class FaultSchedule:
                 self.emit(t, "fault_injected", task=f.task, phase=f.phase, kind=f.kind,
                           **_without_time(info))
             return
-        info = apply_fault(self.world, f, task_object=a.task_object)
+        if f.kind == "grasp-slip":
+            hand = f"{f.hand}_hand" if f.hand is not None else (a.hands[0] if a.hands else None)
+            info = apply_fault(self.world, f, task_object=a.task_object, hand=hand)
+        else:
+            info = apply_fault(self.world, f, task_object=a.task_object)
         self.emit(t, "fault_injected", task=f.task, phase=f.phase, kind=f.kind,
                   **_without_time(info))
 

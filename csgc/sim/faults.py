@@ -6,6 +6,8 @@ it did (for ``events.jsonl``):
 - :func:`early_grasp` (command level): close a hand's fingers now, before the hand
   reached the handle; the override holds until the controller releases the hand (it
   commands closed, then open), as when a grasp command was sent too early.
+- :func:`grasp_slip`: force a holding hand's fingers open now (the firm grasp lets go),
+  until the controller commands that hand open as well (a handle slipping out of the hand).
 - :func:`add_obstacle` / :func:`remove_obstacle`: move one of the hidden box obstacles
   created at build time (:func:`add_obstacle_slots`) into the scene, resized.
 - :func:`change_mass`: change an object's true mass at run time (``body_mass`` and the
@@ -54,6 +56,13 @@ def early_grasp(world: World, hand: str) -> dict:
     world.grasp.force_closure(world.data, hand, 1.0)
     return {"fault": "early-grasp", "t": world.time, "hand": hand,
             "fingers_q": [float(v) for v in world.finger_positions(hand)]}
+
+
+def grasp_slip(world: World, hand: str) -> dict:
+    """Open ``hand`` now, whatever the controller commands, until it commands the hand open."""
+    held = world.grasp.held_object(hand)
+    world.grasp.force_closure(world.data, hand, 0.0)
+    return {"fault": "grasp-slip", "t": world.time, "hand": hand, "was_holding": held}
 
 
 def add_obstacle(world: World, xyz, yaw_deg: float = 0.0,
@@ -139,13 +148,18 @@ def apply_fault(world: World, fault: Any, *, task_object: str | None = None,
     """Inject a task file fault (a ``csgc.spec.models`` fault) now.
 
     ``task_object`` is the object of the fault's task (the default for ``mass-change``);
-    ``hand`` the hand an ``early-grasp`` closes (the runtime knows which hand reaches).
+    ``hand`` the hand an ``early-grasp`` closes or a ``grasp-slip`` opens (the runtime
+    knows the task's hands).
     """
     kind = fault.kind
     if kind == "early-grasp":
         if hand is None:
             raise ValueError("early-grasp needs the hand that is reaching")
         return early_grasp(world, hand)
+    if kind == "grasp-slip":
+        if hand is None:
+            raise ValueError("grasp-slip needs the hand that slips")
+        return grasp_slip(world, hand)
     if kind == "obstacle":
         return add_obstacle(world, fault.pose.xyz, fault.pose.yaw_deg, fault.size_m)
     if kind == "mass-change":

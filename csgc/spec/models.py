@@ -356,6 +356,15 @@ class EarlyGraspFault(FaultBase):
     """How many grasp attempts are affected."""
 
 
+class GraspSlipFault(FaultBase):
+    """The handle slips out of a hand: its fingers are forced open and the firm grasp lets
+    go, until the controller commands that hand open too (then it obeys again)."""
+
+    kind: Literal["grasp-slip"]
+    hand: Literal["left", "right"] | None = None
+    """Which hand; default: the first hand of the task's primitive (left for dual-arm)."""
+
+
 class ObstacleFault(FaultBase):
     """Put a static box in the way."""
 
@@ -395,7 +404,7 @@ class SensorDropoutFault(FaultBase):
 
 
 Fault = Annotated[
-    Union[EarlyGraspFault, ObstacleFault, MassChangeFault, SensorNoiseFault, SensorDropoutFault],
+    Union[EarlyGraspFault, GraspSlipFault, ObstacleFault, MassChangeFault, SensorNoiseFault, SensorDropoutFault],
     Field(discriminator="kind"),
 ]
 

@@ -1,4 +1,4 @@
-"""Fault injection hooks: early grasp, obstacle, mass change, sensor noise and dropout."""
+"""Fault injection hooks: early grasp, grasp slip, obstacle, mass change, sensor noise and dropout."""
 
 import mujoco
 import numpy as np
@@ -48,6 +48,23 @@ def test_early_grasp_closes_now_and_holds_until_the_controller_releases():
     assert max(world.finger_positions(HAND)) < 0.005
     # re-grasp now works
     world.set_probe_pose(HAND, *probe_pose_for_site(world.model, world.data, "basket/handle_left"))
+    world.step(hand_targets={HAND: 1.0}, n_substeps=500)
+    assert world.grasp.held_object(HAND) == "basket"
+
+
+def test_grasp_slip_opens_a_holding_hand_until_the_controller_releases_it():
+    world = _world()
+    world.set_probe_pose(HAND, *probe_pose_for_site(world.model, world.data, "basket/handle_left"))
+    world.step(hand_targets={HAND: 1.0}, n_substeps=500)
+    assert world.grasp.held_object(HAND) == "basket"
+    log = faults.grasp_slip(world, HAND)
+    assert log["fault"] == "grasp-slip" and log["was_holding"] == "basket"
+    # the controller still commands the hand closed: the fingers open anyway, the weld goes
+    world.step(hand_targets={HAND: 1.0}, n_substeps=400)
+    assert max(world.finger_positions(HAND)) < 0.005
+    assert world.grasp.held_object(HAND) is None
+    # the controller's release (open) ends the fault; its next grasp closes again
+    world.step(hand_targets={HAND: 0.0}, n_substeps=50)
     world.step(hand_targets={HAND: 1.0}, n_substeps=500)
     assert world.grasp.held_object(HAND) == "basket"
 
@@ -148,6 +165,11 @@ def test_task_file_faults_dispatch_and_log():
     with pytest.raises(ValueError, match="hand"):
         faults.apply_fault(world, fault)
     assert faults.apply_fault(world, fault, hand=HAND)["hand"] == HAND
+    fault = TypeAdapter(Fault).validate_python(
+        {"task": "t", "phase": "dbl-f-manip", "kind": "grasp-slip", "hand": "left"}, strict=False)
+    with pytest.raises(ValueError, match="hand"):
+        faults.apply_fault(world, fault)
+    assert faults.apply_fault(world, fault, hand=HAND)["fault"] == "grasp-slip"
     fault = TypeAdapter(Fault).validate_python(
         {"task": "t", "phase": "x", "kind": "sensor-dropout", "sensor": "nose"}, strict=False)
     with pytest.raises(ValueError, match="known: imu, joint_velocities, joints"):
