@@ -12,7 +12,8 @@ Deterministic: the same seed and the same sequence of frames give the same outpu
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -50,24 +51,27 @@ class NoiseConfig:
             raise ValueError("NoiseConfig.dropout_prob must be <= 1")
 
 
-def _rotvec_quat(v: np.ndarray) -> np.ndarray:
-    angle = float(np.linalg.norm(v))
+# The quaternion helpers work on Python floats: they run on every sensor read, and
+# numpy's per-call cost dominates on 3- and 4-vectors.
+
+
+def _rotvec_quat(v) -> tuple[float, float, float, float]:
+    x, y, z = np.asarray(v, dtype=float).tolist()
+    angle = math.sqrt(x * x + y * y + z * z)
     if angle < 1e-12:
-        return np.array([1.0, 0.0, 0.0, 0.0])
-    axis = v / angle
-    return np.concatenate([[np.cos(angle / 2)], np.sin(angle / 2) * axis])
+        return (1.0, 0.0, 0.0, 0.0)
+    s = math.sin(angle / 2)
+    return (math.cos(angle / 2), s * (x / angle), s * (y / angle), s * (z / angle))
 
 
-def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def _quat_mul(a, b) -> tuple[float, float, float, float]:
     w1, x1, y1, z1 = a
     w2, x2, y2, z2 = b
-    return np.array(
-        [
-            w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
-            w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
-            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
-        ]
+    return (
+        w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
+        w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+        w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+        w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
     )
 
 
@@ -94,52 +98,40 @@ class SensorNoise:
     def _gauss(self, x: np.ndarray, std: float) -> np.ndarray:
         return x + self._rng.normal(0.0, std, size=x.shape) if std > 0 else x.copy()
 
-    def _channel(self, channel: str, t: float, fresh):
-        """``fresh()`` gives the noised value; a dropped channel repeats its last value."""
-        value = fresh()  # always drawn, so the random stream does not depend on dropouts
+    def _channel(self, channel: str, t: float, fresh, *args):
+        """``fresh(*args)`` gives the noised value; a dropped channel repeats its last value."""
+        value = fresh(*args)  # always drawn, so the random stream does not depend on dropouts
         if channel in self._last and self._dropped(channel, t):
             return self._last[channel]
         self._last[channel] = value
         return value
 
-    def apply(self, frame: SensorFrame) -> SensorFrame:
-        c, t = self.config, frame.t
-        q = self._channel("q", t, lambda: self._gauss(frame.q, c.q_std))
-        dq = self._channel("dq", t, lambda: self._gauss(frame.dq, c.dq_std))
-        hand_q = {
-            h: self._channel(
-                f"hand_q:{h}", t, lambda h=h: self._gauss(frame.hand_q[h], c.hand_q_std)
-            )
-            for h in frame.hand_q
-        }
+    def _noisy_wrench(self, w: np.ndarray) -> np.ndarray:
+        c = self.config
+        return np.concatenate([self._gauss(w[:3], c.force_std), self._gauss(w[3:], c.torque_std)])
 
-        def noisy_wrench(w: np.ndarray) -> np.ndarray:
-            return np.concatenate(
-                [self._gauss(w[:3], c.force_std), self._gauss(w[3:], c.torque_std)]
-            )
-
-        wrench = {
-            k: self._channel(f"wrench:{k}", t, lambda k=k: noisy_wrench(frame.wrench[k]))
-            for k in frame.wrench
-        }
-
-        def noisy_imu():
-            tilt = self._rng.normal(0.0, c.attitude_std, 3) if c.attitude_std > 0 else np.zeros(3)
-            quat = _quat_mul(frame.imu_quat_wxyz, _rotvec_quat(tilt))
-            return (
-                quat / np.linalg.norm(quat),
-                self._gauss(frame.imu_gyro, c.gyro_std),
-                self._gauss(frame.imu_acc, c.acc_std),
-            )
-
-        quat, gyro, acc = self._channel("imu", t, noisy_imu)
-        return replace(
-            frame,
-            q=q,
-            dq=dq,
-            hand_q=hand_q,
-            wrench=wrench,
-            imu_quat_wxyz=quat,
-            imu_gyro=gyro,
-            imu_acc=acc,
+    def _noisy_imu(self, quat_wxyz: np.ndarray, gyro: np.ndarray, acc: np.ndarray):
+        c = self.config
+        tilt = self._rng.normal(0.0, c.attitude_std, 3) if c.attitude_std > 0 else (0.0, 0.0, 0.0)
+        w, x, y, z = _quat_mul(np.asarray(quat_wxyz, dtype=float).tolist(), _rotvec_quat(tilt))
+        n = math.sqrt(w * w + x * x + y * y + z * z)
+        return (
+            np.array([w / n, x / n, y / n, z / n]),
+            self._gauss(gyro, c.gyro_std),
+            self._gauss(acc, c.acc_std),
         )
+
+    def apply(self, frame: SensorFrame) -> SensorFrame:
+        # the channels are drawn in a fixed order (q, dq, hands, wrenches, imu): the
+        # random stream, hence the noise, is the same for the same seed and frames
+        c, t = self.config, frame.t
+        q = self._channel("q", t, self._gauss, frame.q, c.q_std)
+        dq = self._channel("dq", t, self._gauss, frame.dq, c.dq_std)
+        hand_q = {h: self._channel(f"hand_q:{h}", t, self._gauss, frame.hand_q[h], c.hand_q_std)
+                  for h in frame.hand_q}
+        wrench = {k: self._channel(f"wrench:{k}", t, self._noisy_wrench, frame.wrench[k])
+                  for k in frame.wrench}
+        quat, gyro, acc = self._channel("imu", t, self._noisy_imu, frame.imu_quat_wxyz,
+                                        frame.imu_gyro, frame.imu_acc)
+        return SensorFrame(t=frame.t, q=q, dq=dq, hand_q=hand_q, wrench=wrench,
+                           imu_quat_wxyz=quat, imu_gyro=gyro, imu_acc=acc)
