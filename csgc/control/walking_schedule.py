@@ -11,6 +11,7 @@ linearly between soles during double support. World frame, z up, ground at z = 0
 
 from __future__ import annotations
 
+from bisect import bisect_right
 from dataclasses import dataclass
 
 import numpy as np
@@ -77,6 +78,23 @@ class WalkingSchedule:
 
     # ------------------------------------------------------------------ building
     def _build(self) -> None:
+        self._build_phases()
+        # per-tick queries bisect the phase end times (non-decreasing) instead of scanning
+        # the phases; placed[i] = the feet on the ground when phase i starts
+        self._phase_ends = [ph.t_end for ph in self.phases]
+        feet = dict(self.start_feet)
+        self._placed_before = []
+        for ph in self.phases:
+            self._placed_before.append(feet)
+            if ph.swing is not None:
+                feet = {**feet, ph.swing: ph.swing_to}
+        self._placed_after_all = feet
+
+    def _phase_index(self, t: float) -> int:
+        """Index of the first phase not ended at ``t`` (len(phases) if all have)."""
+        return bisect_right(self._phase_ends, t)
+
+    def _build_phases(self) -> None:
         tm = self.timing
         feet = dict(self.start_feet)
         t = self.t0
@@ -149,10 +167,7 @@ class WalkingSchedule:
     def phase_at(self, t: float) -> Phase:
         if t <= self.phases[0].t_start:
             return self.phases[0]
-        for ph in self.phases:
-            if t < ph.t_end:
-                return ph
-        return self.phases[-1]
+        return self.phases[min(self._phase_index(t), len(self.phases) - 1)]
 
     def finished(self, t: float) -> bool:
         return t >= self.t_end
@@ -172,32 +187,24 @@ class WalkingSchedule:
 
     def feet_at(self, t: float) -> tuple[dict[str, np.ndarray], str | None]:
         """World 4x4 sole poses of both feet at ``t`` and the swinging side (or None)."""
-        feet = dict(self.start_feet)
-        swing_side = None
-        T_swing = None
-        for ph in self.phases:
-            if ph.swing is None:
-                continue
-            if t >= ph.t_end:
-                feet[ph.swing] = ph.swing_to
-            elif t >= ph.t_start:
-                swing_side = ph.swing
+        i = self._phase_index(t)
+        if i == len(self.phases):
+            return {side: fs.T_world_sole() for side, fs in self._placed_after_all.items()}, None
+        feet, ph = self._placed_before[i], self.phases[i]
+        swing_side = ph.swing if (ph.swing is not None and t >= ph.t_start) else None
+        out = {}
+        for side, fs in feet.items():
+            if side == swing_side:
                 tau = (t - ph.t_start) / (ph.t_end - ph.t_start)
-                T_swing = self._swing_pose(ph.swing_from, ph.swing_to, tau)
-                break
+                out[side] = self._swing_pose(ph.swing_from, ph.swing_to, tau)
             else:
-                break
-        out = {side: T_swing if side == swing_side else fs.T_world_sole()
-               for side, fs in feet.items()}
+                out[side] = fs.T_world_sole()
         return out, swing_side
 
     def planar_feet_at(self, t: float) -> dict[str, Footstep]:
         """Planar poses of the feet that are (or were last) on the ground at ``t``."""
-        feet = dict(self.start_feet)
-        for ph in self.phases:
-            if ph.swing is not None and t >= ph.t_end:
-                feet[ph.swing] = ph.swing_to
-        return feet
+        i = self._phase_index(t)
+        return dict(self._placed_after_all if i == len(self.phases) else self._placed_before[i])
 
     def _swing_pose(self, a: Footstep, b: Footstep, tau: float) -> np.ndarray:
         tau = min(1.0, max(0.0, float(tau)))
