@@ -32,18 +32,33 @@ from csgc.control.zmp import GRAVITY
 
 def rotation_from_vector(r: np.ndarray) -> np.ndarray:
     """Rodrigues: the rotation matrix of rotation vector ``r`` (rad)."""
-    rx, ry, rz = np.asarray(r, dtype=float).tolist()
+    return np.array(_rodrigues_rows(*np.asarray(r, dtype=float).tolist()))
+
+
+def _rodrigues_rows(rx: float, ry: float, rz: float) -> tuple:
+    """Rows of the rotation matrix of rotation vector (rx, ry, rz), as Python floats."""
     th = (rx * rx + ry * ry + rz * rz) ** 0.5
     if th < 1e-12:
-        return np.eye(3)
+        return ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
     kx, ky, kz = rx / th, ry / th, rz / th
     s, c = math.sin(th), math.cos(th)
     v = 1.0 - c
-    return np.array([
-        [c + kx * kx * v, kx * ky * v - kz * s, kx * kz * v + ky * s],
-        [ky * kx * v + kz * s, c + ky * ky * v, ky * kz * v - kx * s],
-        [kz * kx * v - ky * s, kz * ky * v + kx * s, c + kz * kz * v],
-    ])
+    return (
+        (c + kx * kx * v, kx * ky * v - kz * s, kx * kz * v + ky * s),
+        (ky * kx * v + kz * s, c + ky * ky * v, ky * kz * v - kx * s),
+        (kz * kx * v - ky * s, kz * ky * v + kx * s, c + kz * kz * v),
+    )
+
+
+def _mat3_mul(A, B) -> tuple:
+    """Product of two 3x3 matrices given as rows of Python floats (rows out)."""
+    (a, b, c), (d, e, f), (g, h, i) = A
+    (p, q, r), (s, t, u), (v, w, x) = B
+    return (
+        (a * p + b * s + c * v, a * q + b * t + c * w, a * r + b * u + c * x),
+        (d * p + e * s + f * v, d * q + e * t + f * w, d * r + e * u + f * x),
+        (g * p + h * s + i * v, g * q + h * t + i * w, g * r + h * u + i * x),
+    )
 
 
 class TiltDamper:
@@ -86,7 +101,9 @@ class TiltDamper:
     def tilt_sole(T_world_sole: np.ndarray, tilt_xy: np.ndarray, weight: float) -> np.ndarray:
         """The sole target turned by ``weight * tilt`` about world x, y (4x4)."""
         T = np.array(T_world_sole, dtype=float)
-        T[:3, :3] = rotation_from_vector((weight * tilt_xy[0], weight * tilt_xy[1], 0.0)) @ T[:3, :3]
+        # on Python floats: this runs for each sole every tick (numpy costs more on 3x3)
+        tilt = _rodrigues_rows(weight * tilt_xy[0], weight * tilt_xy[1], 0.0)
+        T[:3, :3] = _mat3_mul(tilt, T[:3, :3].tolist())
         return T
 
 
@@ -123,24 +140,27 @@ class WalkingStabilizer:
         self.omega = float(np.sqrt(GRAVITY / com_height_m))
         self.gains = gains or StabilizerGains()
         self._alpha = 1.0 - np.exp(-2 * np.pi * self.gains.velocity_cutoff_hz * self.dt)
-        self._prev_com: np.ndarray | None = None
-        self._vel = np.zeros(2)
-        self._zmp_offset = np.zeros(2)
+        # the filter states are per-axis Python floats (updated every tick)
+        self._prev_com: list[float] | None = None
+        self._vel = [0.0, 0.0]
+        self._zmp_offset = [0.0, 0.0]
         self.offset = np.zeros(2)
-        self._offset_rate = np.zeros(2)
+        self._offset = [0.0, 0.0]
+        self._offset_rate = [0.0, 0.0]
         self._wn = 2 * np.pi * self.gains.offset_cutoff_hz
         self.dcm_error = np.zeros(2)
         self.zmp_error = np.zeros(2)
 
     def reset(self) -> None:
         self._prev_com = None
-        self._vel[:] = 0.0
-        self._zmp_offset[:] = 0.0
+        self._vel = [0.0, 0.0]
+        self._zmp_offset = [0.0, 0.0]
         self.offset = np.zeros(2)
-        self._offset_rate = np.zeros(2)
+        self._offset = [0.0, 0.0]
+        self._offset_rate = [0.0, 0.0]
 
     def measured_com_velocity(self) -> np.ndarray:
-        return self._vel.copy()
+        return np.array(self._vel)
 
     def update(
         self,
@@ -155,14 +175,13 @@ class WalkingStabilizer:
         c = _xy(com_meas_xy)
         c_ref, v_ref, p_ref = _xy(com_ref_xy), _xy(com_vel_ref_xy), _xy(zmp_ref_xy)
         p_meas = None if zmp_meas_xy is None else _xy(zmp_meas_xy)
-        prev = c if self._prev_com is None else self._prev_com.tolist()
-        self._prev_com = np.array(c)
+        prev = c if self._prev_com is None else self._prev_com
+        self._prev_com = c
         g, dt, omega, alpha, wn = self.gains, self.dt, self.omega, self._alpha, self._wn
         m = g.max_offset_m
         use_zmp = p_meas is not None and g.zmp_gain > 0.0
         decay = max(0.0, 1.0 - g.leak_per_s * dt)
-        vel, zmp_offset = self._vel.tolist(), self._zmp_offset.tolist()
-        offset, rate = self.offset.tolist(), self._offset_rate.tolist()
+        vel, zmp_offset, offset, rate = self._vel, self._zmp_offset, self._offset, self._offset_rate
         dcm_error, zmp_error = [0.0, 0.0], [0.0, 0.0]
         for i in range(2):
             vel[i] += alpha * ((c[i] - prev[i]) / dt - vel[i])
@@ -179,12 +198,9 @@ class WalkingStabilizer:
             acc = wn ** 2 * (raw - offset[i]) - 2.0 * wn * rate[i]
             rate[i] = rate[i] + dt * acc
             offset[i] = offset[i] + dt * rate[i]
-        self._vel = np.array(vel)
         self.dcm_error = np.array(dcm_error)
         if use_zmp:
             self.zmp_error = np.array(zmp_error)
-        self._zmp_offset = np.array(zmp_offset)
-        self._offset_rate = np.array(rate)
         self.offset = np.array(offset)
         return self.offset.copy()
 
