@@ -159,9 +159,15 @@ class PushPull(ManipulationStrategy):
                  segments=[(s.kind, s.t_start, s.t_end) for s in self.path.segments])
 
     def _goal(self, ctx) -> np.ndarray | None:
-        """The objective's goal pose (x, y, yaw) of the object, or None (velocity)."""
+        """The objective's goal pose (x, y, yaw) of the object, or None (velocity).
+
+        ``move_by`` is relative to where the object was when the task's first push
+        started (remembered in ``ctx.memory["push_origin"]``): a push resumed after a
+        recovery (contact lost, re-grasp) goes on to the same goal, not a full move
+        further.
+        """
         obj = ctx.objective
-        x0, y0, yaw0 = self.start_pose
+        x0, y0, yaw0 = ctx.memory.setdefault("push_origin", tuple(float(v) for v in self.start_pose))
         if obj.kind == "pose":
             return np.array([obj.pose.xyz[0], obj.pose.xyz[1], math.radians(obj.pose.yaw_deg)])
         if obj.kind == "move_by":
@@ -258,6 +264,7 @@ class PushPull(ManipulationStrategy):
         self._update_belief(ctx)
         self._update_estimators(ctx)
         if lost:
+            ctx.controller.stop_walk()  # the footsteps followed the object: it no longer follows
             self._publish(ctx)
             return lost
         if self.can_tumble and self.inclination.tumbling:
@@ -270,6 +277,7 @@ class PushPull(ManipulationStrategy):
         self._schedule_walk(ctx)
         self._command_hands(ctx)
         if self._check_force_vanished(ctx):
+            ctx.controller.stop_walk()
             ctx.memory["release_reason"] = "contact-lost"
             self._publish(ctx)
             return "contact-lost"

@@ -116,17 +116,21 @@ tasks:
 """
 
 
-def run_push(tmp_path, force: float, moment: float) -> dict:
+SLIP = "faults:\n  - {task: push-cart, phase: dbl-f-manip, at_s: 6.0, kind: grasp-slip, hand: left}\n"
+
+
+def run_push(tmp_path, force: float, moment: float, faults: str = "", retry_budget: int = 0) -> dict:
     from csgc.compiler import CompileContext, compile_loaded, load_checked
     from csgc.runtime.executor import ExecutorLimits
     from csgc.runtime.runner import Runner, RunOptions
 
     f = tmp_path / "cart-push-short.yaml"
-    f.write_text(TASK.format(force=force, moment=moment))
+    f.write_text(TASK.format(force=force, moment=moment) + faults)
     ctx = CompileContext.default()
     loaded = load_checked(str(f), (), ctx)
     plan = compile_loaded(loaded, ctx)
-    opts = RunOptions(out_dir=tmp_path / "run", seed=0, limits=ExecutorLimits(retry_budget=0))
+    opts = RunOptions(out_dir=tmp_path / "run", seed=0,
+                      limits=ExecutorLimits(retry_budget=retry_budget))
     return Runner(plan, loaded.model, opts).run()
 
 
@@ -144,3 +148,32 @@ def test_cart_push_estimates_follow_the_truth(tmp_path, force, moment):
     assert est["resistance_moment_nm"] == pytest.approx(moment, rel=0.08)
     phases = [p["phase"] for p in task["phases"]]
     assert phases == ["sep1-manip", "sep1->dbl-f", "dbl-f-manip", "dbl-f->sep2", "sep2-manip"]
+
+
+@pytest.mark.physics
+def test_a_slipped_hand_is_noticed_and_the_push_resumes_to_the_same_goal(tmp_path):
+    """The left hand's grip is pried open 6 s into the push (``grasp-slip``): the fingers
+    leave the success posture, ``contact-lost``; the robot stops walking, releases, reaches
+    and grasps again (recovery arcs), and the resumed push ends at the objective's goal,
+    checked in the simulator (a resumed push must not add a whole ``move_by`` again)."""
+    import json
+
+    summary = run_push(tmp_path, 7.5, 0.8, faults=SLIP, retry_budget=1)
+    task = summary["tasks"][0]
+    assert not summary["fell"] and not summary["controller_failed"]
+    assert task["success"], task["reason"]
+    outcomes = [(p["phase"], p["outcome"]) for p in task["phases"]]
+    assert outcomes == [("sep1-manip", "done"), ("sep1->dbl-f", "contact"),
+                        ("dbl-f-manip", "contact-lost"), ("dbl-f->sep2", "released"),
+                        ("sep2-manip", "retry"), ("sep1-manip", "done"),
+                        ("sep1->dbl-f", "contact"), ("dbl-f-manip", "done"),
+                        ("dbl-f->sep2", "released"), ("sep2-manip", "done")]
+    events = [json.loads(line) for line in (tmp_path / "run" / "events.jsonl").read_text().splitlines()]
+    slip = next(e for e in events if e["type"] == "fault_injected")
+    lost = next(e for e in events if e["type"] == "contact_lost")
+    assert slip["kind"] == "grasp-slip" and slip["was_holding"] == "cart"
+    assert lost["hand"] == "left_hand" and 0.0 < lost["t"] - slip["t"] < 1.0
+    assert task["objective_truth"]["met"], task["objective_truth"]
+    est = task["estimates"]
+    assert est["resistance_force_n"] == pytest.approx(7.5, rel=0.06)
+    assert est["resistance_moment_nm"] == pytest.approx(0.8, rel=0.08)
