@@ -85,6 +85,8 @@ ARRIVE_TOL_M = 0.02
 ARRIVE_TOL_RAD = math.radians(2.0)
 """The carry walk has arrived when the stance is this close (m, rad)."""
 MAX_WALK_LEGS = 16
+MAX_REACH_CORRECTION_M = 0.06
+"""Largest shift (m) of the held object towards the kind's reach as it is lifted."""
 FORWARD_WALK = True
 """Carry walks longer than ``SIDESTEP_MAX_M`` face the way to go and walk forwards,
 turning in place before and after."""
@@ -226,6 +228,15 @@ def shifted_up(targets: dict[str, np.ndarray], dz: float) -> dict[str, np.ndarra
     for h, T in targets.items():
         X = T.copy()
         X[2, 3] += dz
+        out[h] = X
+    return out
+
+
+def shifted_forward(targets: dict[str, np.ndarray], shift: np.ndarray) -> dict[str, np.ndarray]:
+    out = {}
+    for h, T in targets.items():
+        X = T.copy()
+        X[:3, 3] += shift
         out[h] = X
     return out
 
@@ -397,9 +408,33 @@ class Carry(_LiftPhase):
         belief = ctx.beliefs[ctx.object_name]
         support_z = ctx.memory["lifted_from"].z if "lifted_from" in ctx.memory else belief.z
         self.carry_z_gain = max(support_z, self.goal.z) + CLEARANCE_M - belief.z
-        self.motion.move(ctx, shifted_up(world_hand_targets(ctx, self.hands),
-                                         max(self.carry_z_gain, 0.0)), speed_mps=0.05)
+        lifted = shifted_up(world_hand_targets(ctx, self.hands), max(self.carry_z_gain, 0.0))
+        self.motion.move(ctx, shifted_forward(lifted, self._reach_correction(ctx)), speed_mps=0.05)
         self._stage(ctx, "lift")
+
+    def _reach_correction(self, ctx) -> np.ndarray:
+        """World shift (3,) that brings the held object to the kind's reach in front of the
+        mid-feet point as it is lifted clear.
+
+        The stance was planned for the object at ``reach_for`` ahead; the touch along the
+        bars found it where the odometry misplaced the robot (4 cm closer, measured). The
+        carry stance keeps the held offset (:func:`held_stance`): holding the object at the
+        planned reach keeps the robot as far from the place's support as planned (4 cm
+        closer, the released hands came down on the cart's deck edge and shoved the cart).
+        """
+        from csgc.strategies import motion
+
+        reach = getattr(self.kind, "reach_for", None)
+        if reach is None:
+            return np.zeros(3)
+        x, y, yaw = motion.mid_feet_pose(ctx)
+        b = ctx.beliefs[ctx.object_name]
+        grasps = self.kind.grasp_frames(ctx.object, b, self.hands)
+        mid = np.mean([T[:3, 3] for T in grasps.values()], axis=0)
+        ahead = math.cos(yaw) * (mid[0] - x) + math.sin(yaw) * (mid[1] - y)
+        shift = max(-MAX_REACH_CORRECTION_M, min(MAX_REACH_CORRECTION_M, reach(ctx.object) - ahead))
+        ctx.emit(ctx.t, "carry_reach", task=ctx.task.name, held_ahead_m=ahead, shift_m=shift)
+        return np.array([shift * math.cos(yaw), shift * math.sin(yaw), 0.0])
 
     def _stage(self, ctx, stage: str) -> None:
         self.stage, self.t_stage = stage, ctx.t

@@ -66,3 +66,28 @@ def test_lifted_by_two_hands_it_weighs_m_g():
     # palm frames are level here, so their z is world z: the basket pulls down with m g
     assert total[2] == pytest.approx(-7.7 * G, rel=0.01)
     assert np.linalg.norm(total[:2]) < 0.5
+
+
+def test_the_robot_side_touch_geometry_matches_the_built_notch_and_fingers():
+    """The basket's grasp searches along the bar for the notch's end (strategies): its
+    constants are the built notch (half its width) and the hrp2box lower jaw's fingers."""
+    import importlib.util
+    import sys
+    from pathlib import Path
+
+    from csgc.sim.objects.basket import BasketParams
+    from csgc.strategies.kinds.basket import BasketBehaviour
+
+    params = BasketParams(xyz=(0.0, 0.0, 0.0), yaw_deg=0.0, mass_kg=1.0, com_m=(0.0, 0.0, 0.1))
+    assert BasketBehaviour.NOTCH_HALF_WIDTH_M == pytest.approx(params.handle_length_m / 2)
+    tool = Path(__file__).resolve().parents[2] / "tools" / "build_hrp2box_urdf.py"
+    spec = importlib.util.spec_from_file_location("build_hrp2box_urdf", tool)
+    urdf = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = urdf  # (its dataclasses look their module up)
+    try:
+        spec.loader.exec_module(urdf)
+    finally:
+        sys.modules.pop(spec.name, None)
+    assert BasketBehaviour.FINGER_HALF_SPAN_M == pytest.approx(urdf.FINGER_PAIR_Y + urdf.FINGER_RADIUS)
+    # the search covers the touch whichever side of the centre the odometry put the hands
+    assert BasketBehaviour.bar_search_m > 2 * BasketBehaviour.bar_touch_m
