@@ -6,11 +6,15 @@
 #
 # Status (seed 0): the push tips the shelf, the detector fires at 0.9 deg, the hands
 # let go without shoving it (it stands upright), the robot retreats, switches to the
-# pivot, re-grasps and pivots step after step (8 deg each); between steps it re-places
-# its feet while holding the shelf, and that walk drags the shelf (its true pose slid
-# metres while the robot's belief stayed put: odometry assumes no foot slip), so the
-# goal below (~31 pivot steps away) is not reached; the run ends in a whole-body COM
-# failure at ~131 s. tests/scenarios/test_shelf_move.py checks the part that works.
+# pivot, re-grasps and pivots step after step (8 deg each). The goal below is not
+# reached: (1) it is ~31 pivot steps away; (2) between steps the robot re-places its
+# feet while holding the shelf, and in that walk its feet slip (true base moved 14 cm
+# in one step, later over 1 m, while odometry stood still), dragging the shelf; the
+# run ends in a whole-body COM failure after 3-9 steps (70-131 s); (3) when pivoting
+# starts, the robot's belief of the shelf (odometry frame) is already 21 cm / 13 deg
+# off the truth after the turning push walk, more than the tolerance.
+# tests/scenarios/test_shelf_move.py checks the part that works.
+
 csgc: 1
 robot: hrp2box
 
