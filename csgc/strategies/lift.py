@@ -15,8 +15,9 @@ z up; forces are the hands' forces ON the object, from the wrist F/T sensors):
 - ``dbl-f1->co`` (:class:`Rise`): the hand targets rise at ``RISE_SPEED_M_S``; the
   lifting force grows while the support still carries the object and saturates at its
   weight when it leaves the support: ``rising``.
-- ``co-manip`` (:class:`Carry`): lift clear, hold level then tilted about the line
-  through the hands (the tilt makes the vertical COM observable), estimate mass and COM
+- ``co-manip`` (:class:`Carry`): lift clear (and to the kind's planned reach ahead of the
+  feet), hold level then tilted about the line through the hands (the tilt makes the
+  vertical COM observable), estimate mass and COM
   (published as ``mass_kg``, ``com_m`` in the object's frame), put them in the
   whole-body model, walk with the hands riding on the walking frame to the stance that
   puts the object, where the hands hold it, on the objective's place pose: in legs of at

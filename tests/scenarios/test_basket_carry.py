@@ -191,6 +191,8 @@ def test_lift_carry_and_put_on_the_cart(tmp_path):
     x, y, z, _ = truth["pose_xyz_yaw"]
     assert z == pytest.approx(0.8, abs=0.01)
     assert abs(y - (-1.0)) < 0.35  # within the deck's 0.8 m length along world y
+    assert x + truth["com_m"][0] > 0.8 + 0.02  # its COM well inside the deck's near edge
+    assert task["objective_truth"]["met"], task["objective_truth"]
 
 
 @pytest.mark.physics
