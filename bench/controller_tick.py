@@ -10,9 +10,10 @@ tick's and the loop's CPU time (thread time) are printed too: on a shared machin
 wall time includes waiting for a core.
 
 A second run of the same walk times the parts of one loop period outside the controller
-(median wall and CPU time per period): the physics substeps (``mj_step``), the sensor
-reading (``read_sensors``) and the truth-based evaluation (``ClosedLoop._evaluate_zmp``),
-so the whole-loop figure can be read as the sum of its parts. That run is instrumented
+(median wall and CPU time, and mean CPU time, per period): the physics substeps
+(``mj_step``), the sensor reading (``read_sensors``) and the truth-based evaluation
+(``ClosedLoop._evaluate_zmp``); with the tick's mean CPU time they explain the loop's CPU
+time per period (``rest_cpu_mean_ms``: the remainder: servo targets, recording...). That run is instrumented
 (two clock reads per part), so its loop real-time factor is not reported.
 """
 
@@ -98,6 +99,7 @@ def main(argv: list[str] | None = None) -> int:
         "p99_over_period": float(np.percentile(ticks, 99) / args.control_dt),
         "tick_cpu_median_ms": _ms(np.median(cpu)),
         "tick_cpu_p99_ms": _ms(np.percentile(cpu, 99)),
+        "tick_cpu_mean_ms": _ms(np.mean(cpu)),
         "loop_rtf": float(rec.sim_time_s / rec.wall_time_s),
         "loop_period_ms": _ms(rec.wall_time_s / max(len(rec.t), 1)),
         # the same from the loop's CPU time: what the loop would reach on a core of its own
@@ -127,6 +129,11 @@ def main(argv: list[str] | None = None) -> int:
     for name, (wall, cpu_) in parts.items():
         out[f"{name}_median_ms"] = _ms(np.median(wall)) if wall else float("nan")
         out[f"{name}_cpu_median_ms"] = _ms(np.median(cpu_)) if cpu_ else float("nan")
+        out[f"{name}_cpu_mean_ms"] = _ms(np.mean(cpu_)) if cpu_ else float("nan")
+    # what the loop's CPU time per period leaves after the controller and the parts
+    # (means, so they add up): writing the servo targets, recording, the fall check
+    out["rest_cpu_mean_ms"] = out["loop_period_cpu_ms"] - out["tick_cpu_mean_ms"] - sum(
+        out[f"{name}_cpu_mean_ms"] for name in parts)
     out["parts_ticks"] = n
     if args.json:
         print(json.dumps(out))

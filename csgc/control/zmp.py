@@ -200,21 +200,22 @@ def convex_hull_ccw(points_xy: np.ndarray) -> np.ndarray:
     pts = sorted(set(map(tuple, np.round(np.asarray(points_xy, dtype=float), 12).tolist())))
     if len(pts) <= 2:
         return np.array(pts)
-
-    def cross(o, a, b):
-        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-
-    lower: list = []
-    for p in pts:
-        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
-            lower.pop()
-        lower.append(p)
-    upper: list = []
-    for p in reversed(pts):
-        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0:
-            upper.pop()
-        upper.append(p)
+    lower, upper = _half_hull(pts), _half_hull(reversed(pts))
     return np.array(lower[:-1] + upper[:-1])
+
+
+def _half_hull(points) -> list:
+    """One chain of the monotone-chain hull: keeps only left turns (cross product > 0)."""
+    hull: list = []
+    for p in points:
+        px, py = p
+        while len(hull) >= 2:
+            (ox, oy), (ax, ay) = hull[-2], hull[-1]
+            if (ax - ox) * (py - oy) - (ay - oy) * (px - ox) > 0:
+                break
+            hull.pop()
+        hull.append(p)
+    return hull
 
 
 def foot_corners_world(T_world_sole: np.ndarray, length_m: float, width_m: float) -> np.ndarray:
