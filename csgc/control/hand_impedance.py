@@ -77,8 +77,9 @@ class HandAdmittance:
         if dt <= 0:
             raise InvalidControllerInput(f"dt must be positive, got {dt}")
         self.dt = float(dt)
-        self._x = np.zeros(3)
-        self._v = np.zeros(3)
+        # displacement and velocity per world axis, Python floats (updated every tick)
+        self._x = [0.0, 0.0, 0.0]
+        self._v = [0.0, 0.0, 0.0]
         self.set_gains(gains or ImpedanceGains())
 
     @property
@@ -103,21 +104,21 @@ class HandAdmittance:
             if k == 0.0:  # pure damper: choose a damping as if K = 100 N/m
                 d = 2.0 * gains.damping_ratio * np.sqrt(100.0 * m)
             self._ad[i], self._bd[i] = _zoh_msd(k, d, m, self.dt)
-        self._x[self._rigid] = 0.0
-        self._v[self._rigid] = 0.0
+        self._x = [0.0 if r else x for r, x in zip(self._rigid, self._x)]
+        self._v = [0.0 if r else v for r, v in zip(self._rigid, self._v)]
         # per axis (rigid, x <- a00 x + a01 v + b0 e, v <- a10 x + a11 v + b1 e) as floats:
         # the tick's update runs on Python floats (numpy costs more on 3-vectors)
         self._axes = [(bool(self._rigid[i]), *self._ad[i].ravel().tolist(), *self._bd[i].tolist())
                       for i in range(3)]
 
     def reset(self) -> None:
-        self._x[:] = 0.0
-        self._v[:] = 0.0
+        self._x = [0.0, 0.0, 0.0]
+        self._v = [0.0, 0.0, 0.0]
 
     @property
     def displacement(self) -> np.ndarray:
         """Current hand position modification (m, world), shape (3,)."""
-        return self._x.copy()
+        return np.array(self._x)
 
     def shift(self, delta_world: np.ndarray) -> None:
         """Move the spring's rest point: the displacement becomes ``x - delta``.
@@ -125,8 +126,8 @@ class HandAdmittance:
         Used by the footstep modifier when the walking path absorbs part of the hand
         motion (the hand's absolute target stays where it was).
         """
-        self._x = self._x - np.asarray(delta_world, dtype=float)
-        self._x[self._rigid] = 0.0
+        delta = np.asarray(delta_world, dtype=float).tolist()
+        self._x = [0.0 if r else x - d for r, x, d in zip(self._rigid, self._x, delta)]
 
     def update(self, f_meas_world: np.ndarray, f_ref_world: np.ndarray) -> np.ndarray:
         """Advance one period with the force error; returns the displacement (m, world)."""
@@ -135,7 +136,7 @@ class HandAdmittance:
         lim = self._gains.max_displacement_m
         xs, vs = [], []
         for (rigid, a00, a01, a10, a11, b0, b1), x, v, fm, fr in zip(
-                self._axes, self._x.tolist(), self._v.tolist(), f_meas, f_ref):
+                self._axes, self._x, self._v, f_meas, f_ref):
             if rigid:
                 xs.append(0.0)
                 vs.append(0.0)
@@ -148,5 +149,5 @@ class HandAdmittance:
                 v_new = 0.0
             xs.append(x_new)
             vs.append(v_new)
-        self._x, self._v = np.array(xs), np.array(vs)
-        return self._x.copy()
+        self._x, self._v = xs, vs
+        return np.array(xs)
