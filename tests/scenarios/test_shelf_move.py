@@ -218,9 +218,10 @@ ONE_STEP_GOAL = pose_after_turn((1.0, 0.0, 0.0), bottom_corners(MODEL)[0], math.
 
 
 KNOWN_WHOLE_BODY_FAILURE = (
-    "known failure, not run: the whole-body solve lost the COM (> 3 cm) in the retreat "
-    "after a pivot step with a 22 kg shelf (measured before the release/retreat fixes of "
-    "f9d7292; not re-measured)")
+    "known failure, not run: with a 22 kg shelf the step itself works (true yaw +7.3 deg "
+    "for a planned 8), but in the release after it the opened hands drag the shelf as "
+    "they back off (true yaw 7.7 -> 24 deg, 8 cm back) and the whole-body solve loses "
+    "the COM (> 3 cm) at 24.9 s (measured after f9d7292)")
 
 
 @pytest.mark.physics
