@@ -27,38 +27,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from csgc.control.smallmath import mat3_mul, rodrigues_rows
 from csgc.control.zmp import GRAVITY
 
 
 def rotation_from_vector(r: np.ndarray) -> np.ndarray:
     """Rodrigues: the rotation matrix of rotation vector ``r`` (rad)."""
-    return np.array(_rodrigues_rows(*np.asarray(r, dtype=float).tolist()))
-
-
-def _rodrigues_rows(rx: float, ry: float, rz: float) -> tuple:
-    """Rows of the rotation matrix of rotation vector (rx, ry, rz), as Python floats."""
-    th = (rx * rx + ry * ry + rz * rz) ** 0.5
-    if th < 1e-12:
-        return ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
-    kx, ky, kz = rx / th, ry / th, rz / th
-    s, c = math.sin(th), math.cos(th)
-    v = 1.0 - c
-    return (
-        (c + kx * kx * v, kx * ky * v - kz * s, kx * kz * v + ky * s),
-        (ky * kx * v + kz * s, c + ky * ky * v, ky * kz * v - kx * s),
-        (kz * kx * v - ky * s, kz * ky * v + kx * s, c + kz * kz * v),
-    )
-
-
-def _mat3_mul(A, B) -> tuple:
-    """Product of two 3x3 matrices given as rows of Python floats (rows out)."""
-    (a, b, c), (d, e, f), (g, h, i) = A
-    (p, q, r), (s, t, u), (v, w, x) = B
-    return (
-        (a * p + b * s + c * v, a * q + b * t + c * w, a * r + b * u + c * x),
-        (d * p + e * s + f * v, d * q + e * t + f * w, d * r + e * u + f * x),
-        (g * p + h * s + i * v, g * q + h * t + i * w, g * r + h * u + i * x),
-    )
+    return np.array(rodrigues_rows(*np.asarray(r, dtype=float).tolist()))
 
 
 class TiltDamper:
@@ -102,8 +77,8 @@ class TiltDamper:
         """The sole target turned by ``weight * tilt`` about world x, y (4x4)."""
         T = np.array(T_world_sole, dtype=float)
         # on Python floats: this runs for each sole every tick (numpy costs more on 3x3)
-        tilt = _rodrigues_rows(weight * tilt_xy[0], weight * tilt_xy[1], 0.0)
-        T[:3, :3] = _mat3_mul(tilt, T[:3, :3].tolist())
+        tilt = rodrigues_rows(weight * tilt_xy[0], weight * tilt_xy[1], 0.0)
+        T[:3, :3] = mat3_mul(tilt, T[:3, :3].tolist())
         return T
 
 

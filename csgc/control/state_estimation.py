@@ -21,25 +21,18 @@ from dataclasses import dataclass
 import numpy as np
 import placo
 
+from csgc.control.smallmath import mat3_mul, quat_wxyz_rows, quat_xyzw_of_rows, rot_z_rows
 
 # The helpers below run several times per control tick on 3x3 matrices: they work on
-# Python floats (math) and fill preallocated arrays, which is several times faster than
-# numpy's per-call overhead on arrays this small.
-
+# Python floats (math, :mod:`.smallmath`) and fill preallocated arrays, which is several
+# times faster than numpy's per-call overhead on arrays this small.
 
 _EYE3 = np.eye(3)
 _EYE4 = np.eye(4)
 
 
 def quat_wxyz_to_matrix(q: np.ndarray) -> np.ndarray:
-    w, x, y, z = np.asarray(q, dtype=float).tolist()
-    n = math.sqrt(w * w + x * x + y * y + z * z)
-    w, x, y, z = w / n, x / n, y / n, z / n
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-    ])
+    return np.array(quat_wxyz_rows(*np.asarray(q, dtype=float).tolist()))
 
 
 def yaw_of(R: np.ndarray) -> float:
@@ -88,11 +81,13 @@ class KinematicStateEstimator:
         self.trunk_frame = trunk_frame
         self.foot_frames = dict(foot_frames)
         self.frame_names = tuple(dict.fromkeys((*foot_frames.values(), *extra_frames)))
+        self._frame_index = {name: i for i, name in enumerate(self.frame_names)}
         self._q_idx = np.array([self.robot.get_joint_offset(j) for j in self.joint_names])
         self.robot.update_kinematics()
         T_trunk_imu = np.linalg.inv(self.robot.get_T_world_frame(trunk_frame)) @ \
             self.robot.get_T_world_frame(imu_frame)
         self.R_imu_trunk = T_trunk_imu[:3, :3].T
+        self._R_imu_trunk_rows = self.R_imu_trunk.tolist()
         self.yaw_offset = 0.0  # controller world heading minus the IMU's heading (rad)
 
     def update(self, q_joints: np.ndarray, imu_quat_wxyz: np.ndarray, yaw_ref: float | None,
@@ -111,18 +106,19 @@ class KinematicStateEstimator:
         r = self.robot
         q = r.state.q  # one copy out of PlaCo, one copy back in
         q[self._q_idx] = q_joints
-        R_imu = quat_wxyz_to_matrix(imu_quat_wxyz) @ self.R_imu_trunk
+        # the trunk's orientation on rows of floats (3x3 numpy products cost more)
+        R_imu = mat3_mul(quat_wxyz_rows(*np.asarray(imu_quat_wxyz, dtype=float).tolist()),
+                         self._R_imu_trunk_rows)
         if yaw_ref is None:
-            R_world_trunk = rot_z(self.yaw_offset) @ R_imu
-        else:
-            R_world_trunk = replace_yaw(R_imu, yaw_ref)
+            R_world_trunk = mat3_mul(rot_z_rows(self.yaw_offset), R_imu)
+        else:  # replace_yaw(R_imu, yaw_ref)
+            R_world_trunk = mat3_mul(rot_z_rows(yaw_ref - math.atan2(R_imu[1][0], R_imu[0][0])), R_imu)
         q[:3] = 0.0
-        q[3:7] = _matrix_to_quat_xyzw(R_world_trunk)
+        q[3:7] = quat_xyzw_of_rows(R_world_trunk)
         r.state.q = q
         r.update_kinematics()
-        frames = {}
-        for name in self.frame_names:
-            frames[name] = r.get_T_world_frame(name)  # a fresh 4x4 array each
+        # all published frames in one (n, 4, 4) array: the odometry shift is one operation
+        poses = np.array([r.get_T_world_frame(name) for name in self.frame_names])
         # leg odometry: translate so the weighted feet sit on their anchors
         sides = [s for s in foot_anchors if foot_weights.get(s, 0.0) > 0.0] or list(foot_anchors)
         side_weights = [max(foot_weights.get(s, 1.0), 1e-9) for s in sides]
@@ -131,15 +127,13 @@ class KinematicStateEstimator:
         for s, weight in zip(sides, side_weights):
             wi = weight / total
             ax, ay, az = np.asarray(foot_anchors[s], dtype=float).tolist()
-            (_, _, _, fx), (_, _, _, fy), (_, _, _, fz), _ = frames[self.foot_frames[s]].tolist()
+            fx, fy, fz = poses[self._frame_index[self.foot_frames[s]], :3, 3].tolist()
             sx += wi * (ax - fx)
             sy += wi * (ay - fy)
             sz += wi * (az - fz)
-        for Tf in frames.values():  # element-wise: cheaper than a slice op on 3 numbers
-            Tf[0, 3] += sx
-            Tf[1, 3] += sy
-            Tf[2, 3] += sz
         shift = np.array([sx, sy, sz])
+        poses[:, :3, 3] += shift
+        frames = dict(zip(self.frame_names, poses))  # name -> its 4x4 (a view)
         T = _EYE4.copy()
         T[:3, :3] = R_world_trunk
         T[:3, 3] = shift
@@ -147,19 +141,4 @@ class KinematicStateEstimator:
 
 
 def _matrix_to_quat_xyzw(R: np.ndarray) -> np.ndarray:
-    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R.tolist()
-    tr = r00 + r11 + r22
-    if tr > 0:
-        s = math.sqrt(tr + 1.0) * 2
-        w, x, y, z = 0.25 * s, (r21 - r12) / s, (r02 - r20) / s, (r10 - r01) / s
-    elif r00 > r11 and r00 > r22:
-        s = math.sqrt(1.0 + r00 - r11 - r22) * 2
-        w, x, y, z = (r21 - r12) / s, 0.25 * s, (r01 + r10) / s, (r02 + r20) / s
-    elif r11 > r22:
-        s = math.sqrt(1.0 + r11 - r00 - r22) * 2
-        w, x, y, z = (r02 - r20) / s, (r01 + r10) / s, 0.25 * s, (r12 + r21) / s
-    else:
-        s = math.sqrt(1.0 + r22 - r00 - r11) * 2
-        w, x, y, z = (r10 - r01) / s, (r02 + r20) / s, (r12 + r21) / s, 0.25 * s
-    n = math.sqrt(x * x + y * y + z * z + w * w)
-    return np.array([x / n, y / n, z / n, w / n])
+    return np.array(quat_xyzw_of_rows(np.asarray(R, dtype=float).tolist()))
