@@ -29,12 +29,22 @@ objects:
     deck_height_m: 0.75
     sim: {mass_kg: 12.0, resistance_force_n: 7.5, resistance_moment_nm: 0.8}
 
+  # The basket waits on a stand (a heavy cart used as a table, deck at 0.8 m), as in
+  # basket-carry.yaml: hrp2box keeps its trunk upright and reaches handles between about
+  # 0.85 and 1.05 m; a basket on the floor is out of its reach.
   basket:
     kind: basket
-    pose: {xyz: [2.5, -1.5, 0.0], yaw_deg: 90}
-    size_m: [0.4, 0.4, 0.25]
-    handles: {spacing_m: 0.45, height_m: 0.25}
+    pose: {xyz: [2.5, -1.5, 0.80], yaw_deg: -90}
+    size_m: [0.3, 0.3, 0.25]
+    handles: {spacing_m: 0.35, height_m: 0.25}
     sim: {mass_kg: 7.7, com_m: [0.03, 0.01, 0.10]}
+
+  stand:
+    kind: cart
+    pose: {xyz: [2.5, -1.73, 0.0], yaw_deg: 180}
+    size_m: [0.8, 0.5, 0.80]
+    deck_height_m: 0.80
+    sim: {mass_kg: 30.0, resistance_force_n: 30.0, resistance_moment_nm: 10.0}
 
   shelf:
     kind: shelf
@@ -72,7 +82,7 @@ tasks:
     primitives:
       - {type: lift-up, arms: dual}
     objective:
-      place_on: {object: cart, offset_xyz: [0.0, 0.0, 0.0]}
+      place_on: {object: cart, offset_xyz: [0.0, -0.05, 0.0], yaw_deg: 90}
       speed_mps: 0.1
       time_limit_s: 120
 

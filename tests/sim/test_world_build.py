@@ -82,7 +82,7 @@ def test_truth_follows_the_task_file_and_geometry_follows_the_object_model():
     left = d.site_xpos[m.site("basket/handle_left").id]
     right = d.site_xpos[m.site("basket/handle_right").id]
     assert np.linalg.norm(left - right) == pytest.approx(basket.handles.spacing_m)
-    assert left[2] == pytest.approx(basket.handles.height_m, abs=1e-3)
+    assert left[2] == pytest.approx(basket.pose.xyz[2] + basket.handles.height_m, abs=1e-3)
 
 
 def test_every_bundled_task_file_builds():

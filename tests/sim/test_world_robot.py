@@ -56,7 +56,7 @@ def test_robot_stands_in_the_paper_room(paper_world):
     feet = frame.wrench["left_foot"][2] + frame.wrench["right_foot"][2]
     assert feet == pytest.approx(weight, rel=0.03)
     assert world.data.xpos[world.robot.root_body_id][2] > 0.75
-    assert set(world.truth()) == {"cart", "basket", "shelf", "door"}
+    assert set(world.truth()) == {"cart", "basket", "shelf", "door", "stand"}
     # the door sits in the +x wall of the room
     names = [world.model.geom(i).name for i in range(world.model.ngeom)]
     assert sum(n.startswith("wall_east") for n in names) == 3

@@ -70,7 +70,7 @@ def test_known_model_never_contains_ground_truth():
 def test_paper_experiment_is_sec_vi():
     loaded = load_task_file(ROOT / "tasks" / "paper-experiment.yaml")
     model = loaded.model
-    assert sorted(model.objects) == ["basket", "cart", "door", "shelf"]
+    assert sorted(model.objects) == ["basket", "cart", "door", "shelf", "stand"]
     summary = [(t.name, t.object, [(p.type, p.arms, p.hand) for p in t.ordered_primitives()],
                 t.objective.kind) for t in model.tasks]
     assert summary == [
