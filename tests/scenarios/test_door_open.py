@@ -17,6 +17,7 @@ door's resistance.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -91,7 +92,7 @@ RUNS = {"fault": {"friction": 1.0, "damping": 2.0, "faults": FAULT},
         "stiff": {"friction": 3.0, "damping": 6.0, "faults": ""}}
 
 
-def run_door(tmp_path, friction: float, damping: float, faults: str) -> tuple[dict, list]:
+def run_door(tmp_path, friction: float, damping: float, faults: str) -> tuple[dict, list, Path]:
     import json
 
     from csgc.compiler import CompileContext, compile_loaded, load_checked
@@ -106,7 +107,7 @@ def run_door(tmp_path, friction: float, damping: float, faults: str) -> tuple[di
     opts = RunOptions(out_dir=tmp_path / "run", seed=0, limits=ExecutorLimits(retry_budget=1))
     summary = Runner(plan, loaded.model, opts).run()
     events = [json.loads(line) for line in (tmp_path / "run" / "events.jsonl").read_text().splitlines()]
-    return summary, events
+    return summary, events, tmp_path / "run"
 
 
 @pytest.fixture(scope="module")
@@ -114,20 +115,26 @@ def door_runs(tmp_path_factory):
     return {name: run_door(tmp_path_factory.mktemp(name), **kw) for name, kw in RUNS.items()}
 
 
-def _check_opened(summary: dict) -> dict:
+def _check_opened(summary: dict, events: list, run_dir: Path) -> dict:
     task = summary["tasks"][0]
     assert not summary["fell"]
     assert task["success"], task["reason"]
     est, truth = task["estimates"], task["truth"]
-    assert abs(truth["hinge_deg"] - 30.0) <= 5.0  # the objective, in the simulator
-    assert est["hinge_deg"] == pytest.approx(truth["hinge_deg"], abs=3.5)
+    assert abs(truth["hinge_deg"] - 30.0) <= 5.0  # the objective, in the simulator, at the end
+    # The estimate against the truth at the instant it was made (``door_opened``): after
+    # it the hand opens and backs off and the leaf moves on by up to ~3 deg, which only
+    # the objective check above can judge.
+    t_est = next(e["t"] for e in reversed(events) if e["type"] == "door_opened")
+    series = np.load(run_dir / "timeseries.npz")["truth/door/hinge_deg"]
+    truth_then = float(np.interp(t_est, series[:, 0], series[:, 1]))
+    assert est["hinge_deg"] == pytest.approx(truth_then, abs=2.0)
     return task
 
 
 @pytest.mark.physics
 def test_failed_grasp_is_released_regrasped_and_the_door_opened(door_runs):
-    summary, events = door_runs["fault"]
-    task = _check_opened(summary)
+    summary, events, run_dir = door_runs["fault"]
+    task = _check_opened(summary, events, run_dir)
     outcomes = [(p["phase"], p["outcome"]) for p in task["phases"]]
     assert outcomes[:4] == [("sep1-manip", "done"), ("sep1->dbl-f", "grasp-failed"),
                             ("dbl-f->sep2", "released"), ("sep2-manip", "retry")]
@@ -142,7 +149,7 @@ def test_failed_grasp_is_released_regrasped_and_the_door_opened(door_runs):
 
 @pytest.mark.physics
 def test_a_stiffer_door_is_opened_with_more_force(door_runs):
-    stiff = _check_opened(door_runs["stiff"][0])
+    stiff = _check_opened(*door_runs["stiff"])
     light = door_runs["fault"][0]["tasks"][0]
     assert stiff["truth"]["hinge_friction_nm"] == pytest.approx(3.0)  # the truth is the file's
     # The hinge friction alone needs f / r = 1.2 N (light) and 3.6 N (stiff) at the knob.
