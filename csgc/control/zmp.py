@@ -23,6 +23,23 @@ import numpy as np
 GRAVITY = 9.81
 
 
+def _ground_moments(wrench: np.ndarray, T_world_sensor: np.ndarray,
+                    ground_z: float) -> tuple[float, float, float, float, float]:
+    """(fx, fy, fz, mx, my) of one sensor's wrench in the world: force (N) and moments
+    about the world point (0, 0, ``ground_z``) (N m), on Python floats (numpy's per-call
+    cost dominates on 3-vectors; this runs every tick)."""
+    (r00, r01, r02, px), (r10, r11, r12, py), (r20, r21, r22, pz) = \
+        np.asarray(T_world_sensor, dtype=float)[:3].tolist()
+    wfx, wfy, wfz, wtx, wty, wtz = np.asarray(wrench, dtype=float)[:6].tolist()
+    pz -= ground_z
+    fx = r00 * wfx + r01 * wfy + r02 * wfz
+    fy = r10 * wfx + r11 * wfy + r12 * wfz
+    fz = r20 * wfx + r21 * wfy + r22 * wfz
+    tx = r00 * wtx + r01 * wty + r02 * wtz
+    ty = r10 * wtx + r11 * wty + r12 * wtz
+    return fx, fy, fz, py * fz - pz * fy + tx, pz * fx - px * fz + ty
+
+
 def zmp_from_foot_wrenches(
     wrenches: Sequence[np.ndarray],
     T_world_sensors: Sequence[np.ndarray],
@@ -45,19 +62,10 @@ def zmp_from_foot_wrenches(
     mx = 0.0  # moments about the world point (0, 0, ground_z)
     my = 0.0
     for w, T in zip(wrenches, T_world_sensors):
-        # Python floats: numpy's per-call cost dominates on 3-vectors
-        (r00, r01, r02, px), (r10, r11, r12, py), (r20, r21, r22, pz) = \
-            np.asarray(T, dtype=float)[:3].tolist()
-        wfx, wfy, wfz, wtx, wty, wtz = np.asarray(w, dtype=float)[:6].tolist()
-        pz -= ground_z
-        fx = r00 * wfx + r01 * wfy + r02 * wfz
-        fy = r10 * wfx + r11 * wfy + r12 * wfz
-        fz = r20 * wfx + r21 * wfy + r22 * wfz
-        tx = r00 * wtx + r01 * wty + r02 * wtz
-        ty = r10 * wtx + r11 * wty + r12 * wtz
+        _, _, fz, mx_i, my_i = _ground_moments(w, T, ground_z)
         fz_tot += fz
-        mx += py * fz - pz * fy + tx
-        my += pz * fx - px * fz + ty
+        mx += mx_i
+        my += my_i
     if fz_tot < min_normal_force_n:
         return None, fz_tot
     return np.array([-my / fz_tot, mx / fz_tot]), fz_tot
@@ -68,20 +76,9 @@ def foot_pressure_centre(wrench: np.ndarray, T_world_sensor: np.ndarray,
     """(x, y, fz) of one foot: its centre of pressure on the ground plane (m, world) and
     vertical force (N); x, y are NaN when fz <= 0. The ZMP of several feet is the
     fz-weighted mean of their centres of pressure (same plane)."""
-    # Python floats: numpy's per-call cost dominates on 3-vectors (this runs every tick)
-    (r00, r01, r02, px), (r10, r11, r12, py), (r20, r21, r22, pz) = \
-        np.asarray(T_world_sensor, dtype=float)[:3].tolist()
-    wfx, wfy, wfz, wtx, wty, wtz = np.asarray(wrench, dtype=float)[:6].tolist()
-    pz -= ground_z
-    fx = r00 * wfx + r01 * wfy + r02 * wfz
-    fy = r10 * wfx + r11 * wfy + r12 * wfz
-    fz = r20 * wfx + r21 * wfy + r22 * wfz
+    _, _, fz, mx, my = _ground_moments(wrench, T_world_sensor, ground_z)
     if fz <= 0.0:
         return float("nan"), float("nan"), fz
-    tx = r00 * wtx + r01 * wty + r02 * wtz
-    ty = r10 * wtx + r11 * wty + r12 * wtz
-    mx = py * fz - pz * fy + tx
-    my = pz * fx - px * fz + ty
     return -my / fz, mx / fz, fz
 
 
