@@ -51,7 +51,7 @@ def objective_check(objective: Any, truth_start: dict, truth_end: dict,
         ang_err = abs(_wrap_deg(p1[3] - (support[3] + objective.place_on.yaw_deg)))
         lifted = float(p1[2]) > 0.05  # not on the floor: resting on something
         out.update(position_error_m=pos_err, angle_error_deg=ang_err, resting_above_floor=lifted,
-                   tilt_deg=truth_end.get("tilt_deg"), met=lifted and pos_err <= max(tol_m, 0.1))
+                   tilt_deg=truth_end.get("tilt_deg"), met=lifted and pos_err <= tol_m)
         return out
     if kind == "pose":
         target = np.array(objective.pose.xyz[:2])

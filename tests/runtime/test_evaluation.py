@@ -41,3 +41,7 @@ def test_place_on_needs_the_object_off_the_floor_near_the_target():
     floor = objective_check(_obj(place_on={"object": "cart"}), {},
                             {"pose_xyz_yaw": [1.0, -1.0, 0.0, 90.0]}, {"cart": cart})
     assert not floor["met"]
+    # the task's own tolerance decides (default 3 cm): 5 cm off the place is not met
+    off = objective_check(_obj(place_on={"object": "cart", "offset_xyz": [0.0, 0.2, 0.0]}),
+                          {}, {"pose_xyz_yaw": [0.8, -0.95, 0.8, 90.0]}, {"cart": cart})
+    assert off["position_error_m"] == pytest.approx(0.05) and not off["met"]
