@@ -18,13 +18,16 @@ files declare:
       the hand closes (or presses) and the grasp is classified by the nearest reference
       hand posture (Fig. 9 (gamma)/(delta)) or by the OR contact force. No other phase
       establishes OR contact, so no other phase can see a failed grasp.
-    * ``contact-lost`` on every *steady* phase whose state has OR contact all-on
-      (``dbl-f``, ``dbl-l``, ``dbl-p``, ``co`` steady phases): during those phases the
-      planned contact is all-on, so observing some-off means the object is in the
-      ``err`` state of Fig. 2. ``err`` is never a planned phase; it is this outcome.
-      Steady ``sep`` phases have OR all-off and cannot lose a contact; transitions are
-      short, contact-changing phases whose Transition Condition watches the change
-      itself, so the steady phase after them reports the loss.
+    * ``contact-lost`` on every phase whose planned OR contact is all-on throughout:
+      the steady ``dbl-f``, ``dbl-l``, ``dbl-p`` and ``co`` phases, and the transitions
+      between two such states (``dbl-f1->co`` rising, ``co->dbl-f2`` landing,
+      ``dbl-f1->dbl-p1``...): the hands hold the object all along, so observing
+      some-off means the object is in the ``err`` state of Fig. 2. ``err`` is never a
+      planned phase; it is this outcome. (A rise takes seconds of growing lifting
+      force: a grip that slips meanwhile must not wait for a rise that never comes.)
+      ``sep`` phases have OR all-off and cannot lose a contact; a transition that
+      makes or breaks the OR contact (``sep1->X``, ``X->sep2``) watches that change
+      itself (``grasp-failed`` is the first one's error).
     * detectors declared with ``recovery: retry`` in the primitive file.
 
     Each of these arcs goes to the primitive's release phase (its last transition, into
@@ -232,7 +235,8 @@ def _transition_outcome(source: StateLabel, target: StateLabel) -> str:
 def _add_recovery_arcs(g: nx.MultiDiGraph, p: _PlacedPrimitive) -> None:
     _add_arc(g, p.names[p.chain[1].name], p.release, outcomes.GRASP_FAILED, RECOVERY)
     for c in p.chain:
-        if c.kind == "steady" and c.labels[0].state.or_contact is ORContact.ALL_ON:
+        if all(label.state.or_contact is ORContact.ALL_ON for label in c.labels) \
+                and p.names[c.name] != p.release:
             _add_arc(g, p.names[c.name], p.release, outcomes.CONTACT_LOST, RECOVERY)
     for detector in p.primitive.detectors:
         if detector.recovery == "retry":

@@ -107,7 +107,9 @@ def test_lift_up_chain_outcomes_and_recovery(library):
     expected_recovery = {
         ("sep1->dbl-f1", "grasp-failed", "dbl-f2->sep2"),
         ("dbl-f1-manip", "contact-lost", "dbl-f2->sep2"),
+        ("dbl-f1->co", "contact-lost", "dbl-f2->sep2"),
         ("co-manip", "contact-lost", "dbl-f2->sep2"),
+        ("co->dbl-f2", "contact-lost", "dbl-f2->sep2"),
         ("dbl-f2-manip", "contact-lost", "dbl-f2->sep2"),
         ("sep2-manip", "retry", "sep1-manip"),
     }
@@ -115,12 +117,15 @@ def test_lift_up_chain_outcomes_and_recovery(library):
 
 
 @pytest.mark.parametrize("name", ["push-pull", "lift-up", "tumble", "pivot", "pivot-line"])
-def test_every_all_on_steady_phase_can_recover(library, name):
+def test_every_phase_holding_the_object_can_recover(library, name):
+    """``contact-lost`` exactly on the phases whose planned OR contact is all-on
+    throughout: the steady dbl-*/co phases and the transitions between two of them."""
     g = build_csg("t", [PrimitiveRequest(name, "dual")], library)
     release = library.get(name).release_phase
     for node, attrs in g.nodes(data=True):
         outs = {d["outcome"]: v for _, v, d in g.out_edges(node, data=True)}
-        if attrs["kind"] == "steady" and attrs["role"] is None:
+        holding = bool(attrs["states"]) and not any(s.startswith("sep") for s in attrs["states"])
+        if holding:
             assert outs["contact-lost"] == release, node
         else:
             assert "contact-lost" not in outs, node
