@@ -31,7 +31,8 @@ z up; forces are the hands' forces ON the object, from the wrist F/T sensors):
 
 Every phase keeps ``ctx.beliefs[object]`` on the object as the hands carry it (through
 ``ctx.memory["grasp"]``, the hands' poses in the object frame at the grasp) and returns
-``contact-lost`` if a hand's fingers close past the handle (the grasp slipped off).
+``contact-lost`` if a hand's fingers close past the handle (the grasp slipped off) or
+open back from it (the hand let go), read from the hand encoders.
 """
 
 from __future__ import annotations
@@ -67,6 +68,9 @@ LAND_EXTRA_M = 0.05
 FINGER_SLIP_FRACTION = 0.5
 """A finger that closed this fraction of the way from its grasp angle to the fully
 closed angle has nothing between its jaws any more: the handle left the hand."""
+FINGER_OPEN_FRACTION = 0.5
+"""A finger that opened this fraction of the way from its grasp angle back to the open
+angle no longer holds: the hand let go (or was pried open)."""
 HORIZONTAL_STIFFNESS_N_M = math.inf
 """Hand admittance stiffness along x and y while both hands hold the object (N/m):
 rigid. Two hands welded to one rigid object close a loop through the arms' stiff servos:
@@ -146,12 +150,16 @@ def finger_angles(ctx, hands) -> dict[str, np.ndarray]:
 
 
 def grip_lost(ctx, hands, grasp_fingers: dict[str, np.ndarray]) -> bool:
-    """True if a hand's fingers closed well past their grasp angles (nothing between them)."""
+    """True if a hand's fingers closed well past their grasp angles (nothing between them)
+    or opened well back from them (the hand let go, or was pried open), by the encoders."""
     for h in hands:
         q = np.asarray(ctx.frame.hand_q[h], dtype=float)
         closed = np.asarray(ctx.robot.hands[h].closed, dtype=float)
+        opened = np.asarray(ctx.robot.hands[h].open, dtype=float)
         limit = grasp_fingers[h] + FINGER_SLIP_FRACTION * (closed - grasp_fingers[h])
         if np.any(q > limit):
+            return True
+        if np.any(q < grasp_fingers[h] - FINGER_OPEN_FRACTION * (grasp_fingers[h] - opened)):
             return True
     return False
 

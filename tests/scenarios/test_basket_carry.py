@@ -76,13 +76,17 @@ def test_carry_stance_puts_the_held_basket_on_its_place():
     assert (x + 0.2 * math.cos(yaw), y + 0.2 * math.sin(yaw)) == pytest.approx((0.85, -1.3))
 
 
-def test_grip_is_lost_when_the_fingers_close_on_air():
-    robot = SimpleNamespace(hands={"left_hand": SimpleNamespace(closed=[1.2, 1.2])})
+def test_grip_is_lost_when_the_fingers_close_on_air_or_open():
+    robot = SimpleNamespace(hands={"left_hand": SimpleNamespace(closed=[1.2, 1.2], open=[-0.2, -0.2])})
     grasp = {"left_hand": np.array([0.46, 0.46])}
     ctx = SimpleNamespace(robot=robot, frame=SimpleNamespace(hand_q={"left_hand": [0.50, 0.44]}))
     assert not grip_lost(ctx, ("left_hand",), grasp)
-    ctx.frame.hand_q["left_hand"] = [1.0, 0.46]
+    ctx.frame.hand_q["left_hand"] = [1.0, 0.46]  # closed on air: the handle left
     assert grip_lost(ctx, ("left_hand",), grasp)
+    ctx.frame.hand_q["left_hand"] = [0.46, 0.10]  # one jaw opened half way back: let go
+    assert grip_lost(ctx, ("left_hand",), grasp)
+    ctx.frame.hand_q["left_hand"] = [0.46, 0.20]  # a little looser: still held
+    assert not grip_lost(ctx, ("left_hand",), grasp)
 
 
 # ------------------------------------------------------------------------- physics
@@ -125,14 +129,14 @@ PLACES = {  # support -> (offset in the support's frame, yaw): the basket at x ~
 }
 
 
-def _run(tmp_path: Path, support: str, cart_y: float, overrides=()) -> tuple[dict, dict]:
+def _run(tmp_path: Path, support: str, cart_y: float, overrides=(), faults: str = "") -> tuple[dict, dict]:
     from csgc.compiler import CompileContext, compile_loaded, load_checked
     from csgc.runtime.executor import ExecutorLimits
     from csgc.runtime.runner import Runner, RunOptions
 
     path = tmp_path / f"basket-{support}.yaml"
     offset, yaw = PLACES[support]
-    path.write_text(TASK.format(support=support, cart_y=cart_y, offset=offset, yaw=yaw))
+    path.write_text(TASK.format(support=support, cart_y=cart_y, offset=offset, yaw=yaw) + faults)
     ctx = CompileContext.default()
     loaded = load_checked(path, tuple(overrides), ctx)
     plan = compile_loaded(loaded, ctx)
@@ -202,3 +206,28 @@ def test_mass_estimate_follows_the_true_mass(tmp_path):
     assert task["success"], task["reason"]
     assert task["truth"]["mass_kg"] == pytest.approx(4.0)
     assert abs(task["estimates"]["mass_kg"] - 4.0) < 0.04
+
+
+@pytest.mark.physics
+def test_a_hand_pried_open_while_rising_is_noticed_and_released(tmp_path):
+    """``grasp-slip`` on the left hand 0.5 s into the rise: the hand encoders show the
+    fingers opening back from their grasp angles, ``contact-lost`` from the rising phase
+    (a transition between two held states has its recovery arc), release, and the retreat
+    asks for a retry (the budget here is 0, so the task ends there, failed). The robot
+    never publishes a mass from a one-handed lift (it carried on with 7 % off before)."""
+    import json
+
+    fault = ('faults:\n  - {task: carry-basket, phase: "dbl-f1->co", at_s: 0.5, '
+             'kind: grasp-slip, hand: left}\n')
+    summary, task, _ = _run(tmp_path, "cart", -1.0, faults=fault)
+    assert not summary["fell"] and not summary["controller_failed"]
+    outcomes = [(p["phase"], p["outcome"]) for p in task["phases"]]
+    assert outcomes[3:] == [("dbl-f1->co", "contact-lost"), ("dbl-f2->sep2", "released"),
+                            ("sep2-manip", "retry")], outcomes
+    assert not task["success"] and "retry budget" in task["reason"]
+    events = [json.loads(line) for line in
+              (tmp_path / "run-cart" / "events.jsonl").read_text().splitlines()]
+    slip = next(e for e in events if e["type"] == "fault_injected")
+    lost = next(e for e in events if e["type"] == "contact_lost")
+    assert 0.0 < lost["t"] - slip["t"] < 0.5
+    assert task["estimates"].get("mass_kg") is None
