@@ -389,6 +389,15 @@ class ContactForceController:
         T[:2, 3] = np.asarray(com_ref_xy)[:2] - lean - T[:2, :2] @ self._com_in_walk
         return T
 
+    def walk_hand_frame(self) -> np.ndarray:
+        """The frame ``"walk"`` hand targets ride on now (4x4, controller world): standing,
+        the feet's heading with its origin on the COM reference (as the targets are
+        solved); walking, the walking frame of the placed feet."""
+        feet_T = {s: f.T_world_sole() for s, f in self.feet.items()}
+        if self.schedule is None:
+            return self._hand_frame(feet_T, np.asarray(self.status.com_ref)[:2])
+        return walk_frame(feet_T[LEFT], feet_T[RIGHT])
+
     def _targets(self, feet_T, com_xy, disp, com_ref_xy=None, T_walk=None) -> WholeBodyTargets:
         if T_walk is None:
             T_walk = walk_frame(feet_T[LEFT], feet_T[RIGHT])

@@ -205,19 +205,8 @@ def world_hand_targets(ctx, hands) -> dict[str, np.ndarray]:
 
 
 def carrying_frame(ctx) -> np.ndarray:
-    """The frame the controller's ``"walk"`` hand targets ride on now (4x4, world).
-
-    The controller keeps it private (``_hand_frame``: the feet's heading, its origin
-    moving with the preview COM reference); without it, the walking frame of the feet.
-    """
-    from csgc.control.controller import walk_frame
-
-    ctl = ctx.controller
-    feet_T = {s: f.T_world_sole() for s, f in ctl.feet.items()}
-    hand_frame = getattr(ctl, "_hand_frame", None)
-    if hand_frame is not None and not ctl.walking:
-        return np.asarray(hand_frame(feet_T, np.asarray(ctl.status.com_ref)[:2]))
-    return walk_frame(feet_T["left"], feet_T["right"])
+    """The frame the controller's ``"walk"`` hand targets ride on now (4x4, world)."""
+    return np.asarray(ctx.controller.walk_hand_frame())
 
 
 def rotate_about_line(T: np.ndarray, p_a: np.ndarray, p_b: np.ndarray, angle: float) -> np.ndarray:
