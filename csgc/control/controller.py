@@ -284,6 +284,15 @@ class ContactForceController:
     def walking(self) -> bool:
         return self.schedule is not None
 
+    @property
+    def placed_feet(self) -> dict[str, Footstep]:
+        """Where the feet stand now in the plan (side -> :class:`Footstep`, world): while
+        walking, the last placement of each foot (a swinging foot: where it took off);
+        standing, the final feet. (``feet`` holds a walk's START feet until it ends.)"""
+        if self.schedule is None:
+            return dict(self.feet)
+        return self.schedule.planar_feet_at(self.t)
+
     def finger_targets(self) -> dict[str, np.ndarray]:
         """Finger servo targets per hand (rad); open unless the inputs say otherwise."""
         ft = self.inputs.finger_targets or {}

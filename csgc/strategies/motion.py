@@ -93,8 +93,9 @@ def reference_hand(ctx: Any, hand: str) -> np.ndarray:
 
 
 def mid_feet_pose(ctx: Any) -> tuple[float, float, float]:
-    """Current mid-feet pose (x, y, yaw) where the controller placed the feet (world)."""
-    feet = ctx.controller.feet
+    """Current mid-feet pose (x, y, yaw) where the controller placed the feet (world; while
+    walking, the feet's latest placements)."""
+    feet = ctx.controller.placed_feet
     l, r = feet["left"], feet["right"]
     yl, yr = l.yaw, r.yaw
     yaw = yl + 0.5 * math.atan2(math.sin(yr - yl), math.cos(yr - yl))
@@ -107,7 +108,7 @@ def standing_hand(ctx: Any, hand: str) -> np.ndarray:
     from csgc.control.controller import walk_frame
 
     ctl = ctx.controller
-    feet = ctl.feet
+    feet = ctl.placed_feet
     T_walk = walk_frame(feet["left"].T_world_sole(), feet["right"].T_world_sole())
     return T_walk @ ctl.default_hands[hand]
 
