@@ -69,6 +69,15 @@ class ControllerConfig:
     landing_correction: bool = False  # re-anchor the feet on their measured poses at landing
     max_landing_correction: tuple[float, float] = (0.01, 0.03)  # landed-foot residual clip (m, rad)
     max_heading_correction_rad: float = 0.15
+    # Position-only landing correction (validated, on): once a landed foot carries load in
+    # double support, its position relative to the stance foot is measured (encoders + IMU
+    # tilt; the odometry shift cancels in the difference) and its planned placement is
+    # moved there over ``landing_ramp_s`` (the IK foot target never jumps). The odometry
+    # then anchors on where the foot is, not where it was planned; headings are kept.
+    landing_position_correction: bool = True
+    landing_ramp_s: float = 0.15  # the correction is blended in over this (s)
+    landing_measure_delay_s: float = 0.03  # after touch-down, before measuring (s)
+    max_landing_position_correction_m: float = 0.03  # per landing, per axis (clip)
     payload_ramp_s: float = 1.0  # a new payload estimate is blended into the model over this
     tilt_damping_s: float = 0.05  # sole tilt per trunk angular velocity (s); 0 disables
     foot_damping_gain: float = 1.0  # ankle damping control (rad/s per m of CoP error); 0 disables
@@ -184,6 +193,7 @@ class ContactForceController:
         self._landed_now = False
         self._last_phase = None
         self.landing_corrections: list[tuple] = []
+        self._landing_ramp: dict | None = None  # position correction under way
         self.t0 = float(frame.t)
         self.k = 0
         self.t = self.t0
@@ -449,6 +459,11 @@ class ContactForceController:
             feet_T, swing = sch.feet_at(t)
             placed = sch.planar_feet_at(t)
             T_walk = walk_frame(feet_T[LEFT], feet_T[RIGHT])
+        elif sch is not None and cfg.landing_position_correction and \
+                self._correct_landing_position(t, est, fz, swing):
+            feet_T, swing = sch.feet_at(t)
+            placed = sch.planar_feet_at(t)
+            T_walk = walk_frame(feet_T[LEFT], feet_T[RIGHT])
         # ---- wrist forces to the world, filtered
         a = self._alpha
         for h in HANDS:
@@ -638,6 +653,69 @@ class ContactForceController:
         n = int(np.ceil((sch.t_end - self._zmp_grid_t0) / self.dt)) + self._gains.horizon + 2
         self._zmp_grid = sch.zmp_reference(self._zmp_grid_t0 + self.dt * np.arange(n))
         self.landing_corrections.append((t, dyaw, *d_l, dyaw_l))
+
+    def _correct_landing_position(self, t: float, est, fz: dict[str, float],
+                                  swing: str | None) -> bool:
+        """Position-only landing correction; True when the plan changed this tick.
+
+        At a landing the landed step is remembered. Once that foot is loaded (more than
+        ``contact_force_n``, ``landing_measure_delay_s`` after touch-down) and while both
+        feet are on the ground, its position is measured relative to the stance foot: the
+        difference of the two soles in the estimated configuration (encoders, IMU tilt,
+        the reference heading), which does not depend on the odometry's anchors. The
+        landed step's placement then moves from the plan to ``stance placement +
+        measured difference`` linearly over ``landing_ramp_s``. Headings are not touched.
+        The footsteps to come stay where they are in the world, so the next step takes up
+        the difference and the walk steers back onto its plan. The same shift is applied
+        to the unmodified schedule so the footstep modifier's hand shift is unaffected.
+        """
+        sch, cfg = self.schedule, self.cfg
+        if self._landed_now:
+            ph = sch.phase_at(t)
+            self._landing_ramp = None
+            if ph.step_index >= 0:
+                self._landing_ramp = {"sch": sch, "index": ph.step_index, "t_land": t,
+                                      "side": sch.steps[ph.step_index].side, "t_meas": None}
+        r = self._landing_ramp
+        if r is None:
+            return False
+        if r["sch"] is not sch or r["index"] >= len(sch.steps):
+            self._landing_ramp = None
+            return False
+        side = r["side"]
+        if r["t_meas"] is None:
+            if swing is not None:  # the next swing started before the foot was loaded
+                self._landing_ramp = None
+                return False
+            if t - r["t_land"] < cfg.landing_measure_delay_s - 1e-9 or fz[side] < cfg.contact_force_n:
+                return False
+            stance = RIGHT if side == LEFT else LEFT
+            placed = sch.planar_feet_at(t)
+            T_l = est.frames[self.frames[FEET[side]]]
+            T_s = est.frames[self.frames[FEET[stance]]]
+            lim = cfg.max_landing_position_correction_m
+            dx = placed[stance].x + (T_l[0, 3] - T_s[0, 3]) - placed[side].x
+            dy = placed[stance].y + (T_l[1, 3] - T_s[1, 3]) - placed[side].y
+            r["delta"] = (min(max(float(dx), -lim), lim), min(max(float(dy), -lim), lim))
+            r["from"] = placed[side]
+            orig = self._schedule_orig
+            r["from_orig"] = orig.steps[r["index"]] if r["index"] < len(orig.steps) else None
+            r["t_meas"] = t
+            self.landing_corrections.append((t, 0.0, *r["delta"], 0.0))
+        ramp = cfg.landing_ramp_s
+        a = 1.0 if ramp <= 0 else min(1.0, (t - r["t_meas"] + self.dt) / ramp)
+        dx, dy = r["delta"]
+        f = r["from"]
+        sch.correct_placements(t, {side: Footstep(side, f.x + a * dx, f.y + a * dy, f.yaw)})
+        fo = r["from_orig"]
+        if fo is not None:
+            self._schedule_orig.correct_placements(
+                t, {side: Footstep(side, fo.x + a * dx, fo.y + a * dy, fo.yaw)})
+        n = int(np.ceil((sch.t_end - self._zmp_grid_t0) / self.dt)) + self._gains.horizon + 2
+        self._zmp_grid = sch.zmp_reference(self._zmp_grid_t0 + self.dt * np.arange(n))
+        if a >= 1.0:
+            self._landing_ramp = None
+        return True
 
     def _payload_com_world(self) -> np.ndarray:
         T = T_world_hands_frame(self.wb.T_world(self.frames["left_hand"]),
