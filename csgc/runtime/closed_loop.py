@@ -36,6 +36,10 @@ class LoopRecord:
     base_xyz: list[np.ndarray] = field(default_factory=list)
     base_yaw: list[float] = field(default_factory=list)
     feet_mid: list[np.ndarray] = field(default_factory=list)
+    # the controller's estimated trunk position (its odometry frame) and the true trunk
+    # body position, per tick: compared, after their initial offset, by odometry_error
+    est_trunk_xyz: list[np.ndarray] = field(default_factory=list)
+    trunk_xyz: list[np.ndarray] = field(default_factory=list)
     tick_wall_s: list[float] = field(default_factory=list)
     fell: bool = False
     fall_time: float | None = None
@@ -88,6 +92,8 @@ class ClosedLoop:
         # each tick does one vectorised read of mjData per quantity
         self._foot_sites = np.array([self._site_ids[k] for k in FOOT_KEYS])
         self._foot_bodies = np.array([self._foot_body[k] for k in FOOT_KEYS])
+        self._trunk_body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY,
+                                             handles.name(desc.frames.trunk))
         self._settle()
 
     def _settle(self, seconds: float = 0.3) -> None:
@@ -158,6 +164,10 @@ class ClosedLoop:
             rec.base_yaw.append(yaw)
             rec.feet_mid.append(0.5 * (d.xpos[self._foot_body["left_foot"]][:2]
                                        + d.xpos[self._foot_body["right_foot"]][:2]))
+            est = getattr(ctl, "estimated", None)
+            if est is not None:
+                rec.est_trunk_xyz.append(est.T_world_trunk[:3, 3].copy())
+                rec.trunk_xyz.append(d.xpos[self._trunk_body].copy())
             for _ in range(self.substeps):
                 mujoco.mj_step(m, d)
             if self._fallen():
@@ -229,6 +239,18 @@ def build_payload_world(desc, mass_kg: float, size_x_m: float = 0.2, size_z_m: f
     data_.qpos[fa + 3:fa + 7] = [1, 0, 0, 0]
     mujoco.mj_forward(model, data_)
     return model, handles, data_
+
+
+def odometry_error(rec: LoopRecord) -> tuple[float, float]:
+    """(final, largest) horizontal distance (m) between the controller's estimated trunk
+    position and the true one, after removing their offset at the first tick (the
+    controller's world is the declared start pose, not the simulator's origin). The
+    frames' headings are taken as aligned (both start at yaw 0 in the benches)."""
+    if not rec.est_trunk_xyz:
+        return float("nan"), float("nan")
+    est, true = np.asarray(rec.est_trunk_xyz)[:, :2], np.asarray(rec.trunk_xyz)[:, :2]
+    err = np.linalg.norm((true - est) - (true[0] - est[0]), axis=1)
+    return float(err[-1]), float(err.max())
 
 
 def path_error(feet_mid: np.ndarray, start_xy: np.ndarray, goal_xy: np.ndarray) -> float:
@@ -323,6 +345,7 @@ def walk_scenario(desc, distance_m: float = 1.0, push_force_n: float = 0.0,
         "distance_m": float(np.linalg.norm(mids[-1] - start_mid)),
         "path_error_m": path_error(mids, start_mid, goal),
         "zmp_margin_min_m": rec.zmp_margin_min,
+        "odometry_error_m": odometry_error(rec)[0],
         "sim_time_s": float(rec.sim_time_s),
         "wall_time_s": float(rec.wall_time_s),
         "rtf": float(rec.sim_time_s / rec.wall_time_s) if rec.wall_time_s > 0 else float("nan"),

@@ -37,6 +37,16 @@ from csgc.strategies.registry import register_strategy
 CLOSE_TIMEOUT_S = 2.0
 """Longest wait for the fingers to stop after closing (s)."""
 CONTACT_FORCE_N = 1.0
+BAR_FORCE_TAU_S = 0.02
+"""Search along the bars: time constant of the low-pass on the wrist force along the
+slide (s). Single raw samples against a single-sample bias fired the 1 N threshold on
+the first tick (sensor noise and the hands starting to move), so the search ended
+where it started whatever the geometry."""
+BAR_BIAS_S = 0.1
+"""Search along the bars: the bias is the filtered force at this time after the slide
+starts (the hands have then moved well under a millimetre); no touch before (s)."""
+BAR_TOUCH_TICKS = 3
+"""Search along the bars: consecutive ticks above the threshold that make a touch."""
 """Guarded approach: wrist force against the approach axis that means a touch (N); below
 the 1.2 N that starts a door with 1 N m of hinge friction moving."""
 
@@ -161,7 +171,10 @@ class Grasp(ManipulationStrategy):
     def _start_bar_search(self, ctx) -> None:
         d = self._bar_direction(ctx)
         self.bar_dir = d
-        self.bar_bias = {h: self._push_along(ctx, h, d) for h in self.hands}
+        self.bar_push_f = {h: self._push_along(ctx, h, d) for h in self.hands}
+        self.bar_bias: dict[str, float] | None = None
+        self.bar_above = {h: 0 for h in self.hands}
+        self._t_bar_prev = ctx.t
         self.bar_touch: dict[str, float] = {}
         goals = {}
         for h, T in self.grasps.items():
@@ -178,10 +191,23 @@ class Grasp(ManipulationStrategy):
         from csgc.strategies import motion
 
         d = self.bar_dir
+        dt = max(ctx.t - self._t_bar_prev, 0.0)
+        self._t_bar_prev = ctx.t
+        a = 1.0 - float(np.exp(-dt / BAR_FORCE_TAU_S))
+        for h in self.hands:
+            self.bar_push_f[h] += a * (self._push_along(ctx, h, d) - self.bar_push_f[h])
+        if self.bar_bias is None:
+            if ctx.t - self.t_stage < BAR_BIAS_S:
+                return
+            self.bar_bias = dict(self.bar_push_f)
         for h in self.hands:
             if h in self.bar_touch:
                 continue
-            if self._push_along(ctx, h, d) - self.bar_bias[h] < CONTACT_FORCE_N:
+            if self.bar_push_f[h] - self.bar_bias[h] < CONTACT_FORCE_N:
+                self.bar_above[h] = 0
+                continue
+            self.bar_above[h] += 1
+            if self.bar_above[h] < BAR_TOUCH_TICKS:
                 continue
             T = motion.measured_hand(ctx, h)
             self.bar_touch[h] = float((T[:3, 3] - self.grasps[h][:3, 3]) @ d)

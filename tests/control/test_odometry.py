@@ -1,0 +1,47 @@
+"""Leg odometry on a seeded walk: the estimate stays on the true trunk (ground truth read
+here only to evaluate).
+
+Each landed foot really lands about 1 cm further forward than planned (the trunk rocks on
+the leg servos' compliance). Anchoring the odometry on the plan let that accumulate
+(about 3 % of the walked distance); the position-only landing correction measures the
+landed foot against the stance foot and moves its placement there.
+"""
+
+import numpy as np
+import pytest
+
+from csgc.control.controller import ControllerConfig
+from csgc.robots import load_robot
+from csgc.runtime.closed_loop import odometry_error, walk_scenario
+
+pytestmark = pytest.mark.physics
+
+
+@pytest.fixture(scope="module")
+def desc():
+    return load_robot("hrp2box")
+
+
+def test_odometry_stays_on_the_true_trunk_over_a_1_m_walk(desc):
+    metrics, loop = walk_scenario(desc, distance_m=1.0, seed=3)
+    assert not metrics["fell"], metrics
+    final, largest = odometry_error(loop.record)
+    print(f"[odometry] 1 m walk: final {final * 100:.2f} cm, largest {largest * 100:.2f} cm")
+    assert metrics["odometry_error_m"] == final
+    assert final < 0.01 and largest < 0.015
+    # one correction per landing, each a forward residual of the order of a centimetre
+    ctl = loop.controller
+    dx = np.array([c[2] for c in ctl.landing_corrections])
+    assert len(dx) >= 5
+    assert 0.003 < float(np.mean(dx)) < 0.02
+    assert metrics["path_error_m"] < 0.03
+
+
+def test_without_the_landing_correction_the_odometry_drifts(desc):
+    """The reference for the bound above: the plan-anchored odometry drifts forward."""
+    cfg = ControllerConfig(landing_position_correction=False)
+    metrics, loop = walk_scenario(desc, distance_m=1.0, seed=3, config=cfg)
+    assert not metrics["fell"], metrics
+    assert not loop.controller.landing_corrections
+    print(f"[odometry] 1 m walk, uncorrected: {metrics['odometry_error_m'] * 100:.2f} cm")
+    assert metrics["odometry_error_m"] > 0.02
