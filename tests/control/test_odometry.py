@@ -4,7 +4,9 @@ here only to evaluate).
 Each landed foot really lands about 1 cm further forward than planned (the trunk rocks on
 the leg servos' compliance). Anchoring the odometry on the plan let that accumulate
 (about 3 % of the walked distance); the position-only landing correction measures the
-landed foot against the stance foot and moves its placement there.
+landed foot against the stance foot and moves its placement there (off by default:
+under a sustained push the soles also creep, which leg kinematics cannot see; see
+``ControllerConfig.landing_position_correction``).
 """
 
 import numpy as np
@@ -23,7 +25,8 @@ def desc():
 
 
 def test_odometry_stays_on_the_true_trunk_over_a_1_m_walk(desc):
-    metrics, loop = walk_scenario(desc, distance_m=1.0, seed=3)
+    cfg = ControllerConfig(landing_position_correction=True)
+    metrics, loop = walk_scenario(desc, distance_m=1.0, seed=3, config=cfg)
     assert not metrics["fell"], metrics
     final, largest = odometry_error(loop.record)
     print(f"[odometry] 1 m walk: final {final * 100:.2f} cm, largest {largest * 100:.2f} cm")
@@ -39,8 +42,7 @@ def test_odometry_stays_on_the_true_trunk_over_a_1_m_walk(desc):
 
 def test_without_the_landing_correction_the_odometry_drifts(desc):
     """The reference for the bound above: the plan-anchored odometry drifts forward."""
-    cfg = ControllerConfig(landing_position_correction=False)
-    metrics, loop = walk_scenario(desc, distance_m=1.0, seed=3, config=cfg)
+    metrics, loop = walk_scenario(desc, distance_m=1.0, seed=3)  # the default: off
     assert not metrics["fell"], metrics
     assert not loop.controller.landing_corrections
     print(f"[odometry] 1 m walk, uncorrected: {metrics['odometry_error_m'] * 100:.2f} cm")
