@@ -69,7 +69,7 @@ class ControllerConfig:
     landing_correction: bool = False  # re-anchor the feet on their measured poses at landing
     max_landing_correction: tuple[float, float] = (0.01, 0.03)  # landed-foot residual clip (m, rad)
     max_heading_correction_rad: float = 0.15
-    # Position-only landing correction (off by default, see docs/notes/odometry.md): once a
+    # Position-only landing correction (on by default, see docs/notes/odometry.md): once a
     # landed foot carries load in double support, its position relative to the stance
     # foot is measured (encoders + IMU tilt; the odometry shift cancels in the difference)
     # and its planned placement is moved there over ``landing_ramp_s`` (the IK foot target
@@ -77,7 +77,7 @@ class ControllerConfig:
     # planned; headings are kept. Odometry error of a 1.5 m walk 4.8 -> 0.8 cm (7.7 kg:
     # 7.0 -> 0.7 cm); at 20 N per hand 3.5 -> 2.6 cm: the soles' creep under the push
     # (MuJoCo soft friction, unseen by leg kinematics) no longer cancels the landing error.
-    landing_position_correction: bool = False
+    landing_position_correction: bool = True
     landing_ramp_s: float = 0.15  # the correction is blended in over this (s)
     landing_measure_delay_s: float = 0.03  # after touch-down, before measuring (s)
     max_landing_position_correction_m: float = 0.03  # per landing, per axis (clip)

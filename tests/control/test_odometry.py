@@ -4,9 +4,9 @@ here only to evaluate).
 Each landed foot really lands about 1 cm further forward than planned (the trunk rocks on
 the leg servos' compliance). Anchoring the odometry on the plan let that accumulate
 (about 3 % of the walked distance); the position-only landing correction measures the
-landed foot against the stance foot and moves its placement there (off by default:
-under a sustained push the soles also creep, which leg kinematics cannot see; see
-``ControllerConfig.landing_position_correction``).
+landed foot against the stance foot and moves its placement there (on by default; under
+a sustained push the soles also creep, which leg kinematics cannot see, so a pushed walk
+keeps ~2.5 cm of error: see ``ControllerConfig.landing_position_correction``).
 """
 
 import numpy as np
@@ -42,7 +42,8 @@ def test_odometry_stays_on_the_true_trunk_over_a_1_m_walk(desc):
 
 def test_without_the_landing_correction_the_odometry_drifts(desc):
     """The reference for the bound above: the plan-anchored odometry drifts forward."""
-    metrics, loop = walk_scenario(desc, distance_m=1.0, seed=3)  # the default: off
+    metrics, loop = walk_scenario(desc, distance_m=1.0, seed=3,
+                                  config=ControllerConfig(landing_position_correction=False))
     assert not metrics["fell"], metrics
     assert not loop.controller.landing_corrections
     print(f"[odometry] 1 m walk, uncorrected: {metrics['odometry_error_m'] * 100:.2f} cm")
