@@ -81,16 +81,6 @@ class ControllerConfig:
     landing_ramp_s: float = 0.15  # the correction is blended in over this (s)
     landing_measure_delay_s: float = 0.03  # after touch-down, before measuring (s)
     max_landing_position_correction_m: float = 0.03  # per landing, per axis (clip)
-    # Sole creep model for the odometry (off by default; with it on the door and shelf
-    # scenario tests fail, not investigated): a loaded sole is taken to slide at
-    # -sole_creep x (the tangential ground force on it, foot F/T in the world), m/s per N.
-    # This models the simulator's floor: MuJoCo's soft friction lets a loaded sole creep
-    # about 1e-4 m/(N s) here (2.7 mm per step at 20 N per hand, measured; linear in the
-    # force to ~20 %). A floor that does not creep (MuJoCo no-slip, a real sole) needs 0:
-    # the model then adds the error it removes here. While walking, each foot in contact
-    # has its odometry anchor moved by its creep; at each landing the stance foot's creep
-    # is folded into its placement (ramped with the landing correction).
-    sole_creep_m_per_ns: float = 0.0
     payload_ramp_s: float = 1.0  # a new payload estimate is blended into the model over this
     tilt_damping_s: float = 0.05  # sole tilt per trunk angular velocity (s); 0 disables
     foot_damping_gain: float = 1.0  # ankle damping control (rad/s per m of CoP error); 0 disables
@@ -207,7 +197,6 @@ class ContactForceController:
         self._last_phase = None
         self.landing_corrections: list[tuple] = []
         self._landing_ramp: dict | None = None  # position correction under way
-        self._creep = {LEFT: np.zeros(2), RIGHT: np.zeros(2)}  # anchors' creep (m)
         self.t0 = float(frame.t)
         self.k = 0
         self.t = self.t0
@@ -479,24 +468,13 @@ class ContactForceController:
         # ---- estimation (encoders + IMU + odometry on the placed feet)
         w = frame.wrench
         fz = {LEFT: float(w["left_foot"][2]), RIGHT: float(w["right_foot"][2])}
-        creep = self._creep
-        if sch is None or swing is not None:
-            for s_ in ((LEFT, RIGHT) if sch is None else (swing,)):
-                creep[s_][:] = 0.0  # a lifted foot (or a finished walk) forgets its creep
-        anchors = {s: (placed[s].x + float(creep[s][0]), placed[s].y + float(creep[s][1]), 0.0)
-                   for s in (LEFT, RIGHT) if s != swing}
+        anchors = {s: (placed[s].x, placed[s].y, 0.0) for s in (LEFT, RIGHT) if s != swing}
         weights = {s: max(fz[s], 0.0) for s in anchors}
         T_walk = walk_frame(feet_T[LEFT], feet_T[RIGHT])
         yaw_ref = yaw_of(T_walk[:3, :3])
         est = self.est.update(frame.q, frame.imu_quat_wxyz, None if cfg.imu_heading else yaw_ref,
                               anchors, weights)
         self.estimated = est  # the measured configuration's frames, for the strategies
-        if cfg.sole_creep_m_per_ns > 0.0 and sch is not None:
-            kc = cfg.sole_creep_m_per_ns * self.dt
-            for s_ in anchors:
-                if fz[s_] > cfg.contact_force_n:
-                    f_w = est.frames[self.sensor_frames[FEET[s_]]][:3, :3] @ np.asarray(w[FEET[s_]][:3], dtype=float)
-                    creep[s_] -= kc * f_w[:2]
         if sch is not None and cfg.landing_correction and cfg.imu_heading and self._landed_now:
             self._correct_landing(t, est)
             feet_T, swing = sch.feet_at(t)
@@ -737,11 +715,8 @@ class ContactForceController:
             T_l = est.frames[self.frames[FEET[side]]]
             T_s = est.frames[self.frames[FEET[stance]]]
             lim = cfg.max_landing_position_correction_m
-            cs = self._creep[stance].copy()
-            dx = placed[stance].x + cs[0] + (T_l[0, 3] - T_s[0, 3]) - placed[side].x
-            dy = placed[stance].y + cs[1] + (T_l[1, 3] - T_s[1, 3]) - placed[side].y
-            self._creep[side][:] = 0.0  # measured: its creep so far is in the measurement
-            r["stance"], r["stance_creep"], r["a"] = stance, cs, 0.0
+            dx = placed[stance].x + (T_l[0, 3] - T_s[0, 3]) - placed[side].x
+            dy = placed[stance].y + (T_l[1, 3] - T_s[1, 3]) - placed[side].y
             r["delta"] = (min(max(float(dx), -lim), lim), min(max(float(dy), -lim), lim))
             r["from"] = placed[side]
             orig = self._schedule_orig
@@ -753,19 +728,10 @@ class ContactForceController:
         dx, dy = r["delta"]
         f = r["from"]
         new = {side: Footstep(side, f.x + a * dx, f.y + a * dy, f.yaw)}
-        stance, cs = r["stance"], r["stance_creep"]
         new_orig = {}
         fo = r["from_orig"]
         if fo is not None:
             new_orig[side] = Footstep(side, fo.x + a * dx, fo.y + a * dy, fo.yaw)
-        # the stance foot's creep moves from its anchor into its placement (not once it
-        # has lifted: its swing starts from its placement)
-        if np.any(cs) and swing != stance:
-            for s_, sc_ in ((new, sch), (new_orig, self._schedule_orig)):
-                fs = sc_.planar_feet_at(t)[stance]
-                s_[stance] = Footstep(stance, fs.x + (a - r["a"]) * cs[0], fs.y + (a - r["a"]) * cs[1], fs.yaw)
-            self._creep[stance] -= (a - r["a"]) * cs
-        r["a"] = a
         sch.correct_placements(t, new)
         if new_orig:
             self._schedule_orig.correct_placements(t, new_orig)
