@@ -337,6 +337,10 @@ def run(
     noise: bool = typer.Option(False, "--noise", help="Add the default sensor noise model."),
     plots: bool = typer.Option(True, "--plots/--no-plots",
                                help="Write phase, force and estimate plots into DIR/plots."),
+    keep_going: bool = typer.Option(
+        False, "--keep-going/--stop-on-failure",
+        help="After a failed task, go on with the next one (default: stop; the world "
+             "carries over, so later tasks would start from the failed one's mess)."),
     plugins: bool = PluginsOption,
 ) -> None:
     """Execute the task file on the simulated humanoid (MuJoCo + PlaCo)."""
@@ -365,7 +369,7 @@ def run(
         target = out_dir or Path("runs") / f"{file.stem}-{_time.strftime('%Y%m%d-%H%M%S')}"
         display = make_progress(as_json=as_json, console=err)
         options = RunOptions(out_dir=target, seed=run_seed, tasks=task or None,
-                             sensor_noise=noise)
+                             sensor_noise=noise, keep_going=keep_going)
         with display:
             runner = Runner(plan, loaded.model, options, on_progress=display.update,
                             viewer=viewer)

@@ -102,6 +102,9 @@ class RichProgress(_Display):
         self.console.print(f"sim {summary['sim_time_s']:.2f} s, wall {summary['wall_time_s']:.2f} s, "
                            f"{rtf:.1f}x real time; fell: {summary['fell']}"
                            + ("; INTERRUPTED" if summary["interrupted"] else ""), markup=False)
+        if summary.get("skipped_tasks"):
+            self.console.print("not run after the failure (--keep-going runs them): "
+                               + ", ".join(summary["skipped_tasks"]), markup=False)
 
 
 def _objective_text(check: dict[str, Any]) -> str:

@@ -49,6 +49,11 @@ class RunOptions:
         limits: executor limits (time limits, retry budget).
         log_every_s: sampling period of ``timeseries.npz`` (s of sim time).
         sensor_noise: add the robot's default sensor noise model.
+        keep_going: run the next task after a failed one. Off by default: the world
+            carries over between tasks, so after a failure the next task would start
+            from wherever the failed one left the robot and the objects (a half-moved
+            shelf, a basket on the floor); the remaining tasks are listed as skipped.
+            A fall or a controller failure always ends the run.
     """
 
     out_dir: Path
@@ -57,6 +62,7 @@ class RunOptions:
     limits: ExecutorLimits = field(default_factory=ExecutorLimits)
     log_every_s: float = 0.02
     sensor_noise: bool = False
+    keep_going: bool = False
 
 
 @dataclass
@@ -163,6 +169,10 @@ class Runner:
                 self.results.append(result)
                 self.log.write_summary(self._summary(status="running"))
                 if self.fell or self.controller_failed:
+                    break
+                if not result.success and not self.opts.keep_going:
+                    self._emit(self.world.time, "run_stopped", after_task=task.name,
+                               reason="task failed (run with --keep-going to go on)")
                     break
         except Interrupted as exc:
             self.interrupted = True
@@ -318,6 +328,8 @@ class Runner:
             "fell": self.fell,
             "controller_failed": self.controller_failed,
             "tasks": tasks,
+            "skipped_tasks": ([t.name for t in self._selected_tasks()[len(self.results):]]
+                              if status != "running" else []),
         }
 
 

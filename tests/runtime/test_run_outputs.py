@@ -109,3 +109,32 @@ def test_a_controller_failure_ends_the_run_as_a_failed_task(tmp_path):
     events = [json.loads(line) for line in (tmp_path / "events.jsonl").read_text().splitlines()]
     assert any(e["type"] == "controller_failed" for e in events)
     _check_run_dir(tmp_path)
+
+
+PAPER = ROOT / "tasks" / "paper-experiment.yaml"
+
+
+@pytest.mark.parametrize("keep_going", [False, True])
+def test_a_failed_task_stops_the_run_unless_keep_going(tmp_path, keep_going):
+    from csgc.compiler import CompileContext, compile_loaded, load_checked
+    from csgc.runtime.runner import Runner, RunOptions
+
+    ctx = CompileContext.default()
+    sets = ("tasks.0.objective.time_limit_s=0.5", "tasks.1.objective.time_limit_s=0.5")
+    loaded = load_checked(PAPER, sets, ctx)
+    plan = compile_loaded(loaded, ctx)
+    first, second = plan.tasks[0].name, plan.tasks[1].name
+    runner = Runner(plan, loaded.model,
+                    RunOptions(out_dir=tmp_path, tasks=[first, second], keep_going=keep_going))
+    summary = runner.run()
+    ran = [t["name"] for t in summary["tasks"]]
+    assert all(t["success"] is False and "time limit" in t["reason"] for t in summary["tasks"])
+    events = [json.loads(line) for line in (tmp_path / "events.jsonl").read_text().splitlines()]
+    if keep_going:
+        assert ran == [first, second] and summary["skipped_tasks"] == []
+        assert not any(e["type"] == "run_stopped" for e in events)
+    else:
+        assert ran == [first] and summary["skipped_tasks"] == [second]
+        (stop,) = [e for e in events if e["type"] == "run_stopped"]
+        assert stop["after_task"] == first
+    _check_run_dir(tmp_path)
