@@ -165,8 +165,13 @@ def support_polygon_margin(point_xy: np.ndarray, polygon_xy: np.ndarray) -> floa
     Positive inside (distance to the nearest edge), negative outside. ``polygon_xy`` is
     (n, 2) in counter-clockwise order.
     """
-    px, py = float(point_xy[0]), float(point_xy[1])
     poly = np.asarray(polygon_xy, dtype=float).tolist()  # Python floats in the loops
+    return polygon_margin(float(point_xy[0]), float(point_xy[1]), poly)
+
+
+def polygon_margin(px: float, py: float, poly) -> float:
+    """:func:`support_polygon_margin` of the point (px, py) for a polygon given as a
+    sequence of (x, y) pairs of Python floats (the per-tick form)."""
     n = len(poly)
     inside_margin = np.inf
     outside = False

@@ -19,11 +19,12 @@ import mujoco
 import numpy as np
 
 from csgc.control.controller import ContactForceController, ControllerConfig
-from csgc.control.zmp import convex_hull_ccw, foot_corners_world, support_polygon_margin, zmp_from_foot_wrenches
+from csgc.control.zmp import convex_hull_ccw, polygon_margin
 from csgc.sim.robot import apply_hand_targets, apply_joint_targets, build_robot_only_model, set_initial_posture
 from csgc.sim.sensors import read_sensors
 
 FOOT_KEYS = ("left_foot", "right_foot")
+_MIN_ZMP_FORCE_N = 20.0  # less vertical force on the feet: no ZMP (zmp_from_foot_wrenches)
 
 
 @dataclass
@@ -94,6 +95,9 @@ class ClosedLoop:
         self._foot_bodies = np.array([self._foot_body[k] for k in FOOT_KEYS])
         self._trunk_body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY,
                                              handles.name(desc.frames.trunk))
+        # the sole corners in the sole frame (x, y), counter-clockwise (foot_corners_world)
+        hx, hy = desc.foot.length_m / 2.0, desc.foot.width_m / 2.0
+        self._sole_corners = ((hx, hy), (-hx, hy), (-hx, -hy), (hx, -hy))
         self._settle()
 
     def _settle(self, seconds: float = 0.3) -> None:
@@ -117,20 +121,39 @@ class ClosedLoop:
         return bool(z < 0.5 * self.desc.standing.trunk_height_m or up_z < 0.7)
 
     def _evaluate_zmp(self, frame) -> tuple[np.ndarray | None, float]:
+        # the same computation as zmp_from_foot_wrenches / foot_corners_world /
+        # convex_hull_ccw / support_polygon_margin on the true poses, written out on Python
+        # floats (numpy's per-call cost dominated this per-tick evaluation)
         d = self.data
-        Ts = _poses(d.site_xmat[self._foot_sites], d.site_xpos[self._foot_sites])
-        zmp, _ = zmp_from_foot_wrenches([frame.wrench[k] for k in FOOT_KEYS], Ts)
-        if zmp is None:
+        wrenches = [frame.wrench[k] for k in FOOT_KEYS]
+        fz_tot = mx = my = 0.0
+        for w, (r00, r01, r02, r10, r11, r12, r20, r21, r22), (px, py, pz) in zip(
+                wrenches, d.site_xmat[self._foot_sites].tolist(), d.site_xpos[self._foot_sites].tolist()):
+            wfx, wfy, wfz, wtx, wty, wtz = w.tolist()
+            fx = r00 * wfx + r01 * wfy + r02 * wfz
+            fy = r10 * wfx + r11 * wfy + r12 * wfz
+            fz = r20 * wfx + r21 * wfy + r22 * wfz
+            tx = r00 * wtx + r01 * wty + r02 * wtz
+            ty = r10 * wtx + r11 * wty + r12 * wtz
+            fz_tot += fz
+            mx += py * fz - pz * fy + tx
+            my += pz * fx - px * fz + ty
+        if fz_tot < _MIN_ZMP_FORCE_N:
             return None, float("nan")
-        in_contact = [i for i, k in enumerate(FOOT_KEYS) if frame.wrench[k][2] > self.contact_threshold_n]
+        zx, zy = -my / fz_tot, mx / fz_tot
+        zmp = np.array([zx, zy])
+        in_contact = [i for i, w in enumerate(wrenches) if w[2] > self.contact_threshold_n]
         if not in_contact:
             return zmp, float("nan")
         bodies = self._foot_bodies[in_contact]
-        length, width = self.desc.foot.length_m, self.desc.foot.width_m
-        corners = [foot_corners_world(Tf, length, width) for Tf in _poses(d.xmat[bodies], d.xpos[bodies])]
+        corners = []
+        for (r00, r01, _, r10, r11, _, _, _, _), (px, py, _) in zip(d.xmat[bodies].tolist(),
+                                                                    d.xpos[bodies].tolist()):
+            corners.append([(r00 * cx + r01 * cy + px, r10 * cx + r11 * cy + py)
+                            for cx, cy in self._sole_corners])
         # one sole's corners are already convex and counter-clockwise
-        poly = corners[0] if len(corners) == 1 else convex_hull_ccw(np.vstack(corners))
-        return zmp, support_polygon_margin(zmp, poly)
+        poly = corners[0] if len(corners) == 1 else convex_hull_ccw(corners[0] + corners[1]).tolist()
+        return zmp, polygon_margin(zx, zy, poly)
 
     def run(self, duration_s: float,
             on_tick: Callable[["ClosedLoop", float], None] | None = None,
@@ -139,6 +162,8 @@ class ClosedLoop:
         (set controller inputs, apply test forces through ``data.xfrc_applied``)."""
         m, d, h, ctl, rec = self.model, self.data, self.handles, self.controller, self.record
         n_ticks = int(round(duration_s / (self.substeps * m.opt.timestep)))
+        fa, trunk = h.free_qpos_adr, self._trunk_body
+        foot_bodies = [self._foot_body["left_foot"], self._foot_body["right_foot"]]
         wall0 = time.perf_counter()
         for _ in range(n_ticks):
             frame = read_sensors(m, d, h, self.noise)
@@ -155,19 +180,20 @@ class ClosedLoop:
             for hand, ft in ctl.finger_targets().items():
                 apply_hand_targets(d, h, hand, ft)
             zmp, margin = self._evaluate_zmp(frame)
-            base, yaw = self.base_pose()
+            # the true base (evaluation): position and yaw from one read of the free joint
+            bx, by, bz, q0, q1, q2, q3 = d.qpos[fa : fa + 7].tolist()
             rec.t.append(frame.t)
             rec.zmp.append(zmp if zmp is not None else np.full(2, np.nan))
             if math.isfinite(margin):
                 rec.zmp_margin.append(margin)
-            rec.base_xyz.append(base)
-            rec.base_yaw.append(yaw)
-            rec.feet_mid.append(0.5 * (d.xpos[self._foot_body["left_foot"]][:2]
-                                       + d.xpos[self._foot_body["right_foot"]][:2]))
+            rec.base_xyz.append(np.array((bx, by, bz)))
+            rec.base_yaw.append(math.atan2(2 * (q0 * q3 + q1 * q2), 1 - 2 * (q2 ** 2 + q3 ** 2)))
+            (lx, ly, _), (rx, ry, _) = d.xpos[foot_bodies].tolist()
+            rec.feet_mid.append(np.array((0.5 * (lx + rx), 0.5 * (ly + ry))))
             est = getattr(ctl, "estimated", None)
             if est is not None:
                 rec.est_trunk_xyz.append(est.T_world_trunk[:3, 3].copy())
-                rec.trunk_xyz.append(d.xpos[self._trunk_body].copy())
+                rec.trunk_xyz.append(d.xpos[trunk].copy())
             for _ in range(self.substeps):
                 mujoco.mj_step(m, d)
             if self._fallen():

@@ -62,20 +62,23 @@ def environment_wrenches(
     """
     raw = data.sensordata[handles.wrench_sensor_idx]  # (4, 6): parent on child, sensor frame
     sites, bodies = handles.wrench_site_idx, handles.wrench_body_idx
-    rot = data.site_xmat[sites].reshape(-1, 3, 3)  # world <- sensor
-    weight = model.body_subtreemass[bodies][:, None] * model.opt.gravity  # world, N
-    lever = data.subtree_com[bodies] - data.site_xpos[sites]  # world, m
-    # weight torque = lever x weight, per row (written out: np.cross costs ~10x more here)
-    lx, ly, lz = lever.T
-    wx, wy, wz = weight.T
-    weight_wrench = np.empty((rot.shape[0], 2, 3))  # [force, torque] per sensor, world
-    weight_wrench[:, 0] = weight
-    weight_wrench[:, 1, 0] = ly * wz - lz * wy
-    weight_wrench[:, 1, 1] = lz * wx - lx * wz
-    weight_wrench[:, 1, 2] = lx * wy - ly * wx
-    # express in the sensor frames: v_s = R^T v_w (rows: v_w^T R)
-    weight_s = np.matmul(weight_wrench, rot).reshape(-1, 6)
-    return -raw - weight_s
+    # per sensor on Python floats: numpy's per-call cost is most of the time on 3-vectors
+    # and 3x3 rotations (this runs every control tick)
+    gx, gy, gz = model.opt.gravity.tolist()
+    rows = []
+    for (r00, r01, r02, r10, r11, r12, r20, r21, r22), (px, py, pz), (cx, cy, cz), m in zip(
+            data.site_xmat[sites].tolist(),  # world <- sensor
+            data.site_xpos[sites].tolist(),
+            data.subtree_com[bodies].tolist(),
+            model.body_subtreemass[bodies].tolist()):
+        wx, wy, wz = m * gx, m * gy, m * gz  # the child subtree's weight, world, N
+        lx, ly, lz = cx - px, cy - py, cz - pz  # lever, world, m
+        tx, ty, tz = ly * wz - lz * wy, lz * wx - lx * wz, lx * wy - ly * wx  # lever x weight
+        # in the sensor frame: v_s = R^T v_w
+        rows.append((wx * r00 + wy * r10 + wz * r20, wx * r01 + wy * r11 + wz * r21,
+                     wx * r02 + wy * r12 + wz * r22, tx * r00 + ty * r10 + tz * r20,
+                     tx * r01 + ty * r11 + tz * r21, tx * r02 + ty * r12 + tz * r22))
+    return -raw - np.array(rows)
 
 
 def environment_wrench(
