@@ -38,7 +38,7 @@ from csgc.control.stabilizer import FootDampingControl, StabilizerGains, TiltDam
 from csgc.control.state_estimation import KinematicStateEstimator, quat_wxyz_to_matrix, rot_z, yaw_of
 from csgc.control.walking_schedule import GaitTiming, WalkingSchedule
 from csgc.control.whole_body import WholeBodySolver, WholeBodyTargets, WholeBodyWeights
-from csgc.control.zmp import GRAVITY, HandForceZmpCompensation, foot_pressure_centre
+from csgc.control.zmp import GRAVITY, foot_pressure_centre
 
 HANDS = ("left_hand", "right_hand")
 FEET = {LEFT: "left_foot", RIGHT: "right_foot"}
@@ -443,7 +443,8 @@ class ContactForceController:
         t = self.t0 + self.k * self.dt
         self.t = t
         cfg = self.cfg
-        self._ramp_payload()
+        if self._payload_alpha < 1.0:
+            self._ramp_payload()
         # ---- walking schedule
         if self.schedule is None and self._pending_walks:
             self._start_walk(self._pending_walks.pop(0), t)
@@ -509,25 +510,33 @@ class ContactForceController:
         if cfg.hand_force_in_zmp:
             if not self.inputs.hand_force_in_zmp:
                 # the phase turned it off (hands holding a grounded object): fade it out
-                raw_scale, raw_offset = 1.0, np.zeros(2)
+                raw_scale, raw_ox, raw_oy = 1.0, 0.0, 0.0
             elif self._payload is not None and self._payload.mass_kg > 0:
                 # The payload is in the model: its weight and inertia are the model's. The
                 # measured residual (net force minus the modelled weight) is mostly the
                 # object's inertia again, so it is not added a second time.
-                raw_scale, raw_offset = 1.0, np.zeros(2)
+                raw_scale, raw_ox, raw_oy = 1.0, 0.0, 0.0
             else:
                 # Forces only, at the grasp points (where the object acts). Wrist torques
                 # are left out: the object's effect on balance is taken as forces at the
                 # grasp points; the torques mostly add grasp-internal moments.
-                pts = np.array([est.frames[self.frames[h]][:3, 3] for h in HANDS])
-                fs = np.array([self._hand_force_f[h] for h in HANDS])
-                raw = HandForceZmpCompensation.from_hand_forces(self.wb.total_mass, pts, fs)
-                raw_scale, raw_offset = raw.scale, raw.offset
+                # (HandForceZmpCompensation.from_hand_forces on the ground z = 0, written
+                # out on Python floats: it runs every tick)
+                nx = ny = fz_hands = 0.0
+                for h in HANDS:
+                    hx, hy, hz = est.frames[self.frames[h]][:3, 3].tolist()
+                    fx_, fy_, fz_ = self._hand_force_f[h].tolist()
+                    nx += hz * fx_ - hx * fz_
+                    ny += hz * fy_ - hy * fz_
+                    fz_hands += fz_
+                mg = self.wb.total_mass * GRAVITY
+                raw_scale, raw_ox, raw_oy = (mg - fz_hands) / mg, -nx / mg, -ny / mg
             # the preview holds the hand forces constant over its horizon: feed it their
             # slow part only (a fast loop through the COM and the arms could otherwise ring)
             b = self._comp_alpha
             self._comp_scale += b * (raw_scale - self._comp_scale)
-            self._comp_offset += b * (raw_offset - self._comp_offset)
+            ox, oy = self._comp_offset.tolist()
+            self._comp_offset = np.array((ox + b * (raw_ox - ox), oy + b * (raw_oy - oy)))
         sc, off = self._comp_scale, self._comp_offset
         self.preview.step(zmp_now, zmp_future, sc, off)
         com_ref = self.preview.com
@@ -576,7 +585,7 @@ class ContactForceController:
                     # CoP measured on the estimated sole; compare in the plan's frame
                     T_sole = est.frames[self.frames[key]]
                     cop = (cop[0] - (T_sole[0, 3] - cx), cop[1] - (T_sole[1, 3] - cy))
-                dx, dy = self.foot_damping[s_].update(cop, desired).tolist()
+                dx, dy = self.foot_damping[s_].update_xy(cop, desired)
                 total_x, total_y = total_x + dx, total_y + dy
             if total_x != 0.0 or total_y != 0.0:
                 feet_T[s_] = TiltDamper.tilt_sole(feet_T[s_], (total_x, total_y), 1.0)

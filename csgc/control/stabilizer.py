@@ -75,11 +75,11 @@ class TiltDamper:
     @staticmethod
     def tilt_sole(T_world_sole: np.ndarray, tilt_xy: np.ndarray, weight: float) -> np.ndarray:
         """The sole target turned by ``weight * tilt`` about world x, y (4x4)."""
-        T = np.array(T_world_sole, dtype=float)
         # on Python floats: this runs for each sole every tick (numpy costs more on 3x3)
+        r0, r1, r2, r3 = np.asarray(T_world_sole, dtype=float).tolist()
         tilt = rodrigues_rows(weight * tilt_xy[0], weight * tilt_xy[1], 0.0)
-        T[:3, :3] = mat3_mul(tilt, T[:3, :3].tolist())
-        return T
+        R0, R1, R2 = mat3_mul(tilt, (r0[:3], r1[:3], r2[:3]))
+        return np.array([[*R0, r0[3]], [*R1, r1[3]], [*R2, r2[3]], r3])
 
 
 @dataclass(frozen=True)
@@ -208,14 +208,32 @@ class FootDampingControl:
         self.tilt = np.zeros(2)
 
     def update(self, cop_xy: np.ndarray | None, cop_desired_xy: np.ndarray | None) -> np.ndarray:
-        roll, pitch = self.tilt.tolist()
+        if cop_xy is not None and cop_desired_xy is not None:
+            cop_xy = np.asarray(cop_xy, dtype=float)[:2].tolist()
+            cop_desired_xy = np.asarray(cop_desired_xy, dtype=float)[:2].tolist()
+        return np.array(self.update_xy(cop_xy, cop_desired_xy))
+
+    def update_xy(self, cop_xy: tuple[float, float] | None,
+                  cop_desired_xy: tuple[float, float] | None) -> tuple[float, float]:
+        """:meth:`update` on (x, y) pairs of Python floats; returns (roll, pitch) (the
+        controller's per-tick form)."""
+        roll, pitch = self._tilt
         rate_roll, rate_pitch = -roll / self.leak_s, -pitch / self.leak_s
         if cop_xy is not None and cop_desired_xy is not None:
-            cx, cy = np.asarray(cop_xy, dtype=float)[:2].tolist()
-            dx, dy = np.asarray(cop_desired_xy, dtype=float)[:2].tolist()
+            cx, cy = cop_xy
+            dx, dy = cop_desired_xy
             rate_roll = rate_roll + self.gain * (cy - dy)
             rate_pitch = rate_pitch + self.gain * -(cx - dx)
         m, dt = self.max_tilt_rad, self.dt
-        self.tilt = np.array([min(max(roll + dt * rate_roll, -m), m),
-                              min(max(pitch + dt * rate_pitch, -m), m)])
-        return self.tilt.copy()
+        self._tilt = (min(max(roll + dt * rate_roll, -m), m), min(max(pitch + dt * rate_pitch, -m), m))
+        return self._tilt
+
+    @property
+    def tilt(self) -> np.ndarray:
+        """The current sole tilt (roll, pitch) (rad, world axes)."""
+        return np.array(self._tilt)
+
+    @tilt.setter
+    def tilt(self, value) -> None:
+        roll, pitch = np.asarray(value, dtype=float)[:2].tolist()
+        self._tilt = (roll, pitch)

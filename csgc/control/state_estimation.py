@@ -28,7 +28,6 @@ from csgc.control.smallmath import mat3_mul, quat_wxyz_rows, quat_xyzw_of_rows, 
 # times faster than numpy's per-call overhead on arrays this small.
 
 _EYE3 = np.eye(3)
-_EYE4 = np.eye(4)
 
 
 def quat_wxyz_to_matrix(q: np.ndarray) -> np.ndarray:
@@ -134,9 +133,9 @@ class KinematicStateEstimator:
         shift = np.array([sx, sy, sz])
         poses[:, :3, 3] += shift
         frames = dict(zip(self.frame_names, poses))  # name -> its 4x4 (a view)
-        T = _EYE4.copy()
-        T[:3, :3] = R_world_trunk
-        T[:3, 3] = shift
+        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R_world_trunk
+        T = np.array(((r00, r01, r02, sx), (r10, r11, r12, sy), (r20, r21, r22, sz),
+                      (0.0, 0.0, 0.0, 1.0)))
         return EstimatedState(com=r.com_world() + shift, T_world_trunk=T, frames=frames)
 
 

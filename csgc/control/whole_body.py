@@ -13,6 +13,7 @@ configuration: the robot never silently keeps a stale posture.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -100,6 +101,10 @@ class WholeBodySolver:
         self.joints.configure("posture", "soft", w.posture)
         s.add_regularization_task(w.regularization)
         self.solver = s
+        # the feet's position sub-tasks, fetched once (each .position() call builds a new
+        # Python wrapper of the same task); read by the per-tick tolerance check
+        self._left_foot_position = self.left_foot.position()
+        self._right_foot_position = self.right_foot.position()
         self.payload = PayloadAttachment(r, frames["left_hand"], frames["right_hand"])
 
     # ------------------------------------------------------------------ state
@@ -158,11 +163,14 @@ class WholeBodySolver:
         of the frame in the reference configuration); only the joints between the base
         and the frame take it (the legs feel it through the contacts, not modelled here).
         """
-        tau = np.zeros(len(self.joint_names))
+        total = None  # sum over the frames of J^T f (all dofs); negated and indexed once
         for frame, f in forces_world.items():
             J = self.robot.frame_jacobian(frame, "local_world_aligned")[:3, :]
-            tau -= (J.T @ np.asarray(f, dtype=float))[self._v_idx]
-        return tau
+            jf = J.T @ np.asarray(f, dtype=float)
+            total = jf if total is None else total + jf
+        if total is None:
+            return np.zeros(len(self.joint_names))
+        return -total[self._v_idx]
 
     # ------------------------------------------------------------------ solve
     def task_errors(self) -> dict[str, float]:
@@ -201,12 +209,14 @@ class WholeBodySolver:
                                       np.array(r.state.q), t) from exc
         r.update_kinematics()
         q = r.state.q
-        if not np.isfinite(q).all():
+        # a finite sum means every entry is finite (NaN and inf propagate); an overflowing
+        # sum of finite entries falls through to the element-wise check
+        if not math.isfinite(q.sum()) and not np.isfinite(q).all():
             raise WholeBodySolveError("non-finite configuration", {}, np.array(q), t)
         if check:
             w = self.w
-            e_l = self.left_foot.position().error_norm()
-            e_r = self.right_foot.position().error_norm()
+            e_l = self._left_foot_position.error_norm()
+            e_r = self._right_foot_position.error_norm()
             e_c = self.com.error_norm()
             if e_l > w.foot_tolerance_m or e_r > w.foot_tolerance_m or e_c > w.com_tolerance_m:
                 errs = self.task_errors()
@@ -215,7 +225,7 @@ class WholeBodySolver:
                           if errs[name] > w.foot_tolerance_m else
                           f"com error {errs['com']:.4f} m > {w.com_tolerance_m} m")
                 raise WholeBodySolveError(reason, errs, np.array(q), t)
-        return q[self._q_idx].copy()
+        return q[self._q_idx]  # (fancy indexing copies)
 
     def converge(self, tg: WholeBodyTargets, iterations: int = 200) -> np.ndarray:
         """Iterate the IK on fixed targets (at start-up); the final state is checked."""
