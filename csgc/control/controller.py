@@ -197,6 +197,7 @@ class ContactForceController:
         self._last_phase = None
         self.landing_corrections: list[tuple] = []
         self._landing_ramp: dict | None = None  # position correction under way
+        self._zmp_grid_stale_from: int | None = None  # see _refresh_zmp_window
         self.t0 = float(frame.t)
         self.k = 0
         self.t = self.t0
@@ -334,6 +335,7 @@ class ContactForceController:
         n = int(np.ceil((self.schedule.t_end - t_start) / self.dt)) + self._gains.horizon + 2
         self._zmp_grid_t0 = t_start
         self._zmp_grid = self.schedule.zmp_reference(t_start + self.dt * np.arange(n))
+        self._zmp_grid_stale_from = None
 
     def stop_walk(self) -> None:
         """Stop walking soon: the step under way is finished, the next two land where
@@ -359,8 +361,32 @@ class ContactForceController:
                 steps[i] = placed[-1] if placed else s.start_feet[steps[i].side]
             s.steps = steps
             s._build()
+        self._rebuild_zmp_grid()
+
+    def _rebuild_zmp_grid(self) -> None:
+        """The footstep ZMP of the schedule on the control grid, from the walk's start to
+        its end plus a horizon (after the footsteps changed)."""
+        sch = self.schedule
         n = int(np.ceil((sch.t_end - self._zmp_grid_t0) / self.dt)) + self._gains.horizon + 2
         self._zmp_grid = sch.zmp_reference(self._zmp_grid_t0 + self.dt * np.arange(n))
+        self._zmp_grid_stale_from = None
+
+    def _refresh_zmp_window(self, t: float) -> None:
+        """After a placement correction (timing unchanged): recompute only the grid samples
+        read at ``t`` (now and the horizon); the later ones are marked stale and recomputed
+        when a tick first reaches them (:meth:`_zmp_horizon`). Each sample is the same
+        pointwise interpolation of the schedule as in :meth:`_rebuild_zmp_grid`."""
+        sch, g = self.schedule, self._zmp_grid
+        n = g.shape[0]
+        if n != int(np.ceil((sch.t_end - self._zmp_grid_t0) / self.dt)) + self._gains.horizon + 2:
+            self._rebuild_zmp_grid()  # the timing changed after all
+            return
+        i0 = max(0, int(round((t - self._zmp_grid_t0) / self.dt)))
+        i1 = n if i0 + self._gains.horizon + 1 >= n else i0 + self._gains.horizon + 1
+        i0 = min(i0, n - 1)
+        g = self._zmp_grid = g.copy()  # views of the previous grid handed out stay as they were
+        g[i0:i1] = sch.zmp_reference(self._zmp_grid_t0 + self.dt * np.arange(i0, i1))
+        self._zmp_grid_stale_from = i1 if i1 < n else None
 
     def _zmp_horizon(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """(reference now (2,), references at t+dt .. t+N dt (N, 2)) of the footstep ZMP."""
@@ -371,6 +397,11 @@ class ContactForceController:
         i = int(round((t - self._zmp_grid_t0) / self.dt))
         i = max(0, i)
         g = self._zmp_grid
+        stale = self._zmp_grid_stale_from
+        if stale is not None and (i + N + 1 > stale):
+            # samples from ``stale`` on predate the last placement correction
+            g[stale:] = self.schedule.zmp_reference(self._zmp_grid_t0 + self.dt * np.arange(stale, g.shape[0]))
+            self._zmp_grid_stale_from = None
         if i + N + 1 > g.shape[0]:
             last = g[-1]
             return (g[min(i, g.shape[0] - 1)], np.broadcast_to(last, (N, 2)))
@@ -390,8 +421,7 @@ class ContactForceController:
         if not np.any(shift) and dyaw == 0.0:
             return
         sch.replace_future_steps(t, transform_footsteps(sch.steps[first:], shift, dyaw, pivot))
-        n = int(np.ceil((sch.t_end - self._zmp_grid_t0) / self.dt)) + self._gains.horizon + 2
-        self._zmp_grid = sch.zmp_reference(self._zmp_grid_t0 + self.dt * np.arange(n))
+        self._rebuild_zmp_grid()
 
     # ------------------------------------------------------------------ tick
     def _hand_nominal(self, h: str, T_walk: np.ndarray) -> np.ndarray:
@@ -680,8 +710,7 @@ class ContactForceController:
         x[0] = R @ (x[0] - P_s.xy) + P_s.xy
         x[1] = R @ x[1]
         x[2] = R @ x[2]
-        n = int(np.ceil((sch.t_end - self._zmp_grid_t0) / self.dt)) + self._gains.horizon + 2
-        self._zmp_grid = sch.zmp_reference(self._zmp_grid_t0 + self.dt * np.arange(n))
+        self._rebuild_zmp_grid()
         self.landing_corrections.append((t, dyaw, *d_l, dyaw_l))
 
     def _correct_landing_position(self, t: float, est, fz: dict[str, float],
@@ -744,8 +773,7 @@ class ContactForceController:
         sch.correct_placements(t, new)
         if new_orig:
             self._schedule_orig.correct_placements(t, new_orig)
-        n = int(np.ceil((sch.t_end - self._zmp_grid_t0) / self.dt)) + self._gains.horizon + 2
-        self._zmp_grid = sch.zmp_reference(self._zmp_grid_t0 + self.dt * np.arange(n))
+        self._refresh_zmp_window(t)
         if a >= 1.0:
             self._landing_ramp = None
         return True

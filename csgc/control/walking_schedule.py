@@ -73,18 +73,31 @@ class WalkingSchedule:
         self.start_feet = {LEFT: left, RIGHT: right}
         self.steps = list(steps)
         self.zmp_start = None if zmp_start is None else np.asarray(zmp_start, dtype=float)[:2]
-        self.phases: list[Phase] = []
+        self._phases: list[Phase] = []
         self._build()
 
     # ------------------------------------------------------------------ building
+    @property
+    def phases(self) -> list[Phase]:
+        if self._stale:
+            self._build()
+        return self._phases
+
+    @property
+    def final_feet(self) -> dict[str, Footstep]:
+        if self._stale:
+            self._build()
+        return self._final_feet
+
     def _build(self) -> None:
+        self._stale = False
         self._build_phases()
         # per-tick queries bisect the phase end times (non-decreasing) instead of scanning
         # the phases; placed[i] = the feet on the ground when phase i starts
-        self._phase_ends = [ph.t_end for ph in self.phases]
+        self._phase_ends = [ph.t_end for ph in self._phases]
         feet = dict(self.start_feet)
         self._placed_before = []
-        for ph in self.phases:
+        for ph in self._phases:
             self._placed_before.append(feet)
             if ph.swing is not None:
                 feet = {**feet, ph.swing: ph.swing_to}
@@ -92,6 +105,8 @@ class WalkingSchedule:
 
     def _phase_index(self, t: float) -> int:
         """Index of the first phase not ended at ``t`` (len(phases) if all have)."""
+        if self._stale:
+            self._build()
         return bisect_right(self._phase_ends, t)
 
     def _build_phases(self) -> None:
@@ -99,22 +114,22 @@ class WalkingSchedule:
         feet = dict(self.start_feet)
         t = self.t0
         mid = (feet[LEFT].xy + feet[RIGHT].xy) / 2.0
-        self.phases = []
+        self._phases = phases = []
         if not self.steps:
             z0 = mid if self.zmp_start is None else self.zmp_start
-            self.phases.append(Phase(t, t + 1e-3, z0, z0))
+            phases.append(Phase(t, t + 1e-3, z0, z0))
             self.t_end = t
             return
         zmp = mid if self.zmp_start is None else self.zmp_start
-        self.phases.append(Phase(t, t + tm.start_delay_s, zmp, zmp))
+        phases.append(Phase(t, t + tm.start_delay_s, zmp, zmp))
         t += tm.start_delay_s
         for i, step in enumerate(self.steps):
             stance = RIGHT if step.side == LEFT else LEFT
             stance_xy = feet[stance].xy
             dur = tm.start_shift_s if i == 0 else tm.double_support_s
-            self.phases.append(Phase(t, t + dur, zmp, stance_xy, step_index=i - 1))
+            phases.append(Phase(t, t + dur, zmp, stance_xy, step_index=i - 1))
             t += dur
-            self.phases.append(
+            phases.append(
                 Phase(t, t + tm.single_support_s, stance_xy, stance_xy, step.side,
                       feet[step.side], step, step_index=i)
             )
@@ -122,10 +137,10 @@ class WalkingSchedule:
             feet[step.side] = step
             zmp = stance_xy
         final_mid = (feet[LEFT].xy + feet[RIGHT].xy) / 2.0
-        self.phases.append(Phase(t, t + tm.end_shift_s, zmp, final_mid,
-                                 step_index=len(self.steps) - 1))
+        phases.append(Phase(t, t + tm.end_shift_s, zmp, final_mid,
+                            step_index=len(self.steps) - 1))
         self.t_end = t + tm.end_shift_s
-        self.final_feet = feet
+        self._final_feet = feet
 
     def replace_future_steps(self, t_now: float, new_steps: list[Footstep]) -> None:
         """Replace the footsteps whose swing starts after ``t_now`` (same count & sides)."""
@@ -143,18 +158,27 @@ class WalkingSchedule:
         Each side's latest placement (its last step landed by ``t_now``, or its start pose)
         becomes ``placed[side]``; the footsteps to come are unchanged (world-fixed), so the
         walk steers back to its plan.
+
+        The phases are rebuilt at the next query (a schedule corrected every tick but
+        queried rarely builds once): the phases' timing, sides and step indices, which
+        pick the placements replaced here, do not depend on the placements.
         """
         latest: dict[str, int | None] = {side: None for side in placed}
-        for ph in self.phases:
+        for ph in self._phases:  # (timing, sides and indices: valid even when stale)
             if ph.swing in latest and ph.t_end <= t_now:
                 latest[ph.swing] = ph.step_index
+        rebuild_now = False
         for side, fs in placed.items():
             i = latest[side]
             if i is None:
                 self.start_feet[side] = fs
             else:
+                rebuild_now |= fs.side != self.steps[i].side  # a new side changes the phases
                 self.steps[i] = fs
-        self._build()
+        if rebuild_now:
+            self._build()
+        else:
+            self._stale = True
 
     def first_future_step(self, t_now: float) -> int | None:
         """Index of the first footstep whose swing has not started at ``t_now``."""
