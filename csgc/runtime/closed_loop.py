@@ -20,7 +20,7 @@ import numpy as np
 
 from csgc.control.controller import ContactForceController, ControllerConfig
 from csgc.control.zmp import convex_hull_ccw, polygon_margin
-from csgc.sim.robot import apply_hand_targets, apply_joint_targets, build_robot_only_model, set_initial_posture
+from csgc.sim.robot import apply_joint_targets, build_robot_only_model, set_initial_posture
 from csgc.sim.sensors import read_sensors
 
 FOOT_KEYS = ("left_foot", "right_foot")
@@ -162,7 +162,9 @@ class ClosedLoop:
         (set controller inputs, apply test forces through ``data.xfrc_applied``)."""
         m, d, h, ctl, rec = self.model, self.data, self.handles, self.controller, self.record
         n_ticks = int(round(duration_s / (self.substeps * m.opt.timestep)))
+        h.require_bound()
         fa, trunk = h.free_qpos_adr, self._trunk_body
+        act_ids, hand_act_ids, q_shape = h.actuator_ids, h.hand_actuator_ids, (len(h.joints),)
         foot_bodies = [self._foot_body["left_foot"], self._foot_body["right_foot"]]
         wall0 = time.perf_counter()
         for _ in range(n_ticks):
@@ -176,9 +178,13 @@ class ClosedLoop:
                 rec.error = f"{type(exc).__name__}: {exc}"
                 raise
             rec.tick_wall_s.append(time.perf_counter() - t0)
-            apply_joint_targets(d, h, q_cmd)
+            # apply_joint_targets / apply_hand_targets, with the ids looked up once
+            q_cmd = np.asarray(q_cmd, dtype=float)
+            if q_cmd.shape != q_shape:
+                apply_joint_targets(d, h, q_cmd)  # raises with the expected shape
+            d.ctrl[act_ids] = q_cmd
             for hand, ft in ctl.finger_targets().items():
-                apply_hand_targets(d, h, hand, ft)
+                d.ctrl[hand_act_ids[hand]] = ft
             zmp, margin = self._evaluate_zmp(frame)
             # the true base (evaluation): position and yaw from one read of the free joint
             bx, by, bz, q0, q1, q2, q3 = d.qpos[fa : fa + 7].tolist()
