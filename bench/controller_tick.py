@@ -9,6 +9,12 @@ real-time factor of the whole loop (physics + sensors + controller + recording).
 tick's and the loop's CPU time (thread time) are printed too: on a shared machine the
 wall time includes waiting for a core.
 
+The recorded sensor frames are then replayed through a fresh controller (same reset, same
+walk command) without the physics in between (``replay_*``: CPU time per tick, best of
+``--replays``): the controller's cost alone, less noisy, and without the cache misses the
+physics step and the rest of the loop cause between ticks; the replayed commands are
+checked equal to the loop's.
+
 A second run of the same walk times the parts of one loop period outside the controller
 (median wall and CPU time, and mean CPU time, per period): the physics substeps
 (``mj_step``), the sensor reading (``read_sensors``) and the truth-based evaluation
@@ -62,6 +68,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seconds", type=float, default=8.0, help="sim time (s)")
     ap.add_argument("--control-dt", type=float, default=0.002, help="s")
     ap.add_argument("--robot", default="hrp2box")
+    ap.add_argument("--replays", type=int, default=3, help="replays of the recorded frames")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
 
@@ -77,11 +84,14 @@ def main(argv: list[str] | None = None) -> int:
     loop = ClosedLoop(desc, control_dt=args.control_dt)
     cpu: list[float] = []
     step = loop.controller.step
+    frames, commands = [], []
 
     def timed_step(frame):  # CPU time of the tick too: on a shared machine wall time waits
         c0 = time.thread_time()
         q = step(frame)
         cpu.append(time.thread_time() - c0)
+        frames.append(frame)
+        commands.append(q)
         return q
 
     loop.controller.step = timed_step
@@ -107,6 +117,28 @@ def main(argv: list[str] | None = None) -> int:
         "loop_period_cpu_ms": _ms(loop_cpu / max(len(rec.t), 1)),
         "fell": bool(rec.fell),
     }
+
+    # ---- replay: the recorded frames through a fresh controller, nothing in between
+    from csgc.control.inputs import ControllerInputs, WalkCommand
+
+    replays = []
+    for _ in range(max(args.replays, 0)):
+        ctl = ClosedLoop(desc, control_dt=args.control_dt).controller  # same settle, same reset
+        ctl.set_inputs(ControllerInputs(walk=WalkCommand(target_pose=(1.0, 0.0, 0.0))))
+        times, same = [], True
+        for frame, q_loop in zip(frames, commands):
+            c0 = time.thread_time()
+            q = ctl.step(frame)
+            times.append(time.thread_time() - c0)
+            same = same and np.array_equal(q, q_loop)
+        if not same:
+            raise RuntimeError("the replayed commands differ from the loop's")
+        replays.append(np.array(times))
+    if replays:
+        best = min(replays, key=np.median)
+        out["replay_tick_cpu_median_ms"] = _ms(np.median(best))
+        out["replay_tick_cpu_p99_ms"] = _ms(np.percentile(best, 99))
+        out["replay_tick_cpu_mean_ms"] = _ms(np.mean(best))
 
     # ---- run 2: the parts outside the controller, per loop period
     loop = ClosedLoop(desc, control_dt=args.control_dt)
