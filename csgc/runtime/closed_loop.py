@@ -19,7 +19,7 @@ import mujoco
 import numpy as np
 
 from csgc.control.controller import ContactForceController, ControllerConfig
-from csgc.control.zmp import convex_hull_ccw, polygon_margin
+from csgc.control.zmp import _half_hull, polygon_margin
 from csgc.sim.robot import apply_joint_targets, build_robot_only_model, set_initial_posture
 from csgc.sim.sensors import read_sensors
 
@@ -152,7 +152,7 @@ class ClosedLoop:
             corners.append([(r00 * cx + r01 * cy + px, r10 * cx + r11 * cy + py)
                             for cx, cy in self._sole_corners])
         # one sole's corners are already convex and counter-clockwise
-        poly = corners[0] if len(corners) == 1 else convex_hull_ccw(corners[0] + corners[1]).tolist()
+        poly = corners[0] if len(corners) == 1 else _hull_ccw(corners[0] + corners[1])
         return zmp, polygon_margin(zx, zy, poly)
 
     def run(self, duration_s: float,
@@ -209,6 +209,17 @@ class ClosedLoop:
                     break
         rec.wall_time_s += time.perf_counter() - wall0
         return rec
+
+
+def _hull_ccw(points: list[tuple[float, float]]) -> list[tuple[float, float]]:
+    """:func:`csgc.control.zmp.convex_hull_ccw` of a few points given as Python floats:
+    the same rounding to 12 decimals (``round(x * 1e12) / 1e12`` is numpy's rounding for
+    these magnitudes, up to the sign of zero), the same monotone chain."""
+    pts = sorted({(round(x * 1e12) / 1e12, round(y * 1e12) / 1e12) for x, y in points})
+    if len(pts) <= 2:
+        return pts
+    lower, upper = _half_hull(pts), _half_hull(reversed(pts))
+    return lower[:-1] + upper[:-1]
 
 
 def _poses(xmat: np.ndarray, xpos: np.ndarray) -> np.ndarray:
