@@ -35,6 +35,14 @@ from csgc.strategies.base import ManipulationStrategy, PhasePattern
 from csgc.strategies.registry import register_strategy
 
 CLOSE_TIMEOUT_S = 2.0
+SERVO_GAIN = 4.0
+"""Integral gain of the measured-hand correction before closing (1/s; kinds with
+``grasp_servo_s``)."""
+SERVO_MAX_CORRECTION_M = 0.05
+SERVO_TOLERANCE_M = 0.005
+SERVO_STOP_FORCE_N = 6.0
+"""The correction stops when a wrist force changes by this much (N): a hand pushing a
+tall shelf's bar at 1 m tips it over from ~30 N."""
 """Longest wait for the fingers to stop after closing (s)."""
 CONTACT_FORCE_N = 1.0
 BAR_FORCE_TAU_S = 0.02
@@ -82,6 +90,10 @@ class Grasp(ManipulationStrategy):
             # the wrist reading along the approach before any touch (hand weight, bias)
             self.force_bias = {h: self._push_on_hand(ctx, h) for h in self.hands}
             self.touched: dict[str, float] = {}
+        # kinds with ``grasp_servo_s > 0`` (the shelf): before the jaws close, the command
+        # is corrected by the measured hands' error until they are on the grasp frames
+        self.servo_s = float(getattr(self.kind, "grasp_servo_s", 0.0))
+        self.servo_t0: float | None = None
         self.bar_search_m = float(getattr(self.kind, "bar_search_m", 0.0))
         self.bar_searched = False
         self.motion.move(ctx, goals, speed_mps=0.08)
@@ -103,6 +115,13 @@ class Grasp(ManipulationStrategy):
             if self.motion.done(ctx) and ctx.t - self.t_stage > 0.2 and \
                     self.bar_search_m > 0.0 and not self.bar_searched:
                 self._start_bar_search(ctx)
+                return None
+            if self.motion.done(ctx) and ctx.t - self.t_stage > 0.2 and \
+                    self.servo_s > 0.0 and self.servo_t0 is None:
+                self.servo_t0 = ctx.t
+                self.correction = {h: np.zeros(3) for h in self.hands}
+                self.servo_f0 = {h: motion.hand_force_world(ctx, h) for h in self.hands}
+            if self.servo_t0 is not None and not self._servo(ctx):
                 return None
             if self.motion.done(ctx) and ctx.t - self.t_stage > 0.2:
                 errors = {h: motion.position_error(motion.measured_hand(ctx, h), self.grasps[h])
@@ -130,6 +149,34 @@ class Grasp(ManipulationStrategy):
         ctx.memory["release_reason"] = "grasp-failed"
         ctx.memory["grasp_failures"] = ctx.memory.get("grasp_failures", 0) + 1
         return "grasp-failed"
+
+    def _servo(self, ctx) -> bool:
+        """One tick of the measured-hand correction; True when done (on the frames, or
+        out of time). The commanded hands stop 2-4 cm short of the shelf's bars (the
+        arms' tracking), and a bar that far out in the jaws read fail2 (measured)."""
+        from csgc.strategies import motion
+
+        dt = float(ctx.controller.dt)
+        targets, worst = {}, 0.0
+        for h in self.hands:
+            e = self.grasps[h][:3, 3] - motion.measured_hand(ctx, h)[:3, 3]
+            worst = max(worst, float(np.linalg.norm(e)))
+            c = self.correction[h] + SERVO_GAIN * dt * e
+            n = float(np.linalg.norm(c))
+            if n > SERVO_MAX_CORRECTION_M:
+                c *= SERVO_MAX_CORRECTION_M / n
+            self.correction[h] = c
+            T = self.grasps[h].copy()
+            T[:3, 3] += c
+            targets[h] = T
+        touched = max(float(np.linalg.norm(motion.hand_force_world(ctx, h) - self.servo_f0[h]))
+                      for h in self.hands)
+        if touched > SERVO_STOP_FORCE_N:
+            # a hand presses on the object: close here rather than shove it
+            motion.set_hand_targets(ctx, {h: motion.reference_hand(ctx, h) for h in self.hands})
+            return True
+        motion.set_hand_targets(ctx, targets)
+        return worst <= SERVO_TOLERANCE_M or ctx.t - self.servo_t0 >= self.servo_s
 
     def _push_on_hand(self, ctx, hand: str) -> float:
         """Wrist force against the hand's approach axis (N; > 0 pushes the hand back)."""

@@ -13,8 +13,12 @@ so a wanted object pose ``T_world_object`` gives both hand targets
 ``T_world_object @ T_object_hand``; the phases move the object pose along rigid-body
 motions about the pivot corner (tilt about a horizontal axis through it, turn about the
 vertical through it, tilt back) with minimum-jerk timing, the hands under stiff
-impedance. Between steps (``dbl-f-manip``) the robot re-places its feet in front of the
-object. The step (which corner, how far to turn) comes from the object kind's planner
+impedance. Between steps (``dbl-f-manip``) the robot re-grips to re-place its feet in
+front of the object (:meth:`PivotCheck._regrip`: open, hands off and down, walk, hands
+back on the bars, close, grasp checked by the finger encoders). After every grasp and
+step the belief is re-located from where the closed hands hold the bars
+(:func:`relocalise_from_bars`), and the world objective is followed in the odometry
+frame through the IMU's heading drift (:func:`track_objective`). The step (which corner, how far to turn) comes from the object kind's planner
 (:meth:`csgc.strategies.kinds.shelf.ShelfBehaviour.plan_pivot_step`).
 
 Frames: the controller's world (odometry) frame, z up; metres, radians, seconds.
@@ -47,6 +51,37 @@ STANCE_TOLERANCE_M = 0.02
 STANCE_TOLERANCE_RAD = math.radians(4.0)
 HAND_STIFFNESS_N_PER_M = 4000.0
 """Hand impedance while the hands carry the object's pose (N/m per axis)."""
+OPEN_HAND_STIFFNESS_N_PER_M = 300.0
+"""Hand impedance while the jaws open on the bars before a re-placing walk (N/m per
+axis): the arms' pre-load against the shelf is let go softly."""
+OPEN_HAND_DAMPING_RATIO = 2.0
+REGRIP_OPEN_S = 0.6
+"""Between steps the robot re-grips: the jaws open (for this long, s), the hands draw
+back off the bars and down to the standing posture, the feet re-place, the hands come
+back onto the bars and close. Walking with the hands closed on the bars (the simulator
+then welds them) coupled the stepping robot to the shelf: the feet's loads rang between
+0 and 1200 N, the soles slid and the robot went 0.6-1.2 m back dragging the shelf while
+its odometry saw a few cm forward (measured with the stiff hold, 4000 N/m, and with
+compliant hands, 300 N/m, alike)."""
+REGRIP_MOVE_S = 0.6
+"""Shortest hand motion of the re-grip (s)."""
+REGRIP_BACK_M = 0.06
+"""How far the open hands draw back off the bars along their approach (m)."""
+REGRIP_SERVO_GAIN = 4.0
+"""Integral gain of the measured-hand correction before re-closing (1/s)."""
+REGRIP_MAX_CORRECTION_M = 0.05
+REGRIP_HAND_TOLERANCE_M = 0.005
+"""The jaws close once the measured hands are this near their grasp frames (m)..."""
+REGRIP_SERVO_S = 2.0
+"""...or after this long (s)..."""
+REGRIP_STOP_FORCE_N = 6.0
+"""...or at once when a wrist force changes by this much (N): a hand pushing a bar tips
+the shelf (~30 N at 1 m for 15 kg)."""
+REGRIP_CLOSE_TIMEOUT_S = 2.0
+CONVERGED_FRACTION = 0.6
+"""The pose counts as reached inside this fraction of the objective's tolerances (the
+odometry the belief lives in drifts a little), or inside the tolerances when no step
+would bring it nearer."""
 MIN_GRIP_FORCE_N = 1.0
 """Below this total measured hand force while the object is tilted, the grasp is lost (N)."""
 
@@ -85,6 +120,43 @@ def _stiff_hands(ctx: Any) -> None:
                          hand_force_in_zmp=False)
 
 
+def _soft_hands(ctx: Any) -> None:
+    """Compliant hands while the jaws open on the bars."""
+    from csgc.control.hand_impedance import ImpedanceGains
+    from csgc.strategies import motion
+
+    gains = ImpedanceGains.uniform(OPEN_HAND_STIFFNESS_N_PER_M,
+                                   damping_ratio=OPEN_HAND_DAMPING_RATIO)
+    motion.update_inputs(ctx, hand_gains={h: gains for h in ctx.memory["grasp"]},
+                         hand_forces_ref={}, follow_hands=False, payload=None,
+                         hand_force_in_zmp=False)
+
+
+def _hold_measured_hands(ctx: Any) -> None:
+    """Hand references onto the measured hands, the impedance's displacement zeroed with
+    them (no jump, no pre-load against the object)."""
+    from csgc.strategies import motion
+
+    hands = tuple(ctx.memory["grasp"])
+    motion.set_hand_targets(ctx, {h: motion.measured_hand(ctx, h) for h in hands})
+    for h in hands:
+        ctx.controller.admittance[h].reset()
+
+
+def _bar_offset(ctx: Any, hand: str) -> np.ndarray:
+    """The held bar's centre relative to the hand's grasp point (hand frame, (3,), m), from
+    the jaw encoders (:func:`csgc.strategies.kinds.shelf.handle_in_hand`); zero when the
+    angles fit no two-jaw contact."""
+    from csgc.strategies.kinds.shelf import handle_in_hand
+
+    q = np.asarray(ctx.frame.hand_q[hand], dtype=float)
+    fit = handle_in_hand(ctx.robot.hand_geometry, 0.5 * float(ctx.robot.handle_diameter_m),
+                         float(q[0]), float(q[1]))
+    if fit is None:
+        return np.zeros(3)
+    return np.array([fit[0], 0.0, fit[1]])
+
+
 def _grip_force(ctx: Any) -> float:
     from csgc.strategies import motion
 
@@ -92,9 +164,37 @@ def _grip_force(ctx: Any) -> float:
                      for h in ctx.memory["grasp"]))
 
 
+def track_objective(ctx: Any) -> Any:
+    """The objective pose in the controller's (odometry) frame, kept up to date.
+
+    The objective is a pose in the world; the robot plans in its odometry frame, which
+    coincided with the world when the controller was reset. The odometry takes its
+    heading from the footstep plan: feet that twist on the floor (a turning walk while
+    the hands hold the shelf, measured 14 deg after the push) turn the real robot away
+    from it, and the IMU sees it (``motion.heading_drift``). The world (so the goal) is
+    then turned by the drift's change in the odometry frame, about where the robot
+    stands: the goal is kept as a belief of a fixed world object and re-expressed the
+    way a released object's belief is (``motion.relocalise_by_heading``), at every tick
+    of the phases that call this. Odometry position drift (slipping soles) is not
+    observable here and stays uncorrected."""
+    from csgc.strategies import motion
+    from csgc.strategies.kinds import ObjectBelief
+
+    goal = ctx.memory.get("objective_odometry")
+    if goal is None:
+        pose = ctx.objective.pose
+        # the odometry frame is the world, and the drift zero, at the controller's reset
+        goal = ObjectBelief(float(pose.xyz[0]), float(pose.xyz[1]),
+                            math.radians(float(pose.yaw_deg)))
+        ctx.memory["objective_odometry"] = goal
+    if getattr(ctx.controller, "estimated", None) is not None:
+        motion.relocalise_by_heading(ctx, goal)
+    return goal
+
+
 def _objective_pose(ctx: Any) -> tuple[float, float, float]:
-    pose = ctx.objective.pose
-    return (float(pose.xyz[0]), float(pose.xyz[1]), math.radians(float(pose.yaw_deg)))
+    goal = track_objective(ctx)
+    return (goal.x, goal.y, goal.yaw)
 
 
 class _ObjectMotion:
@@ -140,6 +240,7 @@ class _RigidObjectPhase(ManipulationStrategy):
     def tick(self, ctx) -> str | None:
         from csgc.strategies import motion
 
+        track_objective(ctx)
         motion.set_hand_targets(ctx, _hands_for_object(ctx, self.motion.at(ctx.t)))
         hands = tuple(ctx.memory["grasp"])
         self.inclination.update(ctx.t, np.array([motion.measured_hand(ctx, h)[:3, :3]
@@ -176,15 +277,56 @@ class PivotCheck(ManipulationStrategy):
     implemented = True
 
     def enter(self, ctx) -> None:
-        from csgc.estimators import create
         from csgc.strategies import motion
         from csgc.strategies.kinds import behaviour_for
 
         self.kind = behaviour_for(ctx.object["kind"])
         self.mem = _pivot_memory(ctx)
         self.first = ctx.phase.states[0].endswith("1")
+        track_objective(ctx)
+        # the shelf where the closed hands hold its bars (after the grasp, after a step)
+        self._relocalise(ctx)
         _stiff_hands(ctx)
-        _update_belief(ctx)
+        # the hands hold still where they are, so the arms do not pull against the floor
+        _hold_measured_hands(ctx)
+        self.stage, self.t_stage = "settle", ctx.t
+        self.walked = False
+        if self._check(ctx):
+            return
+        belief = ctx.beliefs[ctx.object_name]
+        hands_now = tuple(ctx.memory["grasp"])
+        stance = self.kind.stance(ctx.object, belief, motion.hands_of(ctx))
+        here = motion.mid_feet_pose(ctx)
+        far = math.hypot(stance[0] - here[0], stance[1] - here[1]) > STANCE_TOLERANCE_M
+        turned = abs(math.remainder(stance[2] - here[2], math.tau)) > STANCE_TOLERANCE_RAD
+        if far or turned:
+            # the feet re-place with the grip loosened (see REGRIP_OPEN_S)
+            self.stance = stance
+            # where the closed hands hold the bars now: they come back there to re-close
+            # (the shelf stands still meanwhile), not onto the grasp frames of the belief,
+            # which misplaces the bars in the jaws by the grasp's own offset (a jaw then
+            # met the side panel: fail2, measured)
+            # the grasp frames of the shelf just re-located from the bars in the jaws:
+            # the bars at the jaws' centre, the approach that keeps the outer jaw clear
+            # of the side panel (the measured hands, turned a little on the bars, came
+            # back 2 cm short: fail2, measured)
+            self.hold_poses = self.kind.grasp_frames(ctx.object, belief, hands_now)
+            _soft_hands(ctx)
+            self.walked = True
+            motion.set_fingers(ctx, hands_now, closed=False)
+            self.stage = "open"
+
+    def _relocalise(self, ctx) -> None:
+        relocalise_from_bars(ctx, self.kind)
+
+
+    def _check(self, ctx) -> bool:
+        """Publish the pose and its error; True when the objective is reached (and this is
+        not the first check, which always starts a step)."""
+        from csgc.estimators import create
+        from csgc.strategies import motion
+        from csgc.strategies.kinds.shelf import pose_error
+
         belief = ctx.beliefs[ctx.object_name]
         if self.first or "inclination" not in self.mem:
             incl = create("inclination", threshold_deg=3 * TILT_DEG)
@@ -192,44 +334,41 @@ class PivotCheck(ManipulationStrategy):
                                          for h in ctx.memory["grasp"]]))
             self.mem["inclination"] = incl
         # the object stands on its face where the hands say it is (not where the plan
-        # said it would be: the hands lag under load, by up to 3 cm measured); the hands
-        # hold still where they are, so the arms do not pull against the floor
+        # said it would be: the hands lag under load, by up to 3 cm measured)
         T = belief.T_world_object()
         T[2, 3] = 0.0
         self.mem["T_object"] = T
-        motion.set_hand_targets(ctx, {h: motion.measured_hand(ctx, h)
-                                      for h in ctx.memory["grasp"]})
         pose = (belief.x, belief.y, belief.yaw)
         goal = _objective_pose(ctx)
-        if "path" not in self.mem:
+        old = self.mem.get("path_goal")
+        if old is None or pose_error(old, goal)[0] > 0.02 or pose_error(old, goal)[1] > math.radians(2.0):
+            # (re)planned when the goal moved in the odometry frame (heading drift)
             self.mem["path"] = self.kind.pivot_path(pose, goal)
-        from csgc.strategies.kinds.shelf import pose_error
-
+            self.mem["path_goal"] = goal
         err_m, err_rad = pose_error(pose, goal)
         ctx.publish(object_pose=[round(pose[0], 4), round(pose[1], 4),
                                  round(math.degrees(pose[2]), 2)],
                     pose_error_m=round(err_m, 4), pose_error_deg=round(math.degrees(err_rad), 2),
                     pivot_steps=self.mem["steps"])
-        self.converged = (err_m <= ctx.objective.tolerance_m
-                          and math.degrees(err_rad) <= ctx.objective.tolerance_deg)
-        self.stage, self.t_stage = "settle", ctx.t
-        if self.converged and not self.first:
-            return
-        stance = self.kind.stance(ctx.object, belief, motion.hands_of(ctx))
-        here = motion.mid_feet_pose(ctx)
-        far = math.hypot(stance[0] - here[0], stance[1] - here[1]) > STANCE_TOLERANCE_M
-        turned = abs(math.remainder(stance[2] - here[2], math.tau)) > STANCE_TOLERANCE_RAD
-        if far or turned:
-            motion.walk_to(ctx, stance)
-            self.stage = "walk"
-            ctx.emit(ctx.t, "walk_planned", task=ctx.task.name, target=list(stance))
+        tol_m = float(ctx.objective.tolerance_m)
+        tol_rad = math.radians(float(ctx.objective.tolerance_deg))
+        self.converged = False
+        if err_m <= CONVERGED_FRACTION * tol_m and err_rad <= CONVERGED_FRACTION * tol_rad:
+            self.converged = True
+        elif err_m <= tol_m and err_rad <= tol_rad:
+            step = self.kind.plan_pivot_step(ctx.object, pose, self.mem["path"],
+                                             self.mem["last_corner"])
+            w = float(getattr(self.kind, "turn_weight_m", 0.45))
+            d1, a1 = pose_error(step.pose_after, goal)
+            self.converged = d1 + w * a1 >= err_m + w * err_rad
+        return self.converged and not self.first
 
     def tick(self, ctx) -> str | None:
-        if self.stage == "walk":
-            if ctx.controller.walking or ctx.t - self.t_stage < 0.05:
-                return None
-            self.stage, self.t_stage = "settle", ctx.t
-            return None
+        from csgc.strategies import motion
+
+        track_objective(ctx)
+        if self.stage != "settle":
+            return self._regrip(ctx)
         if ctx.t - self.t_stage < SETTLE_S:
             return None
         if self.converged and not self.first:
@@ -239,6 +378,10 @@ class PivotCheck(ManipulationStrategy):
             return "done"
         _update_belief(ctx)
         belief = ctx.beliefs[ctx.object_name]
+        if self.walked:
+            T = belief.T_world_object()
+            T[2, 3] = 0.0
+            self.mem["T_object"] = T
         step = self.kind.plan_pivot_step(ctx.object, (belief.x, belief.y, belief.yaw),
                                          self.mem["path"], self.mem["last_corner"])
         self.mem["step"] = step
@@ -246,6 +389,162 @@ class PivotCheck(ManipulationStrategy):
                  turn_deg=round(math.degrees(step.turn_rad), 2),
                  pose_after=[round(v, 4) for v in step.pose_after])
         return "done" if self.first else "not-converged"
+
+
+    def _to(self, ctx, stage: str) -> None:
+        ctx.emit(ctx.t, "regrip_stage", task=ctx.task.name, stage=stage,
+                 after_s=round(ctx.t - self.t_stage, 3))
+        self.stage, self.t_stage = stage, ctx.t
+
+    def _regrip(self, ctx) -> str | None:
+        """Re-place the feet between steps: the jaws open around the bars (the hands stay
+        there, compliant), the robot walks to the new stance, the hands go back onto the
+        bars' grasp frames and close, the grasp is checked by the finger encoders and the
+        shelf re-located from the closed hands."""
+        from csgc.estimators import GraspStateEstimator
+        from csgc.strategies import motion
+
+        hands = tuple(ctx.memory["grasp"])
+        if self.stage == "open":
+            if ctx.t - self.t_stage < REGRIP_OPEN_S:
+                return None
+            # the open hands draw back off the bars along their approach: left around
+            # the bars, the jaws caught them as the body stepped (the soles slid, the
+            # odometry missed 11 cm and the shelf turned 4 deg, measured)
+            self.hand_motion = motion.HandMotion()
+            backs = {}
+            for h, T in self.hold_poses.items():
+                B = T.copy()
+                B[:3, 3] -= REGRIP_BACK_M * T[:3, 0]
+                backs[h] = B
+            self.back_poses = backs
+            self.hand_motion.move(ctx, backs, speed_mps=0.15, min_s=REGRIP_MOVE_S)
+            # free hands: the default impedance, the hand-force ZMP term back (as a reach)
+            motion.free_hands(ctx, hands)
+            self._to(ctx, "withdraw")
+            return None
+        if self.stage == "withdraw":
+            self.hand_motion.tick(ctx)
+            if not self.hand_motion.done(ctx):
+                return None
+            # then down to the standing posture for the walk: walking with the hands held
+            # out at the bars' poses (world-fixed) the soles slid, 10 cm of odometry error
+            # in one 20 cm walk (measured); the walks of the reach carry them this way
+            self.hand_motion.move(ctx, {h: motion.standing_hand(ctx, h) for h in hands},
+                                  speed_mps=0.35, min_s=REGRIP_MOVE_S)
+            self._to(ctx, "lower")
+            return None
+        if self.stage == "lower":
+            self.hand_motion.tick(ctx)
+            if not self.hand_motion.done(ctx):
+                return None
+            motion.release_hand_targets(ctx, hands)
+            motion.walk_to(ctx, self.stance)
+            ctx.emit(ctx.t, "walk_planned", task=ctx.task.name, target=list(self.stance))
+            self._to(ctx, "walk")
+            return None
+        if self.stage == "walk":
+            if ctx.controller.walking or ctx.t - self.t_stage < 0.05:
+                return None
+            self._to(ctx, "walk-settle")
+            return None
+        if self.stage == "walk-settle":
+            if ctx.t - self.t_stage < SETTLE_S:
+                return None
+            self.hand_motion = motion.HandMotion()
+            self.hand_motion.move(ctx, self.back_poses, speed_mps=0.3)
+            self._to(ctx, "reach")
+            return None
+        if self.stage == "reach":
+            self.hand_motion.tick(ctx)
+            if not self.hand_motion.done(ctx):
+                return None
+            self.hand_motion.move(ctx, self.hold_poses, speed_mps=0.08, min_s=REGRIP_MOVE_S)
+            self._to(ctx, "approach")
+            return None
+        if self.stage == "approach":
+            self.hand_motion.tick(ctx)
+            if not self.hand_motion.done(ctx):
+                return None
+            self.correction = {h: np.zeros(3) for h in hands}
+            self.servo_f0 = {h: motion.hand_force_world(ctx, h) for h in hands}
+            self._to(ctx, "servo")
+            return None
+        if self.stage == "servo":
+            # the measured hands onto the hold poses: the commanded hands stop 1-4 cm
+            # away (the arms' tracking; a bar 2.3 cm out in the jaws read fail2, measured),
+            # so the command is corrected by the measured error before the jaws close
+            errors = {}
+            dt = float(ctx.controller.dt)
+            targets = {}
+            for h in hands:
+                e = self.hold_poses[h][:3, 3] - motion.measured_hand(ctx, h)[:3, 3]
+                errors[h] = float(np.linalg.norm(e))
+                c = self.correction[h] + REGRIP_SERVO_GAIN * dt * e
+                n = float(np.linalg.norm(c))
+                if n > REGRIP_MAX_CORRECTION_M:
+                    c *= REGRIP_MAX_CORRECTION_M / n
+                self.correction[h] = c
+                T = self.hold_poses[h].copy()
+                T[:3, 3] += c
+                targets[h] = T
+            touched = max(float(np.linalg.norm(motion.hand_force_world(ctx, h)
+                                               - self.servo_f0[h])) for h in hands)
+            if touched > REGRIP_STOP_FORCE_N:
+                # a hand presses on a bar: close here rather than shove the shelf (it
+                # tipped to 15 deg under a correction that ran on, measured)
+                motion.set_hand_targets(ctx, {h: motion.reference_hand(ctx, h) for h in hands})
+            else:
+                motion.set_hand_targets(ctx, targets)
+                if max(errors.values()) > REGRIP_HAND_TOLERANCE_M and \
+                        ctx.t - self.t_stage < REGRIP_SERVO_S:
+                    return None
+            ctx.emit(ctx.t, "grasp_closing", task=ctx.task.name, hand_error_m=errors)
+            motion.set_fingers(ctx, hands, closed=True)
+            motion.hold_grounded_object(ctx, hands)
+            self.classifiers = {
+                h: GraspStateEstimator.for_hand(ctx.robot.grasp_references, h,
+                                                ctx.robot.hands[h].joints) for h in hands}
+            self._to(ctx, "close")
+            return None
+        # close: wait for the fingers to stop, classify the grasp
+        for h, est in self.classifiers.items():
+            est.update(ctx.t, np.asarray(ctx.frame.hand_q[h], dtype=float))
+        settled = all(e.ready for e in self.classifiers.values())
+        if not settled and ctx.t - self.t_stage < REGRIP_CLOSE_TIMEOUT_S:
+            return None
+        labels = {h: e.estimate()["grasp_state"] for h, e in self.classifiers.items()}
+        ctx.publish(grasp_state=labels)
+        if not all(label == "success" for label in labels.values()):
+            ctx.memory["release_reason"] = "grasp-failed"
+            return "contact-lost"
+        self._relocalise(ctx)
+        _stiff_hands(ctx)
+        _hold_measured_hands(ctx)
+        self._to(ctx, "settle")
+        return None
+
+
+def relocalise_from_bars(ctx: Any, kind: Any) -> None:
+    """After a grasp: the shelf is where the closed hands hold its bars (hand poses from
+    the encoders and odometry, the bars in the jaws from the jaw encoders), not where the
+    belief put it (dead reckoning through the odometry since the last hold); the
+    remembered grasp (``memory["grasp"]``) is re-expressed on the re-located shelf."""
+    from csgc.strategies import motion
+
+    belief = ctx.beliefs[ctx.object_name]
+    hands = tuple(ctx.memory["grasp"])
+    measured = {h: motion.measured_hand(ctx, h) for h in hands}
+    offsets = {h: _bar_offset(ctx, h) for h in hands}
+    bars = {h: measured[h][:3, :3] @ offsets[h] + measured[h][:3, 3] for h in hands}
+    before = belief.as_list()
+    moved, turned = kind.belief_from_bars(ctx.object, belief, bars)
+    T_ow = np.linalg.inv(belief.T_world_object())
+    ctx.memory["grasp"] = {h: T_ow @ measured[h] for h in hands}
+    ctx.emit(ctx.t, "belief_relocalised", task=ctx.task.name, by="grasped-bars",
+             before=[round(v, 4) for v in before], belief=[round(v, 4) for v in belief.as_list()],
+             moved_m=round(moved, 4), turned_deg=round(math.degrees(turned), 2),
+             bar_in_hand_cm={h: [round(100 * float(v), 2) for v in offsets[h]] for h in hands})
 
 
 def _corner_world(ctx: Any, T_object: np.ndarray, corner: int) -> np.ndarray:

@@ -125,6 +125,11 @@ class PushPull(ManipulationStrategy):
         from csgc.strategies.push_path import ObjectPath, T_planar
 
         self.kind = behaviour_for(ctx.object["kind"])
+        if getattr(self.kind, "relocalise_on_grasp", False):
+            # the object is where the closed hands hold its handles (the shelf's bars)
+            from csgc.strategies.pivot import relocalise_from_bars
+
+            relocalise_from_bars(ctx, self.kind)
         belief = ctx.beliefs[ctx.object_name]
         self.start_pose = np.array([belief.x, belief.y, belief.yaw])
         T_wo = T_planar(self.start_pose)
@@ -262,6 +267,12 @@ class PushPull(ManipulationStrategy):
             return self.delegate.tick(ctx)
         lost = self._check_contact(ctx)
         self._update_belief(ctx)
+        if getattr(self.kind, "tracks_objective_heading", False):
+            # a later primitive (the shelf's pivot) goes on to the same world pose: the
+            # heading drift of this walk is followed while it happens
+            from csgc.strategies.pivot import track_objective
+
+            track_objective(ctx)
         self._update_estimators(ctx)
         if lost:
             ctx.controller.stop_walk()  # the footsteps followed the object: it no longer follows

@@ -54,6 +54,35 @@ def rotate_about(T: np.ndarray, point: np.ndarray, axis: np.ndarray, angle: floa
     return out
 
 
+def handle_in_hand(geometry: Any, handle_radius_m: float, theta_thumb: float,
+                   theta_fingers: float, max_offset_m: float = 0.045) -> tuple[float, float] | None:
+    """Where a closed hand holds a round handle, from its two jaw encoders: the handle
+    centre's offset from the grasp point in the hand frame, (along the approach x, along
+    the closing axis z) (m), or None when the angles fit no two-jaw contact.
+
+    The planar jaw model of :func:`csgc.robots.jaw_contact_angle`: a jaw hinged at
+    lateral ``d`` touches a handle centred at depth ``a`` beyond the hinge line and
+    lateral ``c`` when ``(d - c) cos t - a sin t = r + rho``; the thumb's hinge is on +z,
+    the fingers' on -z. Both jaws on the handle give two linear equations in (a, c).
+    Checked against the simulator (bar 1.3 cm beyond the grasp point: 1.28 cm from the
+    encoders; 2.2 cm and 0.5 cm: 2.1 and 0.46 cm)."""
+    d = float(geometry.hinge_offset_m)
+    rho = float(handle_radius_m) + float(geometry.finger_radius_m)
+    s1, c1 = math.sin(theta_thumb), math.cos(theta_thumb)
+    s2, c2 = math.sin(theta_fingers), math.cos(theta_fingers)
+    # thumb: a s1 + c c1 = d c1 - rho ; fingers: a s2 - c c2 = d c2 - rho
+    det = -s1 * c2 - c1 * s2
+    if abs(det) < 1e-6:
+        return None
+    b1, b2 = d * c1 - rho, d * c2 - rho
+    a = (-b1 * c2 - c1 * b2) / det
+    c = (s1 * b2 - s2 * b1) / det
+    dx, dz = a - float(geometry.hinge_to_grasp_m), c
+    if not (math.isfinite(dx) and math.isfinite(dz)) or abs(dx) > max_offset_m or abs(dz) > max_offset_m:
+        return None
+    return dx, dz
+
+
 @dataclass(frozen=True)
 class PivotStep:
     """One pivoting step planned on the floor.
@@ -140,6 +169,16 @@ class ShelfBehaviour(ObjectBehaviour):
     """After the release the hands go straight to the standing pose (see
     :func:`csgc.strategies.release._withdraws_raised_hands`): held at the bars' grasp
     orientation while drawn back at 1 m, the arms reached their joint limits."""
+    grasp_servo_s: float = 2.0
+    """Before closing, the grasp corrects the command by the measured hands' error for up
+    to this long (s): the hands stopped 2 and 4 cm short of the bars, a bar that far out
+    in the jaws reads fail2 (measured at the pivot's grasp after the push)."""
+    tracks_objective_heading = True
+    relocalise_on_grasp = True
+    """The push re-locates the shelf from the closed hands first
+    (:func:`csgc.strategies.pivot.relocalise_from_bars`)."""
+    """The push follows the IMU's heading drift of the objective pose
+    (:func:`csgc.strategies.pivot.track_objective`): the pivot after it goes on to that pose."""
     tumbling_threshold_deg = 1.0
     tumbling_release_deg = 0.6
     grip_back_m: float = 0.0
@@ -194,6 +233,29 @@ class ShelfBehaviour(ObjectBehaviour):
         outer jaw's tip leaves the panel's edge within 2 cm)."""
         yaw = float(belief.yaw)
         return np.array([math.cos(yaw), math.sin(yaw), 0.0]), float(self.release_back_off_m)
+
+    def belief_from_bars(self, model: Mapping[str, Any], belief: Any,
+                         bars_world: Mapping[str, np.ndarray]) -> tuple[float, float]:
+        """Re-locate the shelf from where the closed hands hold its bars: the planar rigid
+        fit of the bars' model positions (the grasp frames' origins, on the bars' axes,
+        object frame) to the measured bar centres (world, by hand). Two bars fix the
+        position and the yaw. Sets ``belief``; returns (position change (m), yaw change
+        (rad))."""
+        from csgc.strategies.kinds.base import ObjectBelief
+
+        hands = tuple(bars_world)
+        nominal = self.grasp_frames(model, ObjectBelief(0.0, 0.0, 0.0), hands)
+        p_o = np.array([nominal[h][:2, 3] for h in hands])
+        p_w = np.array([np.asarray(bars_world[h])[:2] for h in hands])
+        co, cw = p_o.mean(axis=0), p_w.mean(axis=0)
+        a, b = p_o - co, p_w - cw
+        yaw = math.atan2(float(np.sum(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0])),
+                         float(np.sum(a[:, 0] * b[:, 0] + a[:, 1] * b[:, 1])))
+        xy = cw - rot_z(yaw) @ co
+        moved = math.hypot(float(xy[0]) - belief.x, float(xy[1]) - belief.y)
+        turned = math.remainder(yaw - belief.yaw, math.tau)
+        belief.x, belief.y, belief.yaw, belief.z = float(xy[0]), float(xy[1]), yaw, 0.0
+        return moved, turned
 
     def pivot_path(self, start: Sequence[float], goal: Sequence[float]) -> "PivotPath":
         """The reference path of the shelf's origin from ``start`` to ``goal`` (planar poses)."""
