@@ -78,6 +78,9 @@ REGRIP_STOP_FORCE_N = 6.0
 """...or at once when a wrist force changes by this much (N): a hand pushing a bar tips
 the shelf (~30 N at 1 m for 15 kg)."""
 REGRIP_CLOSE_TIMEOUT_S = 2.0
+REGRIP_RETRIES = 2
+"""Re-closings after a failed one (each backs off and comes in again, the force that stops
+the correction raised by REGRIP_STOP_FORCE_N each time) before ``contact-lost``."""
 CONVERGED_FRACTION = 0.6
 """The pose counts as reached inside this fraction of the objective's tolerances (the
 odometry the belief lives in drifts a little), or inside the tolerances when no step
@@ -313,6 +316,7 @@ class PivotCheck(ManipulationStrategy):
             self.hold_poses = self.kind.grasp_frames(ctx.object, belief, hands_now)
             _soft_hands(ctx)
             self.walked = True
+            self.regrip_tries = 0
             motion.set_fingers(ctx, hands_now, closed=False)
             self.stage = "open"
 
@@ -462,6 +466,12 @@ class PivotCheck(ManipulationStrategy):
             self.hand_motion.move(ctx, self.hold_poses, speed_mps=0.08, min_s=REGRIP_MOVE_S)
             self._to(ctx, "approach")
             return None
+        if self.stage == "reopen":
+            if ctx.t - self.t_stage < REGRIP_OPEN_S:
+                return None
+            self.hand_motion.move(ctx, self.back_poses, speed_mps=0.1, min_s=REGRIP_MOVE_S)
+            self._to(ctx, "reach")
+            return None
         if self.stage == "approach":
             self.hand_motion.tick(ctx)
             if not self.hand_motion.done(ctx):
@@ -490,7 +500,7 @@ class PivotCheck(ManipulationStrategy):
                 targets[h] = T
             touched = max(float(np.linalg.norm(motion.hand_force_world(ctx, h)
                                                - self.servo_f0[h])) for h in hands)
-            if touched > REGRIP_STOP_FORCE_N:
+            if touched > REGRIP_STOP_FORCE_N * (1 + self.regrip_tries):
                 # a hand presses on a bar: close here rather than shove the shelf (it
                 # tipped to 15 deg under a correction that ran on, measured)
                 motion.set_hand_targets(ctx, {h: motion.reference_hand(ctx, h) for h in hands})
@@ -516,8 +526,16 @@ class PivotCheck(ManipulationStrategy):
         labels = {h: e.estimate()["grasp_state"] for h, e in self.classifiers.items()}
         ctx.publish(grasp_state=labels)
         if not all(label == "success" for label in labels.values()):
-            ctx.memory["release_reason"] = "grasp-failed"
-            return "contact-lost"
+            if self.regrip_tries >= REGRIP_RETRIES:
+                ctx.memory["release_reason"] = "grasp-failed"
+                return "contact-lost"
+            # open again, back off and come in once more (a jaw that met the side panel
+            # reads fail2; the release after it dragged the shelf, measured)
+            self.regrip_tries += 1
+            motion.set_fingers(ctx, hands, closed=False)
+            motion.free_hands(ctx, hands)
+            self._to(ctx, "reopen")
+            return None
         self._relocalise(ctx)
         _stiff_hands(ctx)
         _hold_measured_hands(ctx)

@@ -55,6 +55,40 @@ def test_turn_about_a_corner_keeps_the_corner():
     assert np.allclose(before, after) and math.isclose(yaw, 0.5)
 
 
+def test_handle_in_hand_inverts_the_jaw_model():
+    """The bar's place in the jaws from the two jaw encoders: the inverse of the planar
+    jaw model the grasp references come from (csgc.robots.jaw_contact_angle)."""
+    from csgc.robots import jaw_contact_angle, load_robot
+    from csgc.strategies.kinds.shelf import handle_in_hand
+
+    robot = load_robot("hrp2box")
+    g, r = robot.hand_geometry, 0.5 * robot.handle_diameter_m
+    for dx in (-0.03, -0.01, 0.0, 0.012, 0.025):
+        theta = jaw_contact_angle(g, r, g.hinge_to_grasp_m + dx)
+        got = handle_in_hand(g, r, theta, theta)
+        assert got is not None and abs(got[0] - dx) < 1e-9 and abs(got[1]) < 1e-9
+    # measured in the simulator: bar 2.2 cm out and 0.5 cm toward the thumb
+    dx, dz = handle_in_hand(g, r, 0.285, 0.396)
+    assert abs(dx - 0.022) < 0.003 and abs(dz - 0.005) < 0.002
+    assert handle_in_hand(g, r, 1.2, 1.2) is None  # closed on air
+
+
+def test_belief_from_bars_recovers_the_pose():
+    from csgc.strategies.kinds.base import ObjectBelief
+
+    kind = ShelfBehaviour()
+    hands = ("left_hand", "right_hand")
+    model = {**MODEL, "kind": "shelf", "grasp_height_m": 1.0,
+             "pose": {"xyz": [1.0, 0.0, 0.0], "yaw_deg": 0.0}}
+    true = ObjectBelief(1.23, -0.07, math.radians(17.0))
+    bars = {h: T[:3, 3] for h, T in kind.grasp_frames(model, true, hands).items()}
+    belief = ObjectBelief(1.0, 0.0, 0.0)
+    moved, turned = kind.belief_from_bars(model, belief, bars)
+    assert math.isclose(belief.x, 1.23, abs_tol=1e-9) and math.isclose(belief.y, -0.07, abs_tol=1e-9)
+    assert math.isclose(belief.yaw, math.radians(17.0), abs_tol=1e-9)
+    assert math.isclose(turned, math.radians(17.0), abs_tol=1e-9) and moved > 0.2
+
+
 mujoco = pytest.importorskip("mujoco")
 
 
@@ -264,3 +298,50 @@ def test_push_tumbles_releases_upright_and_switches_to_pivot(tmp_path):
                     and e["phase"] == "dual-push-pull/sep2-manip")
     after = tilt[(tilt[:, 0] > t_switch - 5.0) & (tilt[:, 0] < t_switch)]
     assert after.size and after[:, 1].max() < 1.0
+
+
+def run_bundled_shelf_task(tmp_path, overrides=()):
+    """Run tasks/shelf-move.yaml as bundled (with ``--set`` style overrides)."""
+    import json
+    from pathlib import Path
+
+    from csgc.compiler import CompileContext, compile_loaded, load_checked
+    from csgc.runtime.runner import Runner, RunOptions
+
+    path = Path(__file__).resolve().parents[2] / "tasks" / "shelf-move.yaml"
+    ctx = CompileContext.default()
+    loaded = load_checked(str(path), tuple(overrides), ctx)
+    plan = compile_loaded(loaded, ctx)
+    out = tmp_path / "run"
+    summary = Runner(plan, loaded.model, RunOptions(out_dir=out, seed=0)).run()
+    events = [json.loads(line) for line in (out / "events.jsonl").read_text().splitlines()]
+    return loaded, summary, events
+
+
+@pytest.mark.physics
+@pytest.mark.parametrize("mass", [15.0])
+def test_bundled_task_pushes_tumbles_switches_and_pivots_to_the_goal(tmp_path, mass):
+    """tasks/shelf-move.yaml end to end (issue 4): the push tips the shelf, the detector
+    fires, the hands let go, the robot switches to the dual-arm pivot and pivots it to
+    the goal, judged in the simulator's truth within the file's 5 cm / 5 deg; the
+    robot's own estimate of the final pose is near the truth too (its odometry drifts
+    by a couple of centimetres over the walks)."""
+    loaded, summary, events = run_bundled_shelf_task(
+        tmp_path, (f"objects.shelf.sim.mass_kg={mass}",))
+    objective = loaded.model.tasks[0].objective
+    assert objective.tolerance_m <= 0.05 and objective.tolerance_deg <= 5.0
+    task = summary["tasks"][0]
+    assert not summary["fell"] and not summary.get("controller_failed")
+    left = [(e["phase"], e.get("outcome")) for e in events if e["type"] == "phase_left"]
+    assert ("dual-push-pull/dbl-f-manip", "tumbling") in left
+    assert ("dual-push-pull/sep2-manip", "switch") in left
+    assert sum(1 for e in events if e["type"] == "pivot_step") >= 2
+    assert task["success"], task["reason"]
+    truth = task["truth"]["pose_xyz_yaw"]
+    goal = (objective.pose.xyz[0], objective.pose.xyz[1], math.radians(objective.pose.yaw_deg))
+    d, a = pose_error((truth[0], truth[1], math.radians(truth[3])), goal)
+    assert d < 0.05 and a < math.radians(5.0), (truth, goal)
+    est = task["estimates"]["object_pose"]
+    de, ae = pose_error((est[0], est[1], math.radians(est[2])),
+                        (truth[0], truth[1], math.radians(truth[3])))
+    assert de < 0.04 and ae < math.radians(3.0), (est, truth)
