@@ -79,6 +79,8 @@ REGRIP_STOP_FORCE_N = 6.0
 the shelf (~30 N at 1 m for 15 kg)."""
 REGRIP_CLOSE_TIMEOUT_S = 2.0
 REGRIP_RETRIES = 2
+REGRIP_INWARD_STEP_M = 0.01
+"""Each re-closing comes in this much further inwards (m)."""
 """Re-closings after a failed one (each backs off and comes in again, the force that stops
 the correction raised by REGRIP_STOP_FORCE_N each time) before ``contact-lost``."""
 CONVERGED_FRACTION = 0.6
@@ -469,6 +471,18 @@ class PivotCheck(ManipulationStrategy):
         if self.stage == "reopen":
             if ctx.t - self.t_stage < REGRIP_OPEN_S:
                 return None
+            # come in a little further inwards (toward the other bar) each time: a jaw
+            # that met the side panel's edge stopped the hand 2 cm short, thrice alike
+            mid = np.mean([T[:3, 3] for T in self.hold_poses.values()], axis=0)
+            for h in hands:
+                for poses in (self.hold_poses, self.back_poses):
+                    T = poses[h]
+                    inward = mid - T[:3, 3]
+                    inward -= float(inward @ T[:3, 0]) * T[:3, 0]
+                    inward[2] = 0.0
+                    n = float(np.linalg.norm(inward))
+                    if n > 1e-6:
+                        T[:3, 3] += REGRIP_INWARD_STEP_M * inward / n
             self.hand_motion.move(ctx, self.back_poses, speed_mps=0.1, min_s=REGRIP_MOVE_S)
             self._to(ctx, "reach")
             return None
