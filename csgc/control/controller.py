@@ -195,6 +195,7 @@ class ContactForceController:
         self._hand_shift_prev = {h: np.zeros(3) for h in HANDS}
         self._landed_now = False
         self._last_phase = None
+        self._last_phase_obj, self._last_phase_key = None, None
         self.landing_corrections: list[tuple] = []
         self._landing_ramp: dict | None = None  # position correction under way
         self._zmp_grid_stale_from: int | None = None  # see _refresh_zmp_window
@@ -216,7 +217,8 @@ class ContactForceController:
         self.tilt_damper = TiltDamper(self.dt, self.cfg.tilt_damping_s)
         self._sole_tilt = {LEFT: (0.0, 0.0), RIGHT: (0.0, 0.0)}  # smoothed gyro tilt per sole (rad)
         self.foot_damping = {s_: FootDampingControl(self.dt, self.cfg.foot_damping_gain) for s_ in (LEFT, RIGHT)}
-        self._tilt_alpha = 1.0 - np.exp(-2 * np.pi * 10.0 * self.dt)
+        # the filter constants as Python floats (numpy scalars cost more per operation)
+        self._tilt_alpha = float(1.0 - np.exp(-2 * np.pi * 10.0 * self.dt))
         Tw = walk_frame(feet[LEFT].T_world_sole(), feet[RIGHT].T_world_sole())
         self._com_in_walk = Tw[:2, :2].T @ (com[:2] - Tw[:2, 3])
         self.default_hands = {h: np.linalg.inv(Tw) @ self.wb.T_world(self.frames[h]) for h in HANDS}
@@ -225,8 +227,8 @@ class ContactForceController:
         self._hand_force_f = {h: np.zeros(3) for h in HANDS}
         half = np.array([self.desc.foot.length_m, self.desc.foot.width_m]) / 2 - 0.02
         self._cop_box = half  # single-support desired CoP kept this far inside the sole (m)
-        self._alpha = 1.0 - np.exp(-2 * np.pi * self.cfg.wrench_cutoff_hz * self.dt)
-        self._comp_alpha = 1.0 - np.exp(-2 * np.pi * self.cfg.zmp_hand_cutoff_hz * self.dt)
+        self._alpha = float(1.0 - np.exp(-2 * np.pi * self.cfg.wrench_cutoff_hz * self.dt))
+        self._comp_alpha = float(1.0 - np.exp(-2 * np.pi * self.cfg.zmp_hand_cutoff_hz * self.dt))
         self._comp_scale, self._comp_offset = 1.0, np.zeros(2)
         self.inputs = ControllerInputs()
         targets = self._targets(feet_T={s: f.T_world_sole() for s, f in feet.items()},
@@ -484,7 +486,11 @@ class ContactForceController:
             placed = sch.planar_feet_at(t)
             phase = sch.phase_at(t)
             # phases are rebuilt when footsteps change: compare them by start time
-            key = (round(phase.t_start, 9), phase.swing)
+            # (the key of the same phase object is kept: round(x, 9) is not cheap)
+            if phase is not self._last_phase_obj:
+                self._last_phase_obj = phase
+                self._last_phase_key = (round(phase.t_start, 9), phase.swing)
+            key = self._last_phase_key
             new_phase = key != self._last_phase
             self._landed_now = (new_phase and self._last_phase is not None
                                 and phase.swing is None and self._last_phase[1] is not None)
@@ -591,7 +597,7 @@ class ContactForceController:
         feet_T = dict(feet_T)
         # (per sole, on Python floats: two components each)
         tilt_x, tilt_y = tilt.tolist()
-        zmp_x, zmp_y = zmp_now[0], zmp_now[1]
+        zmp_x, zmp_y = zmp_now.tolist()
         box_x, box_y = self._cop_box.tolist()
         for s_, key in ((LEFT, "left_foot"), (RIGHT, "right_foot")):
             total_x = total_y = 0.0
@@ -630,10 +636,10 @@ class ContactForceController:
             if swing is not None:
                 share_left = 0.0 if swing == LEFT else 1.0
             else:
-                plx, ply = feet_T[LEFT][0, 3], feet_T[LEFT][1, 3]
-                prx, pry = feet_T[RIGHT][0, 3], feet_T[RIGHT][1, 3]
+                plx, ply = feet_T[LEFT][:2, 3].tolist()
+                prx, pry = feet_T[RIGHT][:2, 3].tolist()
                 dx, dy = plx - prx, ply - pry
-                zx, zy = zmp_now[0] - prx, zmp_now[1] - pry
+                zx, zy = zmp_x - prx, zmp_y - pry
                 share_left = min(1.0, max(0.0, float(zx * dx + zy * dy) / max(float(dx * dx + dy * dy), 1e-9)))
             shares = {self.frames["left_foot"]: share_left, self.frames["right_foot"]: 1 - share_left}
             tau = self.wb.gravity_torques(shares)

@@ -53,7 +53,7 @@ class TiltDamper:
                  cutoff_hz: float = 20.0) -> None:
         self.gain_s = gain_s
         self.max_tilt_rad = max_tilt_rad
-        self._alpha = 1.0 - np.exp(-2 * np.pi * cutoff_hz * dt)
+        self._alpha = float(1.0 - np.exp(-2 * np.pi * cutoff_hz * dt))  # a Python float
         self._omega = np.zeros(2)
         self.tilt = np.zeros(2)
 
@@ -114,7 +114,7 @@ class WalkingStabilizer:
         self.dt = float(dt)
         self.omega = float(np.sqrt(GRAVITY / com_height_m))
         self.gains = gains or StabilizerGains()
-        self._alpha = 1.0 - np.exp(-2 * np.pi * self.gains.velocity_cutoff_hz * self.dt)
+        self._alpha = float(1.0 - np.exp(-2 * np.pi * self.gains.velocity_cutoff_hz * self.dt))  # a Python float
         # the filter states are per-axis Python floats (updated every tick)
         self._prev_com: list[float] | None = None
         self._vel = [0.0, 0.0]
