@@ -62,23 +62,20 @@ def environment_wrenches(
     """
     raw = data.sensordata[handles.wrench_sensor_idx]  # (4, 6): parent on child, sensor frame
     sites, bodies = handles.wrench_site_idx, handles.wrench_body_idx
-    # per sensor on Python floats: numpy's per-call cost is most of the time on 3-vectors
-    # and 3x3 rotations (this runs every control tick)
+    rot = data.site_xmat[sites].reshape(-1, 3, 3)  # world <- sensor
+    # the subtrees' weights and their torques about the sensors (world) per sensor on
+    # Python floats (numpy's per-call cost dominates on 3-vectors; this runs every tick)
     gx, gy, gz = model.opt.gravity.tolist()
-    rows = []
-    for (r00, r01, r02, r10, r11, r12, r20, r21, r22), (px, py, pz), (cx, cy, cz), m in zip(
-            data.site_xmat[sites].tolist(),  # world <- sensor
-            data.site_xpos[sites].tolist(),
-            data.subtree_com[bodies].tolist(),
-            model.body_subtreemass[bodies].tolist()):
-        wx, wy, wz = m * gx, m * gy, m * gz  # the child subtree's weight, world, N
-        lx, ly, lz = cx - px, cy - py, cz - pz  # lever, world, m
-        tx, ty, tz = ly * wz - lz * wy, lz * wx - lx * wz, lx * wy - ly * wx  # lever x weight
-        # in the sensor frame: v_s = R^T v_w
-        rows.append((wx * r00 + wy * r10 + wz * r20, wx * r01 + wy * r11 + wz * r21,
-                     wx * r02 + wy * r12 + wz * r22, tx * r00 + ty * r10 + tz * r20,
-                     tx * r01 + ty * r11 + tz * r21, tx * r02 + ty * r12 + tz * r22))
-    return -raw - np.array(rows)
+    weight_wrench = []  # [force, torque] per sensor, world
+    for (px, py, pz), (cx, cy, cz), m in zip(data.site_xpos[sites].tolist(),
+                                              data.subtree_com[bodies].tolist(),
+                                              model.body_subtreemass[bodies].tolist()):
+        wx, wy, wz = m * gx, m * gy, m * gz  # N
+        lx, ly, lz = cx - px, cy - py, cz - pz  # lever, m
+        weight_wrench.append(((wx, wy, wz), (ly * wz - lz * wy, lz * wx - lx * wz, lx * wy - ly * wx)))
+    # express in the sensor frames: v_s = R^T v_w (rows: v_w^T R), one stacked product
+    weight_s = np.matmul(np.array(weight_wrench), rot).reshape(-1, 6)
+    return -raw - weight_s
 
 
 def environment_wrench(
