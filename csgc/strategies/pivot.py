@@ -47,8 +47,15 @@ TURN_RAD_PER_S = math.radians(8.0)
 """Mean turning rate about the corner (rad/s)."""
 SETTLE_S = 0.3
 """Hold after each motion before the phase reports (s)."""
-STANCE_TOLERANCE_M = 0.02
-STANCE_TOLERANCE_RAD = math.radians(4.0)
+STANCE_TOLERANCE_M = 0.04
+STANCE_TOLERANCE_RAD = math.radians(5.0)
+"""Between steps the robot re-grips to a new stance only when the shelf's stance is this
+far from where it stands (a re-grip costs ~15 s; the hands reach the bars from 2-4 cm
+off, measured)."""
+MIN_IMPROVEMENT = 0.3
+"""Inside the tolerances, another step is taken only if it is planned to cut the error
+(position + turn_weight * yaw) by this fraction: the steps are coarse (3-8 deg) and the
+belief lives in the odometry, which is a couple of centimetres off."""
 HAND_STIFFNESS_N_PER_M = 4000.0
 """Hand impedance while the hands carry the object's pose (N/m per axis)."""
 OPEN_HAND_STIFFNESS_N_PER_M = 300.0
@@ -366,7 +373,7 @@ class PivotCheck(ManipulationStrategy):
                                              self.mem["last_corner"])
             w = float(getattr(self.kind, "turn_weight_m", 0.45))
             d1, a1 = pose_error(step.pose_after, goal)
-            self.converged = d1 + w * a1 >= err_m + w * err_rad
+            self.converged = d1 + w * a1 >= (1.0 - MIN_IMPROVEMENT) * (err_m + w * err_rad)
         return self.converged and not self.first
 
     def tick(self, ctx) -> str | None:

@@ -81,7 +81,7 @@ def test_belief_from_bars_recovers_the_pose():
     model = {**MODEL, "kind": "shelf", "grasp_height_m": 1.0,
              "pose": {"xyz": [1.0, 0.0, 0.0], "yaw_deg": 0.0}}
     true = ObjectBelief(1.23, -0.07, math.radians(17.0))
-    bars = {h: T[:3, 3] for h, T in kind.grasp_frames(model, true, hands).items()}
+    bars = {h: T[:3, 3] for h, T in kind.bar_frames(model, true, hands).items()}
     belief = ObjectBelief(1.0, 0.0, 0.0)
     moved, turned = kind.belief_from_bars(model, belief, bars)
     assert math.isclose(belief.x, 1.23, abs_tol=1e-9) and math.isclose(belief.y, -0.07, abs_tol=1e-9)
@@ -251,17 +251,10 @@ def _check_pivot_result(summary, events, goal):
 ONE_STEP_GOAL = pose_after_turn((1.0, 0.0, 0.0), bottom_corners(MODEL)[0], math.radians(8.0))
 
 
-KNOWN_WHOLE_BODY_FAILURE = (
-    "known failure, not run: with a 22 kg shelf the step itself works (true yaw +7.3 deg "
-    "for a planned 8), but in the release after it the opened hands drag the shelf as "
-    "they back off (true yaw 7.7 -> 24 deg, 8 cm back) and the whole-body solve loses "
-    "the COM (> 3 cm) at 24.9 s (measured after f9d7292)")
-
-
 @pytest.mark.physics
 @pytest.mark.parametrize("mass, friction", [
     (15.0, 0.6),
-    pytest.param(22.0, 0.45, marks=pytest.mark.xfail(run=False, reason=KNOWN_WHOLE_BODY_FAILURE)),
+    (22.0, 0.45),
 ])
 def test_robot_pivots_the_shelf_to_a_near_pose(tmp_path, mass, friction):
     summary, events = run_shelf_task(

@@ -182,6 +182,11 @@ class ShelfBehaviour(ObjectBehaviour):
     tumbling_threshold_deg = 1.0
     tumbling_release_deg = 0.6
     grip_back_m: float = 0.0
+    grip_inset_m: float = 0.008
+    """The hands come onto the bars this far inwards of their axes (toward the other bar,
+    across the approach) (m); the closing jaws centre the bar. On the axis, the left
+    hand's outer jaw met the side panel's edge now and then and stopped 1-2 cm short
+    (fail2); 1 cm further in it closed (measured at re-grips)."""
     grip_inward_rad: float = math.radians(35.0)
     pivot_corners: tuple[int, ...] = (0, 1)
     max_turn_rad: float = math.radians(8.0)
@@ -201,6 +206,22 @@ class ShelfBehaviour(ObjectBehaviour):
         and the grasp reads ``fail2`` (measured: both hands blocked, encoders -0.24 rad).
         Turned inwards, the outer jaw moves forward, clear of the panel, and the inner
         jaw reaches into the open shelf. The bar is round, so the grasp is as good."""
+        out = self.bar_frames(model, belief, hands)
+        if self.grip_inset_m and len(out) > 1:
+            mid = np.mean([T[:3, 3] for T in out.values()], axis=0)
+            for T in out.values():
+                inward = mid - T[:3, 3]
+                inward -= float(inward @ T[:3, 0]) * T[:3, 0]
+                inward[2] = 0.0
+                n = float(np.linalg.norm(inward))
+                if n > 1e-9:
+                    T[:3, 3] += self.grip_inset_m * inward / n
+        return out
+
+    def bar_frames(self, model: Mapping[str, Any], belief: Any,
+                   hands: tuple[str, ...]) -> dict[str, np.ndarray]:
+        """The grasp frames without ``grip_inset_m``: their origins on the bars' axes
+        (moved back by ``grip_back_m``)."""
         frames = super().grasp_frames(model, belief, hands)
         out = {}
         for h, T in frames.items():
@@ -244,7 +265,7 @@ class ShelfBehaviour(ObjectBehaviour):
         from csgc.strategies.kinds.base import ObjectBelief
 
         hands = tuple(bars_world)
-        nominal = self.grasp_frames(model, ObjectBelief(0.0, 0.0, 0.0), hands)
+        nominal = self.bar_frames(model, ObjectBelief(0.0, 0.0, 0.0), hands)
         p_o = np.array([nominal[h][:2, 3] for h in hands])
         p_w = np.array([np.asarray(bars_world[h])[:2] for h in hands])
         co, cw = p_o.mean(axis=0), p_w.mean(axis=0)
