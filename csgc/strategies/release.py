@@ -4,13 +4,18 @@
 ``dbl-f->sep`` opens the hands, waits for the fingers to open, and draws the hands back
 along their approach axis (``released``); after a failed grasp (the hands hold nothing)
 it draws them back first and opens them then. ``sep2-manip`` brings the arms back to the
-standing posture and decides where the graph goes next: ``done`` when the task ended
+standing posture (first raising the hands and stepping back when they would come down
+over a known object, e.g. the deck a basket was put on) and decides where the graph goes next: ``done`` when the task ended
 normally, ``retry`` to re-reach and re-grasp after an error (recovery heuristic),
 ``switch`` to the next primitive by priority after an error that re-trying cannot fix
 (``tumbling``, multi-primitive heuristic).
 """
 
 from __future__ import annotations
+
+import math
+
+import numpy as np
 
 from csgc.strategies.base import ManipulationStrategy, PhasePattern
 from csgc.strategies.registry import register_strategy
@@ -24,6 +29,18 @@ RAISED_M = 0.15
 """A hand this much above its standing pose (m) withdraws horizontally before lowering."""
 WITHDRAW_FRACTION = 0.75
 """Fraction of the horizontal way to the standing pose done at the raised height."""
+HAND_CLEARANCE_M = 0.08
+"""Horizontal clearance (m) a standing hand keeps from a known object's footprint when
+it is lowered below the object's top (fingers and palm around the grasp frame)."""
+TOP_CLEARANCE_M = 0.05
+"""A standing hand less than this above an object's top (m) could hit it when lowered."""
+STEP_BACK_RAISE_M = 0.10
+"""Before stepping back, the opened hands rise this much (m) as they draw back toward
+their standing poses (``WITHDRAW_FRACTION`` of the way): at a basket's handles the
+finger links are 5 cm below the bars."""
+STEP_BACK_INCREMENT_M = 0.05
+MAX_STEP_BACK_M = 0.4
+"""The retreat steps back in increments of this, at most this far (m)."""
 SWITCH_REASONS = frozenset({"tumbling"})
 """Errors answered by switching primitive rather than re-trying the same one."""
 
@@ -152,6 +169,53 @@ def _eases_to_measured(ctx) -> bool:
     return bool(getattr(_kind_of(ctx), "release_eases_to_measured", False))
 
 
+def _footprint_intrusion(model, belief, xy: np.ndarray, z: float, z_from: float) -> bool:
+    """Whether a hand coming down from height ``z_from`` (m) to world ``xy`` (m) and
+    height ``z`` (m) would land on the known object: from above its top, to below its
+    top plus ``TOP_CLEARANCE_M``, over its footprint (``size_m`` x/y about its frame
+    origin, in the robot's belief of its pose, grown by ``HAND_CLEARANCE_M``). Hands
+    beside a taller object (a shelf) do not come down onto it."""
+    size = model.get("size_m") if isinstance(model, dict) else None
+    if size is None or belief is None:
+        return False
+    from csgc.strategies.kinds.basket import support_top_height
+
+    top = float(belief.z) + support_top_height(model)
+    if z > top + TOP_CLEARANCE_M or z_from < top:
+        return False
+    c, s = math.cos(belief.yaw), math.sin(belief.yaw)
+    dx, dy = float(xy[0]) - belief.x, float(xy[1]) - belief.y
+    u, v = c * dx + s * dy, -s * dx + c * dy  # in the object's frame
+    return (abs(u) < size[0] / 2 + HAND_CLEARANCE_M) and (abs(v) < size[1] / 2 + HAND_CLEARANCE_M)
+
+
+def step_back_distance(ctx, standing: dict[str, np.ndarray],
+                       current: dict[str, np.ndarray]) -> float:
+    """How far (m) the robot must step back along its heading so that none of its hands,
+    lowered from their ``current`` poses to their ``standing`` poses (4x4, world), comes
+    down onto a known object (footprint and top from the task file's model, pose from
+    the robot's belief): 0 when they are clear; ``MAX_STEP_BACK_M`` at most.
+
+    Putting a basket on a cart's deck leaves the robot against the deck; its standing
+    hands (beside the hips, 0.6 m up) then sit at the deck's edge below its top, and the
+    way down from the handles swept the right hand into the deck (up to 240 N measured,
+    shoving the placed basket 15 cm and turning the robot 10 deg)."""
+    from csgc.strategies import motion
+
+    _, _, yaw = motion.mid_feet_pose(ctx)
+    back = -np.array([math.cos(yaw), math.sin(yaw)])
+    objects = getattr(ctx, "objects", None) or {}
+    beliefs = getattr(ctx, "beliefs", None) or {}
+    d = 0.0
+    while d <= MAX_STEP_BACK_M + 1e-9:
+        if not any(_footprint_intrusion(model, beliefs.get(name), T[:2, 3] + d * back,
+                                        T[2, 3], current[h][2, 3])
+                   for name, model in objects.items() for h, T in standing.items()):
+            return d
+        d += STEP_BACK_INCREMENT_M
+    return MAX_STEP_BACK_M
+
+
 def _withdraws_raised_hands(ctx) -> bool:
     """Whether raised hands draw back at their height first (the object kind's
     ``retreat_withdraws_raised_hands``, default True).
@@ -200,6 +264,41 @@ class Retreat(ManipulationStrategy):
         from csgc.strategies import motion
 
         self.standing = {h: motion.standing_hand(ctx, h) for h in self.hands}
+        now = {h: motion.reference_hand(ctx, h) for h in self.hands}
+        self.back_m = step_back_distance(ctx, self.standing, now)
+        if self.back_m > 0.0:
+            # first up and back toward the standing poses, clear of the object (all the
+            # way back at that height, the whole-body solve failed: COM error 3 cm)
+            raised = {}
+            for h in self.hands:
+                T = now[h].copy()
+                T[2, 3] += STEP_BACK_RAISE_M
+                T[:2, 3] += WITHDRAW_FRACTION * (self.standing[h][:2, 3] - T[:2, 3])
+                raised[h] = T
+            self.motion.move(ctx, raised)
+            self.stage = "raise"
+            return
+        self._lower(ctx)
+
+    def _step_back(self, ctx) -> None:
+        """The hands stay where they are in the world (raised, near the standing poses,
+        then further ahead of the body by ``back_m``) while the feet step back ``back_m``; the
+        standing poses are taken again on the new feet. Not on the walking frame: that
+        sways with the COM (7-10 cm sideways, measured) and swept an opened hand beside
+        a basket's bar into it."""
+        from csgc.strategies import motion
+
+        self.motion = motion.HandMotion()
+        x, y, yaw = motion.mid_feet_pose(ctx)
+        back = self.back_m
+        motion.walk_to(ctx, (x - back * math.cos(yaw), y - back * math.sin(yaw), yaw))
+        ctx.emit(ctx.t, "retreat_step_back", task=ctx.task.name, distance_m=back)
+        self.stage, self.t_walk = "step-back", ctx.t
+
+    def _lower(self, ctx) -> None:
+        from csgc.strategies import motion
+
+        self.standing = {h: motion.standing_hand(ctx, h) for h in self.hands}
         # raised hands (e.g. over a cart's deck after putting a basket on it) first draw
         # back toward the body at their height, so that they do not sweep through the
         # support on the straight way down
@@ -220,6 +319,15 @@ class Retreat(ManipulationStrategy):
         if self.stage == "wait-walk":
             if not ctx.controller.walking:
                 self._start(ctx)
+            return None
+        if self.stage == "raise":
+            self.motion.tick(ctx)
+            if self.motion.done(ctx):
+                self._step_back(ctx)
+            return None
+        if self.stage == "step-back":
+            if ctx.t - self.t_walk > 0.1 and not ctx.controller.walking:
+                self._lower(ctx)
             return None
         self.motion.tick(ctx)
         if self.stage == "withdraw" and self.motion.done(ctx):
