@@ -84,7 +84,7 @@ tasks:
     objective:
       place_on: {object: cart, offset_xyz: [0.0, -0.05, 0.0], yaw_deg: 90}
       speed_mps: 0.1
-      time_limit_s: 120
+      time_limit_s: 160
 
   - name: move-shelf
     object: shelf

@@ -19,6 +19,36 @@ STANCE_TOLERANCE_M = 0.03
 STANCE_TOLERANCE_RAD = math.radians(3.0)
 HAND_TOLERANCE_M = 0.02
 SETTLE_S = 0.4
+REACH_VIA_FRACTION = 0.25
+"""A hand whose straight way up to its pre-grasp pose would pass through another known
+object (the table the basket waits on) first rises to the pre-grasp height this fraction
+of the way there, then moves on at that height."""
+
+
+def reach_vias(ctx, goals: dict, samples: int = 20) -> dict:
+    """Via poses (4x4, world) for the hands whose straight way from their commanded pose
+    to ``goals`` passes over another known object's footprint below its top (the task
+    file's model at the robot's belief; :func:`csgc.strategies.release.over_footprint`).
+    The hrp2box's standing hands hang 0.6 m up, below a 0.8 m table's deck: straight up
+    and forward to a basket's handles, the thumbs met the deck's edge (measured)."""
+    import numpy as np
+
+    from csgc.strategies import motion
+    from csgc.strategies.release import over_footprint
+
+    others = [(m, ctx.beliefs.get(n)) for n, m in (ctx.objects or {}).items()
+              if n != ctx.object_name]
+    vias = {}
+    for h, goal in goals.items():
+        start = motion.reference_hand(ctx, h)
+        a, b = start[:3, 3], np.asarray(goal)[:3, 3]
+        hits = any(over_footprint(m, bel, a[:2] + s * (b[:2] - a[:2]), a[2] + s * (b[2] - a[2]))
+                   for s in np.linspace(0.0, 1.0, samples) for m, bel in others)
+        if hits and b[2] > a[2]:
+            T = np.asarray(goal, dtype=float).copy()
+            T[:2, 3] = a[:2] + REACH_VIA_FRACTION * (b[:2] - a[:2])
+            vias[h] = T
+    return vias
 
 
 @register_strategy
@@ -68,10 +98,22 @@ class Reach(ManipulationStrategy):
                 change = motion.relocalise_by_heading(ctx, belief)
                 ctx.emit(ctx.t, "belief_relocalised", task=ctx.task.name,
                          heading_change_deg=math.degrees(change), belief=belief.as_list())
-            self.motion.move(ctx, self.kind.pre_grasp_frames(ctx.object, belief, self.hands))
+            self.goals = self.kind.pre_grasp_frames(ctx.object, belief, self.hands)
+            vias = reach_vias(ctx, self.goals)
+            if vias:
+                ctx.emit(ctx.t, "reach_via", task=ctx.task.name, hands=sorted(vias))
+                self.motion.move(ctx, {**self.goals, **vias})
+                self.stage, self.t_stage = "rise", ctx.t
+                return None
+            self.motion.move(ctx, self.goals)
             self.stage, self.t_stage = "reach", ctx.t
             return None
         self.motion.tick(ctx)
+        if self.stage == "rise":
+            if self.motion.done(ctx):
+                self.motion.move(ctx, self.goals)
+                self.stage, self.t_stage = "reach", ctx.t
+            return None
         if not self.motion.done(ctx):
             return None
         errors = [motion.position_error(motion.measured_hand(ctx, h), self.motion.goal(h))

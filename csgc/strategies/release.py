@@ -34,7 +34,7 @@ HAND_CLEARANCE_M = 0.08
 it is lowered below the object's top (fingers and palm around the grasp frame)."""
 TOP_CLEARANCE_M = 0.05
 """A standing hand less than this above an object's top (m) could hit it when lowered."""
-STEP_BACK_RAISE_M = 0.10
+STEP_BACK_RAISE_M = 0.12
 """Before stepping back, the opened hands rise this much (m) as they draw back toward
 their standing poses (``WITHDRAW_FRACTION`` of the way): at a basket's handles the
 finger links are 5 cm below the bars."""
@@ -169,6 +169,13 @@ def _eases_to_measured(ctx) -> bool:
     return bool(getattr(_kind_of(ctx), "release_eases_to_measured", False))
 
 
+def over_footprint(model, belief, xy: np.ndarray, z: float) -> bool:
+    """Whether a hand at world ``xy`` (m), height ``z`` (m) is over the known object's
+    footprint (``size_m`` x/y about its frame origin, in the robot's belief of its pose,
+    grown by ``HAND_CLEARANCE_M``) and below its top plus ``TOP_CLEARANCE_M``."""
+    return _footprint_intrusion(model, belief, xy, z, math.inf)
+
+
 def _footprint_intrusion(model, belief, xy: np.ndarray, z: float, z_from: float) -> bool:
     """Whether a hand coming down from height ``z_from`` (m) to world ``xy`` (m) and
     height ``z`` (m) would land on the known object: from above its top, to below its
@@ -281,29 +288,37 @@ class Retreat(ManipulationStrategy):
         self._lower(ctx)
 
     def _step_back(self, ctx) -> None:
-        """The hands stay where they are in the world (raised, near the standing poses,
-        then further ahead of the body by ``back_m``) while the feet step back ``back_m``; the
-        standing poses are taken again on the new feet. Not on the walking frame: that
-        sways with the COM (7-10 cm sideways, measured) and swept an opened hand beside
-        a basket's bar into it."""
+        """The hands ride on the walking frame where they are (raised, drawn back) while
+        the feet step back ``back_m``; the standing poses are taken again on the new feet.
+        That frame sways with the COM (7-10 cm sideways, measured): raised only 8 cm, an
+        opened hand swept a basket's bar end. Held still in the world instead, the arms
+        reached 15 cm further as the body stepped back and the whole-body solve lost the
+        COM (3.0 cm, measured)."""
+        from csgc.control.inputs import HandTarget
         from csgc.strategies import motion
 
         self.motion = motion.HandMotion()
+        F_inv = np.linalg.inv(np.asarray(ctx.controller.walk_hand_frame()))
+        current = dict(ctx.controller.inputs.hand_targets or {})
+        for h in self.hands:
+            current[h] = HandTarget(F_inv @ motion.reference_hand(ctx, h), "walk")
+        motion.update_inputs(ctx, hand_targets=current)
         x, y, yaw = motion.mid_feet_pose(ctx)
         back = self.back_m
         motion.walk_to(ctx, (x - back * math.cos(yaw), y - back * math.sin(yaw), yaw))
         ctx.emit(ctx.t, "retreat_step_back", task=ctx.task.name, distance_m=back)
         self.stage, self.t_walk = "step-back", ctx.t
 
-    def _lower(self, ctx) -> None:
+    def _lower(self, ctx, withdraw: bool = True) -> None:
         from csgc.strategies import motion
 
         self.standing = {h: motion.standing_hand(ctx, h) for h in self.hands}
         # raised hands (e.g. over a cart's deck after putting a basket on it) first draw
         # back toward the body at their height, so that they do not sweep through the
-        # support on the straight way down
+        # support on the straight way down; after a step back they are clear of it
+        # already (drawn back a second time at 1.1 m, the whole-body solve lost the COM)
         vias = {}
-        if _withdraws_raised_hands(ctx):
+        if withdraw and _withdraws_raised_hands(ctx):
             for h in self.hands:
                 T = motion.reference_hand(ctx, h).copy()
                 if T[2, 3] - self.standing[h][2, 3] > RAISED_M:
@@ -327,7 +342,7 @@ class Retreat(ManipulationStrategy):
             return None
         if self.stage == "step-back":
             if ctx.t - self.t_walk > 0.1 and not ctx.controller.walking:
-                self._lower(ctx)
+                self._lower(ctx, withdraw=False)
             return None
         self.motion.tick(ctx)
         if self.stage == "withdraw" and self.motion.done(ctx):
