@@ -156,19 +156,10 @@ class Grasp(ManipulationStrategy):
         arms' tracking), and a bar that far out in the jaws read fail2 (measured)."""
         from csgc.strategies import motion
 
-        dt = float(ctx.controller.dt)
-        targets, worst = {}, 0.0
-        for h in self.hands:
-            e = self.grasps[h][:3, 3] - motion.measured_hand(ctx, h)[:3, 3]
-            worst = max(worst, float(np.linalg.norm(e)))
-            c = self.correction[h] + SERVO_GAIN * dt * e
-            n = float(np.linalg.norm(c))
-            if n > SERVO_MAX_CORRECTION_M:
-                c *= SERVO_MAX_CORRECTION_M / n
-            self.correction[h] = c
-            T = self.grasps[h].copy()
-            T[:3, 3] += c
-            targets[h] = T
+        targets, errors = motion.corrected_hand_targets(
+            ctx, {h: self.grasps[h] for h in self.hands}, self.correction, SERVO_GAIN,
+            SERVO_MAX_CORRECTION_M)
+        worst = max(errors.values(), default=0.0)
         touched = max(float(np.linalg.norm(motion.hand_force_world(ctx, h) - self.servo_f0[h]))
                       for h in self.hands)
         if touched > SERVO_STOP_FORCE_N:

@@ -197,6 +197,30 @@ class HandMotion:
         return self.trajs[hand].T_goal
 
 
+def corrected_hand_targets(ctx: Any, goals: dict[str, np.ndarray],
+                           correction: dict[str, np.ndarray], gain_per_s: float,
+                           max_correction_m: float) -> tuple[dict[str, np.ndarray], dict[str, float]]:
+    """One tick of the measured-hand correction: each hand's commanded position is
+    ``goal + correction``, the correction integrating the measured hand's position error
+    (``gain_per_s`` times the error per second, norm at most ``max_correction_m``; updated
+    in place). Returns the targets (4x4, world) and each hand's position error (m). The
+    arms' tracking leaves the commanded hands 1-4 cm short of a far goal."""
+    dt = float(ctx.controller.dt)
+    targets, errors = {}, {}
+    for h, goal in goals.items():
+        e = goal[:3, 3] - measured_hand(ctx, h)[:3, 3]
+        errors[h] = float(np.linalg.norm(e))
+        c = correction[h] + gain_per_s * dt * e
+        n = float(np.linalg.norm(c))
+        if n > max_correction_m:
+            c *= max_correction_m / n
+        correction[h] = c
+        T = goal.copy()
+        T[:3, 3] += c
+        targets[h] = T
+    return targets, errors
+
+
 HOLD_DAMPING_RATIO = 4.0
 """Damping ratio of the hand impedance while the hands hold an object (dimensionless):
 welded to a grounded object, the default (1.2) rings and grows."""

@@ -505,20 +505,9 @@ class PivotCheck(ManipulationStrategy):
             # the measured hands onto the hold poses: the commanded hands stop 1-4 cm
             # away (the arms' tracking; a bar 2.3 cm out in the jaws read fail2, measured),
             # so the command is corrected by the measured error before the jaws close
-            errors = {}
-            dt = float(ctx.controller.dt)
-            targets = {}
-            for h in hands:
-                e = self.hold_poses[h][:3, 3] - motion.measured_hand(ctx, h)[:3, 3]
-                errors[h] = float(np.linalg.norm(e))
-                c = self.correction[h] + REGRIP_SERVO_GAIN * dt * e
-                n = float(np.linalg.norm(c))
-                if n > REGRIP_MAX_CORRECTION_M:
-                    c *= REGRIP_MAX_CORRECTION_M / n
-                self.correction[h] = c
-                T = self.hold_poses[h].copy()
-                T[:3, 3] += c
-                targets[h] = T
+            targets, errors = motion.corrected_hand_targets(
+                ctx, {h: self.hold_poses[h] for h in hands}, self.correction,
+                REGRIP_SERVO_GAIN, REGRIP_MAX_CORRECTION_M)
             touched = max(float(np.linalg.norm(motion.hand_force_world(ctx, h)
                                                - self.servo_f0[h])) for h in hands)
             if touched > REGRIP_STOP_FORCE_N * (1 + self.regrip_tries):

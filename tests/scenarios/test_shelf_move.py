@@ -208,22 +208,29 @@ tasks:
 """
 
 
-def run_shelf_task(tmp_path, primitives: str, goal, overrides=(), time_limit=60):
-    """Run a shelf task file written into ``tmp_path``; returns (summary, events)."""
+def _run_file(path, tmp_path, overrides=()):
+    """Compile and run a task file (``--set`` style overrides) into ``tmp_path/run``;
+    returns (loaded, summary, events)."""
     import json
 
     from csgc.compiler import CompileContext, compile_loaded, load_checked
     from csgc.runtime.runner import Runner, RunOptions
 
-    path = tmp_path / "shelf.yaml"
-    path.write_text(SHELF_TASK.format(primitives=primitives, x=goal[0], y=goal[1],
-                                      yaw_deg=math.degrees(goal[2]), time_limit=time_limit))
     ctx = CompileContext.default()
     loaded = load_checked(str(path), tuple(overrides), ctx)
     plan = compile_loaded(loaded, ctx)
     out = tmp_path / "run"
     summary = Runner(plan, loaded.model, RunOptions(out_dir=out, seed=0)).run()
     events = [json.loads(line) for line in (out / "events.jsonl").read_text().splitlines()]
+    return loaded, summary, events
+
+
+def run_shelf_task(tmp_path, primitives: str, goal, overrides=(), time_limit=60):
+    """Run a shelf task file written into ``tmp_path``; returns (summary, events)."""
+    path = tmp_path / "shelf.yaml"
+    path.write_text(SHELF_TASK.format(primitives=primitives, x=goal[0], y=goal[1],
+                                      yaw_deg=math.degrees(goal[2]), time_limit=time_limit))
+    _, summary, events = _run_file(path, tmp_path, overrides)
     return summary, events
 
 
@@ -295,20 +302,10 @@ def test_push_tumbles_releases_upright_and_switches_to_pivot(tmp_path):
 
 def run_bundled_shelf_task(tmp_path, overrides=()):
     """Run tasks/shelf-move.yaml as bundled (with ``--set`` style overrides)."""
-    import json
     from pathlib import Path
 
-    from csgc.compiler import CompileContext, compile_loaded, load_checked
-    from csgc.runtime.runner import Runner, RunOptions
-
     path = Path(__file__).resolve().parents[2] / "tasks" / "shelf-move.yaml"
-    ctx = CompileContext.default()
-    loaded = load_checked(str(path), tuple(overrides), ctx)
-    plan = compile_loaded(loaded, ctx)
-    out = tmp_path / "run"
-    summary = Runner(plan, loaded.model, RunOptions(out_dir=out, seed=0)).run()
-    events = [json.loads(line) for line in (out / "events.jsonl").read_text().splitlines()]
-    return loaded, summary, events
+    return _run_file(path, tmp_path, overrides)
 
 
 @pytest.mark.physics
