@@ -62,6 +62,7 @@ class ControllerConfig:
     servo_sag_compensation: bool = True  # add gravity torque / kp to the servo targets
     max_sag_compensation_rad: float = 0.08
     hand_force_servo_compensation: bool = True  # arms' servo targets also hold the hand forces
+    hand_force_servo_cutoff_hz: float = 1.0  # ...their slow part only (a fast loop rings at 5-9 Hz)
     # Experimental, off: heading from the IMU and re-anchoring the plan on the measured
     # feet at each landing. In trials it chased the per-step yaw oscillation of carrying
     # and made the walk worse; kept for study, not validated.
@@ -225,6 +226,8 @@ class ContactForceController:
         for a in self.admittance.values():
             a.reset()
         self._hand_force_f = {h: np.zeros(3) for h in HANDS}
+        self._hand_force_servo = {h: np.zeros(3) for h in HANDS}
+        self._servo_force_alpha = 1.0 - np.exp(-2 * np.pi * self.cfg.hand_force_servo_cutoff_hz * self.dt)
         half = np.array([self.desc.foot.length_m, self.desc.foot.width_m]) / 2 - 0.02
         self._cop_box = half  # single-support desired CoP kept this far inside the sole (m)
         self._alpha = float(1.0 - np.exp(-2 * np.pi * self.cfg.wrench_cutoff_hz * self.dt))
@@ -528,6 +531,7 @@ class ContactForceController:
             R = est.frames[self.sensor_frames[h]][:3, :3]
             f_world = R @ np.asarray(w[h][:3], dtype=float)
             self._hand_force_f[h] += a * (f_world - self._hand_force_f[h])
+            self._hand_force_servo[h] += self._servo_force_alpha * (self._hand_force_f[h] - self._hand_force_servo[h])
         # ---- hand admittance
         disp = {}
         # the payload in the model weighs on the hands: expected, not a force error
@@ -650,7 +654,7 @@ class ContactForceController:
                 # (with a payload in the model the arms' load is in the gravity torques;
                 # the residual is mostly the object's inertia, not worth feeding back)
                 tau += self.wb.external_force_torques(
-                    {self.frames[h]: self._hand_force_f[h] - w_share for h in HANDS})
+                    {self.frames[h]: self._hand_force_servo[h] - w_share for h in HANDS})
             sag = tau / self._kp
             lim = cfg.max_sag_compensation_rad
             self.q_cmd = self.q_ref + np.minimum(np.maximum(sag, -lim), lim)

@@ -100,7 +100,7 @@ class StabilizerGains:
     leak_per_s: float = 1.0
     max_offset_m: float = 0.05
     velocity_cutoff_hz: float = 8.0
-    offset_cutoff_hz: float = 15.0
+    offset_cutoff_hz: float = 4.0
 
 
 class WalkingStabilizer:

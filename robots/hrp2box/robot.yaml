@@ -92,8 +92,8 @@ gains:
   groups:
     legs:
       joints: ["*_hip_*", "*_knee", "*_ankle_*"]
-      kp: 3000.0
-      kv: 60.0
+      kp: 10000.0
+      kv: 150.0
       armature: 0.2
       damping: 1.0
     chest:
