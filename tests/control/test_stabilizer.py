@@ -10,7 +10,10 @@ def test_dcm_ahead_pulls_com_target_back():
         off = st.update(np.zeros(2), np.zeros(2), np.zeros(2), np.array([0.1 * k * 0.002, 0]), None)
     assert off[0] < 0 and abs(off[1]) < 1e-12
     omega = np.sqrt(9.81 / 0.75)
-    expected = -0.5 * (0.1 * 199 * 0.002 + 0.1 / omega)
+    # the DCM law on the ramp, less the offset filter's ramp lag (critically damped,
+    # 2 / wn times the raw offset's rate -0.5 * 0.1 m/s)
+    wn = 2 * np.pi * st.gains.offset_cutoff_hz
+    expected = -0.5 * (0.1 * 199 * 0.002 + 0.1 / omega) + 0.5 * 0.1 * 2 / wn
     assert abs(off[0] - expected) < 0.1 * abs(expected)
 
 

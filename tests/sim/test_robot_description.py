@@ -73,7 +73,7 @@ def test_joint_groups(desc):
 
 
 def test_gain_groups(desc):
-    assert desc.gains_for("left_knee").kp == 3000.0
+    assert desc.gains_for("left_knee").kp == 10000.0
     assert desc.gains_for("right_elbow").kp == 600.0
     assert desc.gains_for("left_thumb").kp < desc.gains_for("left_elbow").kp
     with pytest.raises(KeyError):

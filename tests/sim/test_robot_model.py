@@ -90,7 +90,7 @@ def test_servo_gains_and_options(mj, desc):
     assert model.opt.integrator == mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     assert model.opt.timestep == pytest.approx(0.002)
     knee = model.actuator("left_knee")
-    assert knee.gainprm[0] == pytest.approx(3000.0) and knee.biasprm[2] == pytest.approx(-60.0)
+    assert knee.gainprm[0] == pytest.approx(10000.0) and knee.biasprm[2] == pytest.approx(-150.0)
     elbow = model.actuator("right_elbow")
     assert elbow.gainprm[0] == pytest.approx(600.0) and elbow.biasprm[2] == pytest.approx(-20.0)
     assert model.dof_armature[model.joint("left_knee").dofadr[0]] == pytest.approx(0.2)
