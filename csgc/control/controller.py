@@ -227,7 +227,7 @@ class ContactForceController:
             a.reset()
         self._hand_force_f = {h: np.zeros(3) for h in HANDS}
         self._hand_force_servo = {h: np.zeros(3) for h in HANDS}
-        self._servo_force_alpha = 1.0 - np.exp(-2 * np.pi * self.cfg.hand_force_servo_cutoff_hz * self.dt)
+        self._servo_force_alpha = float(1.0 - np.exp(-2 * np.pi * self.cfg.hand_force_servo_cutoff_hz * self.dt))
         half = np.array([self.desc.foot.length_m, self.desc.foot.width_m]) / 2 - 0.02
         self._cop_box = half  # single-support desired CoP kept this far inside the sole (m)
         self._alpha = float(1.0 - np.exp(-2 * np.pi * self.cfg.wrench_cutoff_hz * self.dt))
