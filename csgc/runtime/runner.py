@@ -81,8 +81,11 @@ class Progress:
         return self.sim_time_s / self.wall_time_s if self.wall_time_s > 0 else 0.0
 
 
-class Interrupted(Exception):
-    """Raised inside the loop when SIGINT/SIGTERM arrives."""
+class Interrupted(BaseException):
+    """Raised inside the loop when SIGINT/SIGTERM arrives. A BaseException (like
+    KeyboardInterrupt): arriving during the whole-body solve, an ``Exception`` was caught
+    there and turned into a solver failure (the run then ended as a failed task, exit 3
+    instead of 130: the SIGTERM test's flake under load)."""
 
 
 def imu_tilt_deg(quat_wxyz: np.ndarray) -> float:
