@@ -75,7 +75,8 @@ class Release(ManipulationStrategy):
             ctx.controller.admittance[h].reset()
         self.motion = motion.HandMotion()
         self.held = ctx.memory.pop("grasp", None)
-        if _eases_to_measured(ctx) and ctx.memory.get("release_reason") != "grasp-failed":
+        empty = _closed_on_nothing(ctx)
+        if _eases_to_measured(ctx) and not empty:
             # the hands' references ran ahead of the hands (10-13 cm after pushing a
             # shelf: the arms yield under the load): still closed (and still holding a
             # grounded object: no hand-force ZMP term, damped impedance, freed only as
@@ -86,7 +87,7 @@ class Release(ManipulationStrategy):
             self.stage, self.t_stage = "ease", ctx.t
             return
         motion.free_hands(ctx, self.hands)
-        if ctx.memory.get("release_reason") == "grasp-failed":
+        if empty:
             # the hands hold nothing: draw them back first, so that jaws that closed in
             # front of a handle do not strike it (and move it) as they open
             self.motion.move(ctx, self._backed_off(ctx), speed_mps=0.1)
@@ -139,6 +140,20 @@ class Release(ManipulationStrategy):
             self.stage = "back"
             return None
         return "released" if self.motion.done(ctx) else None
+
+
+def _closed_on_nothing(ctx) -> bool:
+    """Whether the release follows a failed grasp whose hands all closed on air (``fail1``
+    in the last published ``grasp_state``). A hand that reads ``success`` or ``fail2``
+    has its jaws round something: drawn back closed, it drags the object (a basket moved
+    so that the three re-grasps closed on air, measured; the shelf likewise), so those
+    hands open first, as after any other release."""
+    from csgc.strategies import motion
+
+    if ctx.memory.get("release_reason") != "grasp-failed":
+        return False
+    labels = (getattr(ctx, "estimates", None) or {}).get("grasp_state") or {}
+    return all(labels.get(h, "fail1") == "fail1" for h in motion.hands_of(ctx))
 
 
 def _kind_of(ctx):

@@ -63,3 +63,19 @@ def test_the_belief_is_what_counts_and_the_step_back_is_bounded():
     assert step_back_distance(ctx, standing) == pytest.approx(0.25)  # y < -0.48
     ctx = _ctx(-0.32, math.pi / 2, {"cart": {**CART, "size_m": [3.0, 3.0, 0.75]}}, turned)
     assert step_back_distance(ctx, standing) == pytest.approx(0.4)
+
+
+def test_a_failed_grasp_draws_back_closed_only_when_every_hand_closed_on_air():
+    from csgc.strategies.release import _closed_on_nothing
+
+    def ctx(reason, labels):
+        return SimpleNamespace(memory={"release_reason": reason} if reason else {},
+                               estimates={"grasp_state": labels},
+                               phase=SimpleNamespace(arms="dual"))
+
+    both_air = {"left_hand": "fail1", "right_hand": "fail1"}
+    one_on_bar = {"left_hand": "fail2", "right_hand": "success"}
+    assert _closed_on_nothing(ctx("grasp-failed", both_air))
+    assert not _closed_on_nothing(ctx("grasp-failed", one_on_bar))  # jaws round a bar: open first
+    assert not _closed_on_nothing(ctx("contact-lost", both_air))
+    assert not _closed_on_nothing(ctx(None, both_air))
