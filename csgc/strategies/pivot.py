@@ -537,13 +537,11 @@ class PivotCheck(ManipulationStrategy):
         ctx.publish(grasp_state=labels)
         if not all(label == "success" for label in labels.values()):
             if self.regrip_tries >= REGRIP_RETRIES:
-                # not ``grasp-failed``: that release draws closed hands back first (they
-                # closed in front of a handle, holding nothing); these jaws closed round
-                # the bars (the simulator welded both hands; one read fail2), and drawn
-                # back closed they dragged the shelf: wrist forces of 100-200 N and the
-                # whole-body COM error past 3 cm (measured, stiff legs). The release
-                # opens them first, as the re-closings here do.
-                ctx.memory["release_reason"] = "regrip-failed"
+                # a failed grasp: the release reads the labels just published; jaws
+                # that closed round the bars (one hand fail2, the simulator welded both)
+                # open before the hands draw back (drawn back closed, they dragged the
+                # shelf: whole-body COM error past 3 cm, measured with the stiff legs)
+                ctx.memory["release_reason"] = "grasp-failed"
                 return "contact-lost"
             # open again, back off and come in once more (a jaw that met the side panel
             # reads fail2; the release after it dragged the shelf, measured)
