@@ -28,13 +28,13 @@ of the way there, then moves on at that height."""
 def reach_vias(ctx, goals: dict, samples: int = 20) -> dict:
     """Via poses (4x4, world) for the hands whose straight way from their commanded pose
     to ``goals`` passes over another known object's footprint below its top (the task
-    file's model at the robot's belief; :func:`csgc.strategies.release.over_footprint`).
+    file's model at the robot's belief; :func:`csgc.strategies.clearance.over_object`).
     The hrp2box's standing hands hang 0.6 m up, below a 0.8 m table's deck: straight up
     and forward to a basket's handles, the thumbs met the deck's edge (measured)."""
     import numpy as np
 
     from csgc.strategies import motion
-    from csgc.strategies.release import over_footprint
+    from csgc.strategies.clearance import over_object
 
     others = [(m, ctx.beliefs.get(n)) for n, m in (ctx.objects or {}).items()
               if n != ctx.object_name]
@@ -42,7 +42,7 @@ def reach_vias(ctx, goals: dict, samples: int = 20) -> dict:
     for h, goal in goals.items():
         start = motion.reference_hand(ctx, h)
         a, b = start[:3, 3], np.asarray(goal)[:3, 3]
-        hits = any(over_footprint(m, bel, a[:2] + s * (b[:2] - a[:2]), a[2] + s * (b[2] - a[2]))
+        hits = any(over_object(m, bel, a[:2] + s * (b[:2] - a[:2]), a[2] + s * (b[2] - a[2]))
                    for s in np.linspace(0.0, 1.0, samples) for m, bel in others)
         if hits and b[2] > a[2]:
             T = np.asarray(goal, dtype=float).copy()

@@ -29,11 +29,6 @@ RAISED_M = 0.15
 """A hand this much above its standing pose (m) withdraws horizontally before lowering."""
 WITHDRAW_FRACTION = 0.75
 """Fraction of the horizontal way to the standing pose done at the raised height."""
-HAND_CLEARANCE_M = 0.08
-"""Horizontal clearance (m) a standing hand keeps from a known object's footprint when
-it is lowered below the object's top (fingers and palm around the grasp frame)."""
-TOP_CLEARANCE_M = 0.05
-"""A standing hand less than this above an object's top (m) could hit it when lowered."""
 STEP_BACK_RAISE_M = 0.12
 """Before stepping back, the opened hands rise this much (m) as they draw back toward
 their standing poses (``WITHDRAW_FRACTION`` of the way): at a basket's handles the
@@ -184,31 +179,15 @@ def _eases_to_measured(ctx) -> bool:
     return bool(getattr(_kind_of(ctx), "release_eases_to_measured", False))
 
 
-def over_footprint(model, belief, xy: np.ndarray, z: float) -> bool:
-    """Whether a hand at world ``xy`` (m), height ``z`` (m) is over the known object's
-    footprint (``size_m`` x/y about its frame origin, in the robot's belief of its pose,
-    grown by ``HAND_CLEARANCE_M``) and below its top plus ``TOP_CLEARANCE_M``."""
-    return _footprint_intrusion(model, belief, xy, z, math.inf)
-
-
-def _footprint_intrusion(model, belief, xy: np.ndarray, z: float, z_from: float) -> bool:
+def _lands_on(model, belief, xy: np.ndarray, z: float, z_from: float) -> bool:
     """Whether a hand coming down from height ``z_from`` (m) to world ``xy`` (m) and
-    height ``z`` (m) would land on the known object: from above its top, to below its
-    top plus ``TOP_CLEARANCE_M``, over its footprint (``size_m`` x/y about its frame
-    origin, in the robot's belief of its pose, grown by ``HAND_CLEARANCE_M``). Hands
-    beside a taller object (a shelf) do not come down onto it."""
-    size = model.get("size_m") if isinstance(model, dict) else None
-    if size is None or belief is None:
-        return False
-    from csgc.strategies.kinds.basket import support_top_height
+    height ``z`` (m) would land on the known object: from above its top onto its
+    footprint (:func:`csgc.strategies.clearance.over_object`). Hands beside a taller
+    object (a shelf) do not come down onto it."""
+    from csgc.strategies.clearance import object_top, over_object
 
-    top = float(belief.z) + support_top_height(model)
-    if z > top + TOP_CLEARANCE_M or z_from < top:
-        return False
-    c, s = math.cos(belief.yaw), math.sin(belief.yaw)
-    dx, dy = float(xy[0]) - belief.x, float(xy[1]) - belief.y
-    u, v = c * dx + s * dy, -s * dx + c * dy  # in the object's frame
-    return (abs(u) < size[0] / 2 + HAND_CLEARANCE_M) and (abs(v) < size[1] / 2 + HAND_CLEARANCE_M)
+    top = object_top(model, belief)
+    return top is not None and z_from >= top and over_object(model, belief, xy, z)
 
 
 def step_back_distance(ctx, standing: dict[str, np.ndarray],
@@ -230,8 +209,8 @@ def step_back_distance(ctx, standing: dict[str, np.ndarray],
     beliefs = getattr(ctx, "beliefs", None) or {}
     d = 0.0
     while d <= MAX_STEP_BACK_M + 1e-9:
-        if not any(_footprint_intrusion(model, beliefs.get(name), T[:2, 3] + d * back,
-                                        T[2, 3], current[h][2, 3])
+        if not any(_lands_on(model, beliefs.get(name), T[:2, 3] + d * back,
+                             T[2, 3], current[h][2, 3])
                    for name, model in objects.items() for h, T in standing.items()):
             return d
         d += STEP_BACK_INCREMENT_M
