@@ -25,6 +25,16 @@ by ``CONTACT_FORCE_N``); where the hand is then, relative to a centred grasp, is
 kind's geometry (``bar_touch_m``), so the belief of the object is moved by the
 difference (its position along the bars was known only through the robot's odometry),
 and the hands go to the corrected grasp frames and close.
+
+Search across the handle (object kinds with ``depth_search_m > 0``, e.g. the basket,
+whose bars the hands take from opposite sides): the bar-search fixes the belief along
+the bars only, and the jaws do not centre a bar along the approach (a bar 2 cm out of
+the jaws' centre reads fail2, 2 cm in a deep grasp far from success). So, after the
+bar-search, the open hands go on along their approach axes by up to that distance,
+each stopping where its bar meets the palm (:class:`csgc.strategies.touch_search.TouchSearch`);
+where each hand is then, beyond its grasp frame, against the kind's ``depth_touch_m``
+tells how far along its approach the bar really is; the belief moves by the hands' mean
+and the hands go to the corrected grasp frames and close.
 """
 
 from __future__ import annotations
@@ -35,6 +45,7 @@ from csgc.strategies.base import ManipulationStrategy, PhasePattern
 from csgc.strategies.registry import register_strategy
 
 CLOSE_TIMEOUT_S = 2.0
+"""Longest wait for the fingers to stop after closing (s)."""
 SERVO_GAIN = 4.0
 """Integral gain of the measured-hand correction before closing (1/s; kinds with
 ``grasp_servo_s``)."""
@@ -43,18 +54,7 @@ SERVO_TOLERANCE_M = 0.005
 SERVO_STOP_FORCE_N = 6.0
 """The correction stops when a wrist force changes by this much (N): a hand pushing a
 tall shelf's bar at 1 m tips it over from ~30 N."""
-"""Longest wait for the fingers to stop after closing (s)."""
 CONTACT_FORCE_N = 1.0
-BAR_FORCE_TAU_S = 0.02
-"""Search along the bars: time constant of the low-pass on the wrist force along the
-slide (s). Single raw samples against a single-sample bias fired the 1 N threshold on
-the first tick (sensor noise and the hands starting to move), so the search ended
-where it started whatever the geometry."""
-BAR_BIAS_S = 0.1
-"""Search along the bars: the bias is the filtered force at this time after the slide
-starts (the hands have then moved well under a millimetre); no touch before (s)."""
-BAR_TOUCH_TICKS = 3
-"""Search along the bars: consecutive ticks above the threshold that make a touch."""
 """Guarded approach: wrist force against the approach axis that means a touch (N); below
 the 1.2 N that starts a door with 1 N m of hinge friction moving."""
 
@@ -96,6 +96,9 @@ class Grasp(ManipulationStrategy):
         self.servo_t0: float | None = None
         self.bar_search_m = float(getattr(self.kind, "bar_search_m", 0.0))
         self.bar_searched = False
+        self.depth_search_m = float(getattr(self.kind, "depth_search_m", 0.0))
+        self.depth_searched = False
+        self.search = None
         self.motion.move(ctx, goals, speed_mps=0.08)
         self.classifiers = {
             h: GraspStateEstimator.for_hand(ctx.robot.grasp_references, h,
@@ -107,7 +110,12 @@ class Grasp(ManipulationStrategy):
 
         self.motion.tick(ctx)
         if self.stage == "bar-search":
-            self._bar_search(ctx)
+            if self.search.tick(ctx):
+                self._end_bar_search(ctx)
+            return None
+        if self.stage == "depth-search":
+            if self.search.tick(ctx):
+                self._end_depth_search(ctx)
             return None
         if self.stage == "approach":
             if self.search_m > 0.0:
@@ -115,6 +123,10 @@ class Grasp(ManipulationStrategy):
             if self.motion.done(ctx) and ctx.t - self.t_stage > 0.2 and \
                     self.bar_search_m > 0.0 and not self.bar_searched:
                 self._start_bar_search(ctx)
+                return None
+            if self.motion.done(ctx) and ctx.t - self.t_stage > 0.2 and \
+                    self.depth_search_m > 0.0 and not self.depth_searched:
+                self._start_depth_search(ctx)
                 return None
             if self.motion.done(ctx) and ctx.t - self.t_stage > 0.2 and \
                     self.servo_s > 0.0 and self.servo_t0 is None:
@@ -200,71 +212,72 @@ class Grasp(ManipulationStrategy):
         d = R @ np.asarray(getattr(self.kind, "bar_search_dir", (1.0, 0.0, 0.0)), dtype=float)
         return d / np.linalg.norm(d)
 
-    def _push_along(self, ctx, hand: str, d: np.ndarray) -> float:
-        """Wrist force against the slide direction ``d`` (N; > 0 pushes the hand back)."""
-        from csgc.strategies import motion
-
-        return -float(motion.hand_force_world(ctx, hand) @ d)
-
     def _start_bar_search(self, ctx) -> None:
+        from csgc.strategies.touch_search import TouchSearch
+
         d = self._bar_direction(ctx)
         self.bar_dir = d
-        self.bar_push_f = {h: self._push_along(ctx, h, d) for h in self.hands}
-        self.bar_bias: dict[str, float] | None = None
-        self.bar_above = {h: 0 for h in self.hands}
-        self._t_bar_prev = ctx.t
-        self.bar_touch: dict[str, float] = {}
-        goals = {}
-        for h, T in self.grasps.items():
-            G = T.copy()
-            G[:3, 3] += self.bar_search_m * d
-            goals[h] = G
         speed = float(getattr(self.kind, "bar_search_speed_mps", 0.02))
-        self.motion.move(ctx, goals, speed_mps=speed, min_s=0.5)
+        self.search = TouchSearch(ctx, self.motion, self.grasps, {h: d for h in self.hands},
+                                  self.bar_search_m, speed)
         self.stage, self.t_stage = "bar-search", ctx.t
 
-    def _bar_search(self, ctx) -> None:
-        """Stop each sliding hand at its first touch; when all touched (or the slide is
-        over), move the belief by the measured offset and go to the corrected grasps."""
-        from csgc.strategies import motion
-
+    def _end_bar_search(self, ctx) -> None:
+        """All hands touched (or the slide is over): move the belief along the bars by
+        the measured offset and go to the corrected grasps."""
         d = self.bar_dir
-        dt = max(ctx.t - self._t_bar_prev, 0.0)
-        self._t_bar_prev = ctx.t
-        a = 1.0 - float(np.exp(-dt / BAR_FORCE_TAU_S))
-        for h in self.hands:
-            self.bar_push_f[h] += a * (self._push_along(ctx, h, d) - self.bar_push_f[h])
-        if self.bar_bias is None:
-            if ctx.t - self.t_stage < BAR_BIAS_S:
-                return
-            self.bar_bias = dict(self.bar_push_f)
-        for h in self.hands:
-            if h in self.bar_touch:
-                continue
-            if self.bar_push_f[h] - self.bar_bias[h] < CONTACT_FORCE_N:
-                self.bar_above[h] = 0
-                continue
-            self.bar_above[h] += 1
-            if self.bar_above[h] < BAR_TOUCH_TICKS:
-                continue
-            T = motion.measured_hand(ctx, h)
-            self.bar_touch[h] = float((T[:3, 3] - self.grasps[h][:3, 3]) @ d)
-            self.motion.move(ctx, {h: T}, speed_mps=0.02, min_s=0.2)  # stop there
-        if len(self.bar_touch) < len(self.hands) and not self.motion.done(ctx):
-            return
         belief = ctx.beliefs[ctx.object_name]
-        if self.bar_touch:
-            shift = float(np.mean(list(self.bar_touch.values()))) - float(self.kind.bar_touch_m)
+        touched = self.search.touched
+        if touched:
+            shift = float(np.mean(list(touched.values()))) - float(self.kind.bar_touch_m)
             belief.x += shift * float(d[0])
             belief.y += shift * float(d[1])
             ctx.emit(ctx.t, "belief_relocalised", task=ctx.task.name, by="bar-touch",
-                     touched_at_m=dict(self.bar_touch), shift_m=shift, belief=belief.as_list())
+                     touched_at_m=dict(touched), shift_m=shift, belief=belief.as_list())
         else:
             ctx.emit(ctx.t, "bar_touch_not_found", task=ctx.task.name,
                      searched_m=self.bar_search_m)
         self.grasps = self.kind.grasp_frames(ctx.object, belief, self.hands)
         self.motion.move(ctx, self.grasps, speed_mps=0.03, min_s=0.5)
         self.bar_searched = True
+        self.stage, self.t_stage = "approach", ctx.t
+
+    # ------------------------------------------------------------ search across the bars
+    def _start_depth_search(self, ctx) -> None:
+        """The open hands go on along their approach axes (each towards the object's
+        inside) until the bar meets the palm."""
+        from csgc.strategies.touch_search import TouchSearch
+
+        dirs = {h: self.grasps[h][:3, 0].copy() for h in self.hands}
+        speed = float(getattr(self.kind, "depth_search_speed_mps", 0.02))
+        self.search = TouchSearch(ctx, self.motion, self.grasps, dirs, self.depth_search_m,
+                                  speed)
+        self.stage, self.t_stage = "depth-search", ctx.t
+
+    def _end_depth_search(self, ctx) -> None:
+        """Each touching hand found its bar ``touched - depth_touch_m`` further along its
+        approach than believed: the object moved by that along the approach. The belief
+        moves by the mean of what the hands imply (horizontal part; the hands approach
+        from opposite sides, so a hand's tracking error along its approach is averaged
+        out with the other's) and the hands go to the corrected grasps."""
+        belief = ctx.beliefs[ctx.object_name]
+        touched = self.search.touched
+        if touched:
+            expected = float(self.kind.depth_touch_m)
+            moves = [(s - expected) * self.search.dirs[h] for h, s in touched.items()]
+            shift = np.mean(moves, axis=0)
+            shift[2] = 0.0
+            belief.x += float(shift[0])
+            belief.y += float(shift[1])
+            ctx.emit(ctx.t, "belief_relocalised", task=ctx.task.name, by="depth-touch",
+                     touched_at_m=dict(touched), shift_m=[float(v) for v in shift[:2]],
+                     belief=belief.as_list())
+        else:
+            ctx.emit(ctx.t, "depth_touch_not_found", task=ctx.task.name,
+                     searched_m=self.depth_search_m)
+        self.grasps = self.kind.grasp_frames(ctx.object, belief, self.hands)
+        self.motion.move(ctx, self.grasps, speed_mps=0.03, min_s=0.5)
+        self.depth_searched = True
         self.stage, self.t_stage = "approach", ctx.t
 
 

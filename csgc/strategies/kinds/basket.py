@@ -11,7 +11,8 @@ top of its bounding box (``size_m[2]``). Frames: the controller's world, z up, m
 from __future__ import annotations
 
 import math
-from typing import Any, Mapping
+from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 
@@ -52,6 +53,21 @@ class BasketBehaviour(ObjectBehaviour):
     NOTCH_HALF_WIDTH_M = 0.07
     FINGER_HALF_SPAN_M = 0.031
     bar_touch_m = NOTCH_HALF_WIDTH_M - FINGER_HALF_SPAN_M
+
+    # Across the bars (along each hand's approach, the basket's -y for the left hand and
+    # +y for the right) the grasp is also placed only by odometry, and the jaws do not
+    # centre the bar there: after the walk from the cart in the paper experiment the
+    # odometry was 2.3 cm off across the bars, the left bar sat 2.1 cm out of its jaws'
+    # centre (fingers stopped at 0.34 rad: fail2) and the right one 2.4 cm in (0.71 rad).
+    # So the open hands go on along their approach until the bar meets the palm
+    # (csgc.strategies.grasp). hrp2box: the palm's face is 0.048 m behind the grasp
+    # point (3 mm before the jaws' hinge line, 0.045 m behind it); a bar of the reference
+    # diameter (0.032 m) meets it with the hand 0.032 m past a centred grasp.
+    depth_search_m = 0.07
+    depth_search_speed_mps = 0.02
+    PALM_FACE_BEHIND_GRASP_M = 0.048
+    BAR_RADIUS_M = 0.016
+    depth_touch_m = PALM_FACE_BEHIND_GRASP_M - BAR_RADIUS_M
 
     body_clearance_m = 0.09
     """Room kept between the mid-feet point and the basket's near wall (m): the trunk's
