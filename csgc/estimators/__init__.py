@@ -10,7 +10,7 @@ registered by name so strategies can declare which they need::
     est.estimate()["mass_kg"]
 
 Registered names: ``mass_com``, ``resistance``, ``oe_reaction``, ``inclination``,
-``grasp_state``, ``operational_force`` (see :func:`names`).
+``grasp_state``, ``operational_force``, ``hinge_resistance`` (see :func:`names`).
 """
 
 from .base import DEFAULT_GRAVITY_M_S2, Estimator, EstimatorInputError
@@ -19,6 +19,7 @@ from .wrench import SensorTare, hand_wrench_on_object_world
 
 # Importing the modules registers the estimators.
 from .grasp_state import GraspStateEstimator
+from .hinge_resistance import HingeResistanceEstimator
 from .inclination import InclinationEstimator
 from .mass_com import MassComEstimator
 from .oe_reaction import OEReactionEstimator
@@ -37,6 +38,7 @@ __all__ = [
     "SensorTare",
     "hand_wrench_on_object_world",
     "GraspStateEstimator",
+    "HingeResistanceEstimator",
     "InclinationEstimator",
     "MassComEstimator",
     "OEReactionEstimator",

@@ -27,10 +27,22 @@ and the door model (:meth:`DoorBehaviour.hinge_angle_from_hand`), never from the
 simulator; it is written into ``ctx.beliefs[door].hinge_rad`` every tick. Transition
 Condition: ``done`` once the hand, held still near the target, keeps the angle (mean
 over ``DONE_HOLD_S``) within half the objective's tolerance; ``contact-lost`` when the fingers no longer read a grasp (the
-release arc then re-grasps). Published: ``hinge_deg`` (the estimated angle, deg, mean
-over the final hold), ``operational_force_n`` (the operational force reference along
-the knob's path, N, mean over the pushing) and ``pushing_force_measured_n`` (the
-measured force the hand applied along the path, N, mean over the pushing).
+release arc then re-grasps).
+
+What the hand does to the door is measured about the hinge: the torque of the wrist
+wrench (force and moment, the door's reaction turned round) about the believed hinge
+axis, divided by the knob radius, is the operational force fed to the estimator. A hand
+holding the knob drives the leaf with its force along the path *and* with the moment of
+its wrist (its orientation target turns with the leaf): at 1 N m of hinge friction the
+tangential force alone measured 0.3 N of the 1.5 N the door took, the rest was moment.
+
+Published: ``hinge_deg`` (the estimated angle, deg, mean over the final hold),
+``operational_force_n`` (the operational force reference, N, mean over the pushing),
+``pushing_force_measured_n`` (the measured hinge torque over the knob radius, N, mean over
+the pushing) and ``hinge_resistance_nm`` (the door's resistance torque while it turns,
+N m, fitted with the leaf's inertia from the measured torque and angle by
+:class:`csgc.estimators.hinge_resistance.HingeResistanceEstimator`; the simulator keeps
+its truth under the same key).
 """
 
 from __future__ import annotations
@@ -129,6 +141,8 @@ class HingeOpening:
         self.stage, self.t_stage = "push", ctx.t
         self._held: list[float] = []
         self._push_time = self._push_ref_sum = self._push_meas_sum = 0.0
+        self.resistance = ctx.estimator("hinge_resistance")
+        self.resistance.reset()
         self._lost_since: float | None = None
         self.walks = 0
         ctx.emit(ctx.t, "door_opening_started", task=ctx.task.name,
@@ -150,6 +164,18 @@ class HingeOpening:
         theta = self.kind.hinge_angle_from_hand(self.model, self.belief, T_wh)
         self.belief.hinge_rad = theta
         return theta
+
+    def _hinge_torque(self, ctx: Any) -> float:
+        """Torque (N m) the hand applies to the leaf about the believed hinge axis,
+        positive opening: from the wrist wrench (world) the door's reaction is turned
+        round, force and moment, and taken about the hinge line."""
+        from csgc.strategies import motion
+
+        p_sensor, f_on_hand, n_on_hand = motion.hand_wrench_world(ctx, self.hand)
+        hinge = (self.belief.T_world_object() @ self.kind.T_object_leaf(self.model, 0.0))[:3, 3]
+        r = p_sensor - hinge
+        tz = -(r[0] * f_on_hand[1] - r[1] * f_on_hand[0]) - n_on_hand[2]
+        return self.kind.opening_sign(self.model) * float(tz)
 
     def _hand_velocity(self, ctx: Any) -> np.ndarray:
         from csgc.strategies import motion
@@ -200,14 +226,16 @@ class HingeOpening:
         remaining = self.target - theta
         pushing = self.stage == "push" and remaining > 0.0
         desired_speed = ANGULAR_SPEED_RAD_S * self.radius if pushing else 0.0
-        f_on_door = -motion.hand_force_world(ctx, self.hand)
-        self.force.update(ctx.t, f_on_door, tangent, v, desired_speed)
+        torque = self._hinge_torque(ctx)
+        self.force.update(ctx.t, (torque / self.radius) * tangent, tangent, v, desired_speed)
         push_n = self.force.reference_force_n
         motion.update_inputs(ctx, hand_forces_ref={self.hand: -push_n * tangent})
+        dt = ctx.controller.dt
         if pushing:
-            self._push_time += ctx.controller.dt
-            self._push_ref_sum += push_n * ctx.controller.dt
-            self._push_meas_sum += self.force.measured_force_n * ctx.controller.dt
+            self._push_time += dt
+            self._push_ref_sum += push_n * dt
+            self._push_meas_sum += self.force.measured_force_n * dt
+        self.resistance.update(ctx.t, theta, torque)
 
         if self.stage == "walk":
             if ctx.controller.walking or ctx.t - self.t_stage < 0.05:
@@ -266,7 +294,8 @@ class HingeOpening:
         T = max(self._push_time, 1e-9)
         ctx.publish(hinge_deg=math.degrees(mean),
                     operational_force_n=self._push_ref_sum / T,
-                    pushing_force_measured_n=self._push_meas_sum / T)
+                    pushing_force_measured_n=self._push_meas_sum / T,
+                    **{k: v for k, v in self.resistance.estimate().items() if k != "moving_s"})
         ctx.emit(ctx.t, "door_opened", task=ctx.task.name, hinge_deg=math.degrees(mean),
                  walks=self.walks)
         return "done"

@@ -92,7 +92,7 @@ class PushPull(ManipulationStrategy):
     description = "move the object along its objective under hand impedance; footsteps follow"
     serves = (PhasePattern("dbl-f-manip", primitive="push-pull"),)
     outcomes = frozenset({"done", "tumbling", "contact-lost"})
-    estimators = ("resistance", "operational_force", "inclination")
+    estimators = ("resistance", "operational_force", "hinge_resistance", "inclination")
     implemented = True
 
     # ------------------------------------------------------------------ enter

@@ -128,6 +128,11 @@ def _check_opened(summary: dict, events: list, run_dir: Path) -> dict:
     series = np.load(run_dir / "timeseries.npz")["truth/door/hinge_deg"]
     truth_then = float(np.interp(t_est, series[:, 0], series[:, 1]))
     assert est["hinge_deg"] == pytest.approx(truth_then, abs=2.0)
+    # the door's resistance while it turned, from the wrist wrench about the believed
+    # hinge (force and moment) with the leaf's inertia fitted out, against the
+    # simulator's friction + damping x rate over the steps the leaf turned
+    assert est["hinge_resistance_nm"] == pytest.approx(truth["hinge_resistance_nm"], rel=0.1)
+    assert est["leaf_inertia_kgm2"] == pytest.approx(truth["leaf_inertia_kgm2"], rel=0.3)
     return task
 
 
@@ -152,9 +157,9 @@ def test_a_stiffer_door_is_opened_with_more_force(door_runs):
     stiff = _check_opened(*door_runs["stiff"])
     light = door_runs["fault"][0]["tasks"][0]
     assert stiff["truth"]["hinge_friction_nm"] == pytest.approx(3.0)  # the truth is the file's
-    # The hinge friction alone needs f / r = 1.2 N (light) and 3.6 N (stiff) at the knob.
-    # The means over the pushing are biased low (about -1.5 N: the door also moves while
-    # the robot walks, and the arm rings against the leaf), but they follow the truth.
-    for key in ("pushing_force_measured_n", "operational_force_n"):
+    # The hinge friction alone needs f / r = 1.2 N (light) and 3.6 N (stiff) at the knob;
+    # the measured hinge torque over the knob radius, and the reference following it,
+    # grow with it.
+    for key in ("pushing_force_measured_n", "operational_force_n", "hinge_resistance_nm"):
         f_light, f_stiff = light["estimates"][key], stiff["estimates"][key]
         assert f_stiff > f_light + 0.3, (key, f_light, f_stiff)

@@ -39,6 +39,23 @@ def test_hinge_turns_only_under_a_torque_above_its_friction():
     assert world.truth()["door"]["hinge_deg"] > 5.0
 
 
+def test_truth_keeps_the_hinge_resistance_while_the_leaf_turns():
+    """Under a constant torque the leaf settles at the rate where damping and friction
+    take it all: the mean resistance over the turning steps approaches that torque."""
+    world = _door()
+    truth = world.truth()["door"]
+    assert truth["hinge_resistance_nm"] is None  # it has not turned yet
+    tau = 1.5 * FRICTION
+    _torque(world, tau, 3.0)  # I / b = 1.4 s: about 88 % of the terminal rate at the end
+    dof = _hinge_dof(world)
+    rate = float(world.data.qvel[dof])
+    truth = world.truth()["door"]
+    assert rate > 0.5 * (tau - FRICTION) / DAMPING
+    assert FRICTION < truth["hinge_resistance_nm"] < FRICTION + DAMPING * rate + 1e-9
+    # the slab leaf (the default 0.8 m wide, 10 kg) about its edge: m w^2 / 3
+    assert truth["leaf_inertia_kgm2"] == pytest.approx(10.0 * 0.8**2 / 3, rel=0.05)
+
+
 def test_damping_measured_from_a_free_swing_matches_the_truth():
     """Swing the door freely and fit I dw/dt = -b w - f sign(w) to the motion."""
     world = _door(sim={"hinge_damping": 3.0})

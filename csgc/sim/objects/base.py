@@ -78,6 +78,9 @@ class BuiltObject:
     #: The body a firm grasp welds a hand to (the moving part holding the handles);
     #: defaults to ``root_body``.
     grasp_body: str = ""
+    #: Running ground-truth statistics a kind keeps while the world steps (e.g. the
+    #: door's mean hinge resistance while opening); read by :meth:`ObjectKind.truth`.
+    stats: dict[str, float] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if not self.grasp_body:

@@ -19,6 +19,9 @@ y along the bar, z up).
 Ground truth: viscous ``hinge_damping`` (N m s/rad), Coulomb ``hinge_friction_nm``
 (N m, MuJoCo ``frictionloss`` made nearly rigid), a door-closer spring
 ``hinge_stiffness_nm_per_rad`` towards 0, and the leaf mass ``mass_kg`` (uniform slab).
+While the leaf opens faster than ``MOVING_RAD_S`` the world accumulates the true torque
+the hinge resists with (friction + damping x rate + spring x angle, N m); its mean is the
+truth ``hinge_resistance_nm``, the counterpart of the robot's estimate from its wrist.
 The leaf never collides with the walls, jambs or floor (contacts with static geometry
 are excluded; the joint limits are the stops), but it does collide with the robot and
 the other objects (a cart can hit it).
@@ -46,6 +49,10 @@ from csgc.sim.objects.base import (
     yaw_quat,
 )
 from csgc.sim.objects.registry import register_object_kind
+
+
+MOVING_RAD_S = float(np.radians(2.0))
+"""The leaf counts as opening above this hinge rate (rad/s), for ``hinge_resistance_nm``."""
 
 
 @dataclass(frozen=True)
@@ -155,10 +162,33 @@ class DoorKind(ObjectKind):
                            bodies=(f"{name}/frame", name), handles=handles,
                            joints=(hinge.name,), openings=(opening,), params=p, grasp_body=name)
 
+    needs_before_step = True
+
+    def before_step(self, model: mujoco.MjModel, data: mujoco.MjData, built: BuiltObject) -> None:
+        """Accumulate the hinge's resisting torque (N m) over the steps the leaf opens."""
+        st = built.stats
+        if "dof" not in st:
+            hinge = model.joint(built.joints[0])
+            st.update(dof=int(hinge.dofadr[0]), qadr=int(hinge.qposadr[0]),
+                      resist_sum=0.0, moving_s=0.0)
+        dof = int(st["dof"])
+        rate = float(data.qvel[dof])  # the joint's axis is signed so that opening is +
+        if rate > MOVING_RAD_S:
+            angle = float(data.qpos[int(st["qadr"])])
+            resist = (float(model.dof_frictionloss[dof]) + float(model.dof_damping[dof]) * rate
+                      + float(model.jnt_stiffness[model.dof_jntid[dof]]) * angle)
+            dt = float(model.opt.timestep)
+            st["resist_sum"] += resist * dt
+            st["moving_s"] += dt
+
     def truth(self, model: mujoco.MjModel, data: mujoco.MjData, built: BuiltObject) -> dict:
         hinge = model.joint(built.joints[0])
         dof = hinge.dofadr[0]
+        st = built.stats
+        moving = st.get("moving_s", 0.0)
         return {
+            "hinge_resistance_nm": st["resist_sum"] / moving if moving > 0 else None,
+            "leaf_inertia_kgm2": _leaf_inertia_about_hinge(model, data, built, hinge.id),
             "hinge_deg": float(np.degrees(data.qpos[hinge.qposadr[0]])),
             "hinge_damping": float(model.dof_damping[dof]),
             "hinge_friction_nm": float(model.dof_frictionloss[dof]),
@@ -166,3 +196,17 @@ class DoorKind(ObjectKind):
             "mass_kg": float(model.body_mass[model.body(built.grasp_body).id]),
             "pose_xyz_yaw": body_pose_xyz_yaw(data, model.body(built.root_body).id),
         }
+
+
+def _leaf_inertia_about_hinge(model: mujoco.MjModel, data: mujoco.MjData, built: BuiltObject,
+                              joint_id: int) -> float:
+    """The leaf's moment of inertia (kg m^2) about its hinge axis: the inertia about the
+    COM along the axis plus the parallel-axis term (truth, for the estimate's check)."""
+    b = model.body(built.grasp_body).id
+    axis = data.xaxis[joint_id]
+    R = data.ximat[b].reshape(3, 3)
+    I_com = R @ np.diag(model.body_inertia[b]) @ R.T
+    r = data.xipos[b] - data.xanchor[joint_id]
+    r_perp = r - (r @ axis) * axis
+    return float(axis @ I_com @ axis + model.body_mass[b] * (r_perp @ r_perp))
+
