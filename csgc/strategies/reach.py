@@ -1,7 +1,8 @@
 """Reach / approach strategies (``sep1-manip``: the reaching half of the sep phases).
 
 Motion Generator (paper Sec. IV-B): walk with the footstep planner to a stance in front
-of the object, then bring the hands by full-body IK to their pre-grasp poses (the grasp
+of the object (by a via pose when the straight walk would pass too close to another
+known object, :mod:`csgc.strategies.walk_path`), then bring the hands by full-body IK to their pre-grasp poses (the grasp
 frames moved back along the approach axis). Manip. Info: the object's pose, here the
 robot's belief (the task file's pose, then dead reckoning through the hands while it
 held the object; the paper used visual recognition). Transition Condition: ``done``
@@ -76,9 +77,20 @@ class Reach(ManipulationStrategy):
         far = math.hypot(stance[0] - here[0], stance[1] - here[1]) > STANCE_TOLERANCE_M
         turned = abs(math.remainder(stance[2] - here[2], math.tau)) > STANCE_TOLERANCE_RAD
         self.stage, self.t_stage = "walk", ctx.t
+        self.then_walk_to = None
         if far or turned:
-            motion.walk_to(ctx, stance)
-            ctx.emit(ctx.t, "walk_planned", task=ctx.task.name, target=list(stance))
+            from csgc.strategies.walk_path import obstacles, walk_via
+
+            via = walk_via(here, stance, obstacles(ctx)) if far else None
+            if via is not None:
+                # around another known object first (csgc.strategies.walk_path)
+                motion.walk_to(ctx, via)
+                self.then_walk_to = stance
+                ctx.emit(ctx.t, "walk_planned", task=ctx.task.name, target=list(via),
+                         via_for=list(stance))
+            else:
+                motion.walk_to(ctx, stance)
+                ctx.emit(ctx.t, "walk_planned", task=ctx.task.name, target=list(stance))
         self.walk_started = far or turned
 
     def tick(self, ctx) -> str | None:
@@ -87,6 +99,12 @@ class Reach(ManipulationStrategy):
         if self.stage == "walk":
             # the controller starts a queued walk at its next step
             if ctx.controller.walking or (self.walk_started and ctx.t - self.t_stage < 0.05):
+                return None
+            if self.then_walk_to is not None:
+                motion.walk_to(ctx, self.then_walk_to)
+                ctx.emit(ctx.t, "walk_planned", task=ctx.task.name,
+                         target=list(self.then_walk_to))
+                self.then_walk_to, self.t_stage = None, ctx.t
                 return None
             self.stage, self.t_stage = "settle", ctx.t
             return None
