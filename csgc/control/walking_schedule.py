@@ -11,6 +11,7 @@ linearly between soles during double support. World frame, z up, ground at z = 0
 
 from __future__ import annotations
 
+import math
 from bisect import bisect_right
 from dataclasses import dataclass
 
@@ -29,6 +30,11 @@ class GaitTiming:
     start_shift_s: float = 0.6
     end_shift_s: float = 0.8
     swing_height_m: float = 0.05
+    # the single-support ZMP reference sits this far inside the stance sole's centre,
+    # towards the other foot (m, along the sole's lateral axis): the lateral COM sway is
+    # smaller and the measured ZMP's excursions at lift-off and landing, which go towards
+    # the outer edge, keep clear of it
+    zmp_inward_m: float = 0.01
 
 
 @dataclass(frozen=True)
@@ -125,7 +131,7 @@ class WalkingSchedule:
         t += tm.start_delay_s
         for i, step in enumerate(self.steps):
             stance = RIGHT if step.side == LEFT else LEFT
-            stance_xy = feet[stance].xy
+            stance_xy = self._single_support_zmp(feet[stance])
             dur = tm.start_shift_s if i == 0 else tm.double_support_s
             phases.append(Phase(t, t + dur, zmp, stance_xy, step_index=i - 1))
             t += dur
@@ -141,6 +147,15 @@ class WalkingSchedule:
                             step_index=len(self.steps) - 1))
         self.t_end = t + tm.end_shift_s
         self._final_feet = feet
+
+    def _single_support_zmp(self, stance: Footstep) -> np.ndarray:
+        """ZMP reference (world xy, m) while standing on ``stance`` alone: the sole centre
+        moved ``zmp_inward_m`` towards the other foot along the sole's lateral axis."""
+        d = self.timing.zmp_inward_m
+        if d == 0.0:
+            return stance.xy
+        sign = -1.0 if stance.side == LEFT else 1.0  # the left sole's inside is its -y
+        return stance.xy + sign * d * np.array([-math.sin(stance.yaw), math.cos(stance.yaw)])
 
     def replace_future_steps(self, t_now: float, new_steps: list[Footstep]) -> None:
         """Replace the footsteps whose swing starts after ``t_now`` (same count & sides)."""

@@ -321,7 +321,11 @@ def walk_scenario(desc, distance_m: float = 1.0, push_force_n: float = 0.0,
     ``push_force_n``: a constant force opposing the walk on each hand body (N), ramped in
     over 0.5 s before the walk (a fixture the hands push; the controller only sees it in its
     wrist sensors). ``payload_kg``: a box welded between the hands, given to the controller
-    as a payload (``payload_told``). ``seed``: seeds small sensor noise.
+    as a payload (``payload_told``); its weight is handed over as when someone passes a
+    box to the robot: an upward support force on the box, ``payload_kg`` g at first,
+    falls linearly to zero over the controller's payload blend time (``payload_ramp_s``),
+    and the walk starts once the box is the robot's alone. ``seed``: seeds small sensor
+    noise.
     ``noslip_iterations``: MuJoCo's no-slip solver passes for the world (None keeps the
     world's setting). MuJoCo's soft friction lets a loaded foot creep under a sustained
     tangential force (about 5 mm per step at 20 N per hand here); no-slip removes most of it.
@@ -349,6 +353,10 @@ def walk_scenario(desc, distance_m: float = 1.0, push_force_n: float = 0.0,
     hand_bodies = [mujoco.mj_name2id(loop.model, mujoco.mjtObj.mjOBJ_BODY, loop.handles.name(h))
                    for h in (desc.frames.left_hand, desc.frames.right_hand)]
     state = {"started": False, "t0": None}
+    handover_s = ctl.cfg.payload_ramp_s if payload_kg > 0 else 0.0
+    walk_after_s = 0.6 + handover_s
+    box_body = mujoco.mj_name2id(loop.model, mujoco.mjtObj.mjOBJ_BODY, "payload") if payload_kg > 0 else -1
+    box_weight_n = payload_kg * float(-loop.model.opt.gravity[2])
 
     def on_tick(lp: ClosedLoop, t: float) -> None:
         if state["t0"] is None:
@@ -358,7 +366,9 @@ def walk_scenario(desc, distance_m: float = 1.0, push_force_n: float = 0.0,
         ramp = min(1.0, (t - state["t0"]) / 0.5)
         for b in hand_bodies:
             lp.data.xfrc_applied[b, 0] = -push_force_n * ramp
-        if not state["started"] and t - state["t0"] >= 0.6:
+        if box_body >= 0:  # the hand-over: the support under the box fades out
+            lp.data.xfrc_applied[box_body, 2] = box_weight_n * max(0.0, 1.0 - (t - state["t0"]) / handover_s)
+        if not state["started"] and t - state["t0"] >= walk_after_s:
             state["started"] = True
             lp.controller.set_inputs(ControllerInputs(
                 walk=WalkCommand(target_pose=(distance_m, 0.0, 0.0)) if distance_m > 0 else None,
@@ -374,7 +384,7 @@ def walk_scenario(desc, distance_m: float = 1.0, push_force_n: float = 0.0,
     tm = ctl.cfg.timing
     walk_s = (tm.start_delay_s + tm.start_shift_s + len(steps) * (tm.single_support_s + tm.double_support_s)
               - tm.double_support_s + tm.end_shift_s) if steps else 0.0
-    duration = 0.6 + walk_s + settle_after_s
+    duration = walk_after_s + walk_s + settle_after_s
     error = None
     try:
         rec = loop.run(duration, on_tick)

@@ -53,17 +53,35 @@ def test_schedule_zmp_and_swing():  # noqa: D103
     steps = plan_to_pose(L0, R0, np.array([0.6, 0.0, 0.0]), LIM)
     tm = GaitTiming()
     sch = WalkingSchedule(L0, R0, steps, t0=1.0, timing=tm)
-    # before the walk: ZMP at the middle; in the first single support, on the stance foot
+    # before the walk: ZMP at the middle; in the first single support, on the stance
+    # foot, zmp_inward_m inside its centre (towards the midline, y = 0)
     assert np.allclose(sch.zmp_reference([0.5])[0], [0.0, 0.0])
     t_ss = 1.0 + tm.start_delay_s + tm.start_shift_s + 0.3
     stance = R0 if steps[0].side == LEFT else L0
-    np.testing.assert_allclose(sch.zmp_reference([t_ss])[0], stance.xy)
+    assert tm.zmp_inward_m > 0
+    np.testing.assert_allclose(sch.zmp_reference([t_ss])[0],
+                               stance.xy - np.sign(stance.y) * np.array([0.0, tm.zmp_inward_m]))
     feet, swing = sch.feet_at(t_ss)
     assert swing == steps[0].side and feet[swing][2, 3] == pytest.approx(tm.swing_height_m)
     feet_end, swing_end = sch.feet_at(sch.t_end + 1)
     assert swing_end is None
     np.testing.assert_allclose(feet_end[LEFT][:2, 3], steps[-1 if steps[-1].side == LEFT else -2].xy)
     np.testing.assert_allclose(sch.zmp_reference([sch.t_end + 5])[0], [0.6, 0.0], atol=1e-9)
+
+
+@pytest.mark.parametrize("yaw", [0.0, np.pi / 2, -2.5])
+def test_single_support_zmp_is_inside_the_stance_sole_towards_the_other_foot(yaw):
+    """Whatever the heading, the inward offset points from the stance sole to the other."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    left = Footstep(LEFT, -0.095 * s, 0.095 * c, yaw)
+    right = Footstep(RIGHT, 0.095 * s, -0.095 * c, yaw)
+    sch = WalkingSchedule(left, right, [], t0=0.0, timing=GaitTiming(zmp_inward_m=0.02))
+    for stance, other in ((left, right), (right, left)):
+        z = sch._single_support_zmp(stance)
+        towards = (other.xy - stance.xy) / np.linalg.norm(other.xy - stance.xy)
+        np.testing.assert_allclose(z, stance.xy + 0.02 * towards, atol=1e-12)
+    no_offset = WalkingSchedule(left, right, [], t0=0.0, timing=GaitTiming(zmp_inward_m=0.0))
+    np.testing.assert_allclose(no_offset._single_support_zmp(left), left.xy)
 
 
 def test_modifier_shifts_future_steps_with_the_hands():

@@ -24,6 +24,12 @@ def _report(name, value):
     print(f"[zmp-margin] {name}: {value:.4f} m")
 
 
+MIN_WALK_MARGIN_M = 0.005
+"""The measured ZMP stays inside the support polygon by at least this while walking (m);
+with the single-support ZMP reference 1 cm inside the sole centre these walks measure
+13-42 mm (the 1.5 m walk, seed 1, -1.7 mm with it on the centre)."""
+
+
 def test_stands_still_for_10_s(desc):
     loop = ClosedLoop(desc)
     base0, yaw0 = loop.base_pose()
@@ -42,6 +48,7 @@ def test_walks_1_5_m_forward(desc):
     assert not metrics["fell"], metrics
     assert metrics["distance_m"] == pytest.approx(1.5, abs=0.1)
     assert metrics["path_error_m"] < 0.1
+    assert metrics["zmp_margin_min_m"] > MIN_WALK_MARGIN_M
 
 
 def test_walks_sideways_then_turns_90_deg_and_stops(desc):
@@ -69,6 +76,7 @@ def test_walks_sideways_then_turns_90_deg_and_stops(desc):
     assert abs((yaw - yaw0) - np.pi / 2) < 0.15
     # still standing after the walk: the trunk is high and upright
     assert loop.base_pose()[0][2] > 0.75
+    assert rec.zmp_margin_min > MIN_WALK_MARGIN_M
 
 
 def test_walks_1_m_against_20_n_per_hand(desc):
@@ -81,6 +89,7 @@ def test_walks_1_m_against_20_n_per_hand(desc):
     # the controller felt the fixture through its wrist sensors only
     fx = [f[0] for f in loop.controller.status.hand_forces_world.values()]
     assert all(-25.0 < f < -15.0 for f in fx)
+    assert metrics["zmp_margin_min_m"] > MIN_WALK_MARGIN_M
 
 
 def test_carries_7_7_kg_for_1_m(desc):
@@ -88,6 +97,7 @@ def test_carries_7_7_kg_for_1_m(desc):
     _report("carry 7.7 kg, 1 m", metrics["zmp_margin_min_m"])
     assert not metrics["fell"], metrics
     assert loop.controller.wb.total_mass == pytest.approx(57.64 + 7.7, abs=0.05)
+    assert metrics["zmp_margin_min_m"] > MIN_WALK_MARGIN_M  # hand-over included
 
 
 @pytest.mark.parametrize("follow", [False, True])
