@@ -56,6 +56,8 @@ RAMP_S = 1.0
 """Speed ramps of the travel (s)."""
 DEFAULT_SPEED_MPS = 0.1
 DEFAULT_TURN_RATE_RAD_S = math.radians(10.0)
+PLANNED_TURN_MIN_RAD_S = math.radians(3.0)
+"""A planned heading change counts as a turn for the moment estimate above this rate (rad/s)."""
 FOOT_LEAD_S = 0.4
 """A foot lands where the stance will be this long after the landing (s)."""
 MAX_CORRECTIONS = 3
@@ -365,11 +367,16 @@ class PushPull(ManipulationStrategy):
 
     def _plan_turns(self, t: float) -> bool:
         """True while the plan turns the object: an identification wiggle, or a planned
-        heading change (the estimator then keeps the samples that really turn)."""
+        heading change faster than ``PLANNED_TURN_MIN_RAD_S`` (the estimator then keeps
+        the samples that really turn). A travel that corrects the heading by a few
+        degrees on the way is a straight push for this purpose: its turn is slower than
+        the gait's heading wobble, whose samples carry the forward push's own moment
+        (a resumed push after a re-grasp, correcting 1-2 deg over 1 m, raised the cart's
+        Coulomb moment from 0.821 to 0.877 N m for a 0.8 N m truth)."""
         if self.path.segment_at(t) == "wiggle":
             return True
         a, b = self.path.pose_at(t - 0.02), self.path.pose_at(t + 0.02)
-        return abs(b[2] - a[2]) / 0.04 > 1e-3
+        return abs(math.remainder(b[2] - a[2], math.tau)) / 0.04 > PLANNED_TURN_MIN_RAD_S
 
     def _command_hands(self, ctx) -> None:
         from csgc.strategies import motion

@@ -176,9 +176,4 @@ def test_a_slipped_hand_is_noticed_and_the_push_resumes_to_the_same_goal(tmp_pat
     assert task["objective_truth"]["met"], task["objective_truth"]
     est = task["estimates"]
     assert est["resistance_force_n"] == pytest.approx(7.5, rel=0.06)
-    # The turning samples of the resumed push raise the Coulomb moment from 0.821 N m
-    # (first push, 1593 samples) to 0.877 N m (seed 0, the single-support ZMP 1 cm
-    # inside the soles; 0.824 N m with it on the sole centres), far beyond its stated
-    # standard error (0.006 N m): a bias of the resumed push, not noise. The bundled
-    # cart-push keeps 0.824 N m (+3 %) either way.
-    assert est["resistance_moment_nm"] == pytest.approx(0.8, rel=0.12)
+    assert est["resistance_moment_nm"] == pytest.approx(0.8, rel=0.08)
