@@ -276,7 +276,8 @@ class Grasp(ManipulationStrategy):
             ctx.emit(ctx.t, "depth_touch_not_found", task=ctx.task.name,
                      searched_m=self.depth_search_m)
         self.grasps = self.kind.grasp_frames(ctx.object, belief, self.hands)
-        self.motion.move(ctx, self.grasps, speed_mps=0.03, min_s=0.5)
+        # straight back along the approach, the bar between the open jaws: approach speed
+        self.motion.move(ctx, self.grasps, speed_mps=0.08, min_s=0.5)
         self.depth_searched = True
         self.stage, self.t_stage = "approach", ctx.t
 

@@ -86,10 +86,17 @@ The support's belief is re-expressed for the drift and the rest of the walk re-p
 so the drift of one leg (a few degrees) is all that bends the path."""
 WALK_SEGMENT_YAW_RAD = math.radians(30.0)
 """...and turns of at most this much per leg (rad)."""
-ARRIVE_TOL_M = 0.02
+ARRIVE_TOL_M = 0.04
 ARRIVE_TOL_RAD = math.radians(2.0)
-"""The carry walk has arrived when the stance is this close (m, rad)."""
+"""The carry walk has arrived when the stance is this close (m, rad); the arms make up
+the rest (``MAX_PLACE_CORRECTION_M``). With 2 cm the last legs of paper task 2 alternated
+2.4 cm either side of the stance until ``MAX_WALK_LEGS`` (six legs, 23 s)."""
 MAX_WALK_LEGS = 16
+MAX_PLACE_CORRECTION_M = 0.05
+"""Largest horizontal shift (m) of the held object by the arms after the carry walk,
+onto its place (the rest of what the feet missed)."""
+PLACE_CORRECTION_MIN_M = 0.003
+"""...made only when the held object is at least this far from its place (m)."""
 MAX_REACH_CORRECTION_M = 0.06
 """Largest shift (m) of the held object towards the kind's reach as it is lifted."""
 FORWARD_WALK = True
@@ -434,6 +441,28 @@ class Carry(_LiftPhase):
         ctx.emit(ctx.t, "carry_reach", task=ctx.task.name, held_ahead_m=ahead, shift_m=shift)
         return np.array([shift * math.cos(yaw), shift * math.sin(yaw), 0.0])
 
+    def _place_correction(self, ctx) -> np.ndarray | None:
+        """World shift (3,) of the hands that brings the held object (its belief, dead
+        reckoned through the hands) horizontally onto its place, or None if it is there.
+
+        The carry walk stops within ``ARRIVE_TOL_M`` of the stance, or after
+        ``MAX_WALK_LEGS``: small sideways legs are not walked precisely (measured, paper
+        task 2: the last six legs alternated 2.4 cm either side of the stance and the
+        basket was let down 2.5 cm beside its place on the cart). The arms make up the
+        rest, at most ``MAX_PLACE_CORRECTION_M``.
+        """
+        goal = self._relocalised_goal(ctx)
+        b = ctx.beliefs[ctx.object_name]
+        d = np.array([goal.x - b.x, goal.y - b.y, 0.0])
+        n = float(np.linalg.norm(d))
+        if n < PLACE_CORRECTION_MIN_M:
+            return None
+        if n > MAX_PLACE_CORRECTION_M:
+            d *= MAX_PLACE_CORRECTION_M / n
+        ctx.emit(ctx.t, "carry_place_shift", task=ctx.task.name, residual_m=n,
+                 shift_m=[float(v) for v in d[:2]])
+        return d
+
     def _stage(self, ctx, stage: str) -> None:
         self.stage, self.t_stage = stage, ctx.t
         ctx.emit(ctx.t, "carry_stage", task=ctx.task.name, stage=stage)
@@ -576,10 +605,19 @@ class Carry(_LiftPhase):
                 self.t_stage = ctx.t
                 return None
             # stop riding on the walking frame: the hands stay where they are
-            motion.set_hand_targets(ctx, world_hand_targets(ctx, self.hands))
+            held = world_hand_targets(ctx, self.hands)
+            motion.set_hand_targets(ctx, held)
             here = motion.mid_feet_pose(ctx)
             ctx.memory["carried_m"] = math.hypot(here[0] - self.walk_from[0], here[1] - self.walk_from[1])
-            self._stage(ctx, "arrive")
+            shift = self._place_correction(ctx)
+            if shift is not None:
+                self.motion.move(ctx, shifted_forward(held, shift), speed_mps=0.02, min_s=0.8)
+                self._stage(ctx, "place-shift")
+            else:
+                self._stage(ctx, "arrive")
+        elif self.stage == "place-shift":
+            if self.motion.done(ctx) and dt_stage >= 1.0:
+                self._stage(ctx, "arrive")
         elif self.stage == "arrive":
             if dt_stage >= 0.5:
                 ctx.publish(carried_m=ctx.memory["carried_m"])

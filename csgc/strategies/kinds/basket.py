@@ -16,7 +16,13 @@ from typing import Any
 
 import numpy as np
 
-from csgc.strategies.kinds.base import ObjectBehaviour, ObjectBelief, register_behaviour
+from csgc.strategies.kinds.base import (
+    PALM_FACE_BEHIND_GRASP_M,
+    PALM_TOUCH_M,
+    ObjectBehaviour,
+    ObjectBelief,
+    register_behaviour,
+)
 
 
 def support_top_height(support: Mapping[str, Any]) -> float:
@@ -60,14 +66,12 @@ class BasketBehaviour(ObjectBehaviour):
     # odometry was 2.3 cm off across the bars, the left bar sat 2.1 cm out of its jaws'
     # centre (fingers stopped at 0.34 rad: fail2) and the right one 2.4 cm in (0.71 rad).
     # So the open hands go on along their approach until the bar meets the palm
-    # (csgc.strategies.grasp). hrp2box: the palm's face is 0.048 m behind the grasp
-    # point (3 mm before the jaws' hinge line, 0.045 m behind it); a bar of the reference
-    # diameter (0.032 m) meets it with the hand 0.032 m past a centred grasp.
+    # (csgc.strategies.grasp); a bar of the reference diameter (0.032 m) meets the palm
+    # with the hand 0.032 m past a centred grasp (kinds.base.PALM_TOUCH_M).
     depth_search_m = 0.07
     depth_search_speed_mps = 0.02
-    PALM_FACE_BEHIND_GRASP_M = 0.048
-    BAR_RADIUS_M = 0.016
-    depth_touch_m = PALM_FACE_BEHIND_GRASP_M - BAR_RADIUS_M
+    PALM_FACE_BEHIND_GRASP_M = PALM_FACE_BEHIND_GRASP_M
+    depth_touch_m = PALM_TOUCH_M
 
     body_clearance_m = 0.09
     """Room kept between the mid-feet point and the basket's near wall (m): the trunk's

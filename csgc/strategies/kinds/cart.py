@@ -19,7 +19,12 @@ from typing import Any
 
 import numpy as np
 
-from csgc.strategies.kinds.base import ObjectBehaviour, ObjectBelief, register_behaviour
+from csgc.strategies.kinds.base import (
+    PALM_TOUCH_M,
+    ObjectBehaviour,
+    ObjectBelief,
+    register_behaviour,
+)
 
 
 @register_behaviour
@@ -34,6 +39,19 @@ class CartBehaviour(ObjectBehaviour):
     estimates the resistance force from the hands' force along that axis)."""
     moment_model = "coulomb"
     """Moment model of the resistance estimator (see :mod:`csgc.estimators.resistance`)."""
+
+    # Along the hands' approach (the cart's +x) the push bar is placed only by odometry
+    # and the task file's pose: in the paper experiment the odometry was 2.0 cm off in x
+    # at the first grasp, the bar sat 2.1 cm deep in the jaws (fingers 0.68 rad, success
+    # 0.46) and the cart's belief stayed 2 cm off the robot's frame, so the basket was
+    # later put 2 cm off on its deck. So the open hands go on along the approach until
+    # the bar meets the palm, and the belief is corrected (csgc.strategies.grasp); the
+    # 1 N touch is far below the cart's rolling resistance. At 0.04 m/s (the basket's
+    # 0.02 m/s made each grasp 4.5 s longer, and the re-grasp after a slipped hand ran
+    # the 60 s push of tests/scenarios/test_cart_push.py out of time).
+    depth_search_m = 0.07
+    depth_search_speed_mps = 0.04
+    depth_touch_m = PALM_TOUCH_M
 
     def turning_axis_world(self, model: Mapping[str, Any], belief: ObjectBelief) -> np.ndarray:
         """Point (3,) of the cart's turning axis (deck centre, at the floor), world."""
