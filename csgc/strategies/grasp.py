@@ -29,7 +29,7 @@ and the hands go to the corrected grasp frames and close.
 Search across the handle (object kinds with ``depth_search_m > 0``, e.g. the basket,
 whose bars the hands take from opposite sides): the bar-search fixes the belief along
 the bars only, and the jaws do not centre a bar along the approach (a bar 2 cm out of
-the jaws' centre reads fail2, 2 cm in a deep grasp far from success). So, after the
+the jaws' centre reads fail2, 2 cm in a deep grasp far from success). So, before the
 bar-search, the open hands go on along their approach axes by up to that distance,
 each stopping where its bar meets the palm (:class:`csgc.strategies.touch_search.TouchSearch`);
 where each hand is then, beyond its grasp frame, against the kind's ``depth_touch_m``
@@ -120,13 +120,15 @@ class Grasp(ManipulationStrategy):
         if self.stage == "approach":
             if self.search_m > 0.0:
                 self._guard(ctx)
-            if self.motion.done(ctx) and ctx.t - self.t_stage > 0.2 and \
-                    self.bar_search_m > 0.0 and not self.bar_searched:
-                self._start_bar_search(ctx)
-                return None
+            # across the bars first: a hand 2.8 cm out of its bar had its fingertips
+            # short of the notch, and its slide along the bar met nothing (measured)
             if self.motion.done(ctx) and ctx.t - self.t_stage > 0.2 and \
                     self.depth_search_m > 0.0 and not self.depth_searched:
                 self._start_depth_search(ctx)
+                return None
+            if self.motion.done(ctx) and ctx.t - self.t_stage > 0.2 and \
+                    self.bar_search_m > 0.0 and not self.bar_searched:
+                self._start_bar_search(ctx)
                 return None
             if self.motion.done(ctx) and ctx.t - self.t_stage > 0.2 and \
                     self.servo_s > 0.0 and self.servo_t0 is None:
