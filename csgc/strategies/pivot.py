@@ -13,9 +13,12 @@ so a wanted object pose ``T_world_object`` gives both hand targets
 ``T_world_object @ T_object_hand``; the phases move the object pose along rigid-body
 motions about the pivot corner (tilt about a horizontal axis through it, turn about the
 vertical through it, tilt back) with minimum-jerk timing, the hands under stiff
-impedance. Between steps (``dbl-f-manip``) the robot re-grips to re-place its feet in
+impedance, their commanded heights corrected by the measured hands' height errors
+(:func:`_lift_corrected`: the arms yield under the weight; faded out as the object is put
+down). Between steps (``dbl-f-manip``) the robot re-grips to re-place its feet in
 front of the object (:meth:`PivotCheck._regrip`: open, hands off and down, walk, hands
-back on the bars, close, grasp checked by the finger encoders). After every grasp and
+back on the bars, close, grasp checked by the finger encoders; the shelf's belief is
+turned with the IMU's heading drift while the hands are off, :meth:`PivotCheck._follow_heading`). After every grasp and
 step the belief is re-located from where the closed hands hold the bars
 (:func:`relocalise_from_bars`), and the world objective is followed in the odometry
 frame through the IMU's heading drift (:func:`track_objective`). The step (which corner, how far to turn) comes from the object kind's planner
@@ -94,6 +97,20 @@ CONVERGED_FRACTION = 0.6
 """The pose counts as reached inside this fraction of the objective's tolerances (the
 odometry the belief lives in drifts a little), or inside the tolerances when no step
 would bring it nearer."""
+OBJECT_SERVO_GAIN = 5.0
+"""Integral gain of the vertical measured-hand correction while the hands carry the
+object's pose (1/s, :func:`_lift_corrected`). Without it the arms yielded under the
+shelf's weight (the far hand 0.5-1.2 cm below its target), so a tilt meant for the pivot
+corner stayed on the whole back edge: truth probe, 22 kg, tilt 3.3 deg with both back
+corners on the floor (183 and 80 N) sliding at the friction limit through the turn, the
+shelf turning about the back edge's middle and moving 2.9 of the planned 6.2 cm (see
+also :data:`csgc.strategies.kinds.shelf.TILT_AXIS_SKEW_RAD`)."""
+OBJECT_SERVO_MAX_M = 0.04
+"""Largest correction of one hand (m)."""
+OBJECT_SERVO_TOLERANCE_M = 0.004
+OBJECT_SERVO_WAIT_S = 1.0
+"""After the motion (and ``SETTLE_S``) the phase waits until every measured hand is this
+near its target (m), or this much longer (s)."""
 MIN_GRIP_FORCE_N = 1.0
 """Below this total measured hand force while the object is tilted, the grasp is lost (N)."""
 
@@ -209,6 +226,40 @@ def _objective_pose(ctx: Any) -> tuple[float, float, float]:
     return (goal.x, goal.y, goal.yaw)
 
 
+def _lift_corrected(ctx: Any, goals: dict[str, np.ndarray], correction: dict[str, float],
+                    scale: float | None = None) -> tuple[dict[str, np.ndarray], dict[str, float]]:
+    """One tick of the vertical measured-hand correction while the hands carry the object:
+    each hand's commanded height is the goal's plus a correction integrating the measured
+    hand's height error (``OBJECT_SERVO_GAIN``, at most ``OBJECT_SERVO_MAX_M``; updated in
+    place). Returns the targets (4x4, world) and each hand's height error (m).
+
+    Vertical only: the arms yield under the weight they carry; horizontally the object
+    is held by the floor contact too, and a correction there wound up against it
+    (2-3 cm, ~100 N at 4000 N/m, and the pivot corner slid, measured).
+
+    With ``scale`` (putting the object down) the correction does not integrate: it is
+    ``scale`` times its value when the fading began (kept in ``correction["_start"]``),
+    since the weight it made up for passes to the floor."""
+    from csgc.strategies import motion
+
+    dt = float(ctx.controller.dt)
+    targets, errors = {}, {}
+    start = correction.setdefault("_start", dict(correction)) if scale is not None else None
+    for h, goal in goals.items():
+        e = float(goal[2, 3] - motion.measured_hand(ctx, h)[2, 3])
+        errors[h] = abs(e)
+        if start is not None:
+            c = float(scale) * float(start[h])
+        else:
+            c = float(np.clip(correction[h] + OBJECT_SERVO_GAIN * dt * e,
+                              -OBJECT_SERVO_MAX_M, OBJECT_SERVO_MAX_M))
+        correction[h] = c
+        T = goal.copy()
+        T[2, 3] += c
+        targets[h] = T
+    return targets, errors
+
+
 class _ObjectMotion:
     """The object pose moved by a rigid rotation about a world line, min-jerk in time."""
 
@@ -253,8 +304,13 @@ class _RigidObjectPhase(ManipulationStrategy):
         from csgc.strategies import motion
 
         track_objective(ctx)
-        motion.set_hand_targets(ctx, _hands_for_object(ctx, self.motion.at(ctx.t)))
         hands = tuple(ctx.memory["grasp"])
+        # the correction carries over from phase to phase of a step (tilt, turn, put
+        # down): dropped at a phase change, the yielded hands would sag back at once
+        correction = self.mem.setdefault("hand_correction", {h: 0.0 for h in hands})
+        targets, errors = _lift_corrected(ctx, _hands_for_object(ctx, self.motion.at(ctx.t)),
+                                          correction, self.lift_correction_scale(ctx))
+        motion.set_hand_targets(ctx, targets)
         self.inclination.update(ctx.t, np.array([motion.measured_hand(ctx, h)[:3, :3]
                                                  for h in hands]))
         incl = self.inclination.inclination_deg
@@ -263,8 +319,16 @@ class _RigidObjectPhase(ManipulationStrategy):
         _update_belief(ctx)
         if not self.motion.done(ctx.t):
             return None
+        if max(errors.values()) > OBJECT_SERVO_TOLERANCE_M and \
+                not self.motion.done(ctx.t - OBJECT_SERVO_WAIT_S):
+            return None
         self.mem["T_object"] = self.motion.T_end
         return self.finish(ctx)
+
+    def lift_correction_scale(self, ctx) -> float | None:
+        """None: the vertical correction integrates; a number in [0, 1]: it is held at
+        that fraction of its value at the phase's start (faded out)."""
+        return None
 
     def finish(self, ctx) -> str | None:
         """At the end of the motion: ``contact-lost`` if the hands no longer grip."""
@@ -301,6 +365,7 @@ class PivotCheck(ManipulationStrategy):
         _stiff_hands(ctx)
         # the hands hold still where they are, so the arms do not pull against the floor
         _hold_measured_hands(ctx)
+        self.mem.pop("hand_correction", None)
         self.stage, self.t_stage = "settle", ctx.t
         self.walked = False
         if self._check(ctx):
@@ -323,6 +388,7 @@ class PivotCheck(ManipulationStrategy):
             # of the side panel (the measured hands, turned a little on the bars, came
             # back 2 cm short: fail2, measured)
             self.hold_poses = self.kind.grasp_frames(ctx.object, belief, hands_now)
+            self.hold_nominal = {h: T.copy() for h, T in self.hold_poses.items()}
             _soft_hands(ctx)
             self.walked = True
             self.regrip_tries = 0
@@ -331,6 +397,41 @@ class PivotCheck(ManipulationStrategy):
 
     def _relocalise(self, ctx) -> None:
         relocalise_from_bars(ctx, self.kind)
+
+    def _follow_heading(self, ctx) -> bool:
+        """While the hands are off the bars: re-express the shelf's belief in the odometry
+        frame by the IMU's heading drift since it was last re-located
+        (``motion.relocalise_by_heading``), and move the re-grip's grasp and back-off
+        frames with it. True when it changed by more than 0.05 deg.
+
+        Measured (18 kg, truth probe): as the jaws opened after a pivot step the robot
+        turned 1.25 deg on its soles (IMU drift 1.85 -> 3.10 deg, odometry heading
+        unchanged); the frames computed before it put the left bar 2 cm out in the jaws
+        (fail2, three times alike, and twice more at the re-grasps after the release)."""
+        from csgc.strategies import motion
+
+        belief = ctx.beliefs[ctx.object_name]
+        change = motion.relocalise_by_heading(ctx, belief)
+        if abs(change) < math.radians(0.05):
+            return False
+        hands = tuple(self.hold_poses)
+        hold = self.kind.grasp_frames(ctx.object, belief, hands)
+        # any inward shift of the re-closings so far is kept (in the hold frame)
+        for h in hands:
+            shift = self.hold_poses[h][:3, 3] - self.hold_nominal[h][:3, 3]
+            hold[h][:3, 3] += shift
+        self.hold_nominal = {h: T.copy() for h, T in self.kind.grasp_frames(
+            ctx.object, belief, hands).items()}
+        self.hold_poses = hold
+        self.back_poses = {}
+        for h, T in hold.items():
+            B = T.copy()
+            B[:3, 3] -= REGRIP_BACK_M * T[:3, 0]
+            self.back_poses[h] = B
+        ctx.emit(ctx.t, "belief_relocalised", task=ctx.task.name, by="heading-drift",
+                 heading_change_deg=round(math.degrees(change), 3),
+                 belief=[round(v, 4) for v in belief.as_list()])
+        return True
 
 
     def _check(self, ctx) -> bool:
@@ -452,6 +553,11 @@ class PivotCheck(ManipulationStrategy):
             if not self.hand_motion.done(ctx):
                 return None
             motion.release_hand_targets(ctx, hands)
+            # the robot twisted on its soles as the arms' pre-load let go (the IMU saw it,
+            # the odometry did not): the shelf is re-expressed first, the stance with it
+            if self._follow_heading(ctx):
+                belief = ctx.beliefs[ctx.object_name]
+                self.stance = self.kind.stance(ctx.object, belief, hands)
             motion.walk_to(ctx, self.stance)
             ctx.emit(ctx.t, "walk_planned", task=ctx.task.name, target=list(self.stance))
             self._to(ctx, "walk")
@@ -464,6 +570,8 @@ class PivotCheck(ManipulationStrategy):
         if self.stage == "walk-settle":
             if ctx.t - self.t_stage < SETTLE_S:
                 return None
+            # and again after the walk (the feet twist as they step)
+            self._follow_heading(ctx)
             self.hand_motion = motion.HandMotion()
             self.hand_motion.move(ctx, self.back_poses, speed_mps=0.3)
             self._to(ctx, "reach")
@@ -553,6 +661,7 @@ class PivotCheck(ManipulationStrategy):
         self._relocalise(ctx)
         _stiff_hands(ctx)
         _hold_measured_hands(ctx)
+        self.mem.pop("hand_correction", None)
         self._to(ctx, "settle")
         return None
 
@@ -571,6 +680,8 @@ def relocalise_from_bars(ctx: Any, kind: Any) -> None:
     bars = {h: measured[h][:3, :3] @ offsets[h] + measured[h][:3, 3] for h in hands}
     before = belief.as_list()
     moved, turned = kind.belief_from_bars(ctx.object, belief, bars)
+    # measured now in the present odometry frame: no heading drift left to correct in it
+    belief.heading_drift_rad = motion.heading_drift(ctx)
     T_ow = np.linalg.inv(belief.T_world_object())
     ctx.memory["grasp"] = {h: T_ow @ measured[h] for h in hands}
     ctx.emit(ctx.t, "belief_relocalised", task=ctx.task.name, by="grasped-bars",
@@ -638,6 +749,15 @@ class PutDown(_RigidObjectPhase):
     outcomes = frozenset({"done", "contact-lost"})
     estimators = ("inclination",)
     implemented = True
+
+    def lift_correction_scale(self, ctx) -> float:
+        """The lift correction fades out with the put-down (min-jerk, as the motion): kept,
+        it held the landed 22 kg shelf's front up at 1.1 deg, and the re-location from the
+        bars (which takes it for standing flat) put it 1.9 cm off (truth probe)."""
+        from csgc.strategies.trajectory import min_jerk
+
+        m = self.motion
+        return 1.0 - min_jerk((ctx.t - m.t0) / m.duration)
 
     def make_motion(self, ctx, mem):
         T0, step = mem["T_object"], mem["step"]

@@ -309,11 +309,14 @@ def run_bundled_shelf_task(tmp_path, overrides=()):
 
 
 @pytest.mark.physics
-@pytest.mark.parametrize("mass", [15.0])
+@pytest.mark.parametrize("mass", [15.0, 18.0, 22.0])
 def test_bundled_task_pushes_tumbles_switches_and_pivots_to_the_goal(tmp_path, mass):
     """tasks/shelf-move.yaml end to end (issue 4): the push tips the shelf, the detector
     fires, the hands let go, the robot switches to the dual-arm pivot and pivots it to
-    the goal, judged in the simulator's truth within the file's 5 cm / 5 deg; the
+    the goal, judged in the simulator's truth within the file's 5 cm / 5 deg, at the
+    bundled mass and heavier ones the robot is not told of (18 kg failed on fail2
+    re-grips, 22 kg did not converge, before the lift correction, the wider tilt-axis
+    skew and the re-grip's heading follow); the
     robot's own estimate of the final pose is near the truth too (its odometry drifts
     by a couple of centimetres over the walks)."""
     loaded, summary, events = run_bundled_shelf_task(

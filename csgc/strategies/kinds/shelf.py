@@ -20,9 +20,16 @@ import numpy as np
 
 from csgc.strategies.kinds.base import ObjectBehaviour, register_behaviour
 
-TILT_AXIS_SKEW_RAD = math.radians(12.0)
+TILT_AXIS_SKEW_RAD = math.radians(28.0)
 """The tilt axis is a bottom edge through the pivot corner turned by this much, so that the
-other corner of that edge also lifts (point contact instead of line contact)."""
+other corner of that edge also lifts (point contact instead of line contact): by
+0.8 m sin(28 deg) sin(3.5 deg) = 2.3 cm at the pivot's tilt. At 12 deg it was to rise
+1.0 cm, and the far hand, yielding ~1 cm under the weight, left it on the floor (truth
+probe, 22 kg: both back corners loaded, 183 and 80 N, sliding at the friction limit
+through the turn; the shelf spun about the back edge's middle and moved 0 of the planned
+4.6 cm). With 28 deg and the pivot's lift correction (22 kg) the steps moved the shelf 6.5, 3.5
+and 6.6 cm of the planned 6.2, 2.8 and 6.2 (from the re-locations; 2.9, 1.7, 1.1 and
+3.3 cm of 6.2, 4.0, 2.8, 6.2 before); the turns still fall 0.7-1.6 deg short."""
 
 
 def bottom_corners(model: Mapping[str, Any]) -> np.ndarray:
