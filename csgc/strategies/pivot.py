@@ -120,7 +120,8 @@ def _pivot_memory(ctx: Any) -> dict[str, Any]:
 
 
 def _update_belief(ctx: Any) -> None:
-    """Object pose belief from the measured hands (planar part)."""
+    """Object pose belief from the measured hands (planar part), in the present odometry
+    frame (its heading drift stamped with it)."""
     from csgc.strategies import motion
     from csgc.strategies.kinds import behaviour_for
 
@@ -129,7 +130,10 @@ def _update_belief(ctx: Any) -> None:
         return
     kind = behaviour_for(ctx.object["kind"])
     measured = {h: motion.measured_hand(ctx, h) for h in grasp}
-    kind.belief_from_hands(ctx.object, ctx.beliefs[ctx.object_name], measured, grasp)
+    belief = ctx.beliefs[ctx.object_name]
+    kind.belief_from_hands(ctx.object, belief, measured, grasp)
+    # measured in the present odometry frame (see motion.relocalise_by_heading)
+    belief.heading_drift_rad = motion.heading_drift(ctx)
 
 
 def _hands_for_object(ctx: Any, T_world_object: np.ndarray) -> dict[str, np.ndarray]:

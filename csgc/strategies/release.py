@@ -114,8 +114,12 @@ class Release(ManipulationStrategy):
                 # push force fades: 2.5 cm for a pushed shelf, measured)
                 kind = _kind_of(ctx)
                 measured = {h: motion.measured_hand(ctx, h) for h in self.held}
-                kind.belief_from_hands(ctx.object, ctx.beliefs[ctx.object_name], measured,
-                                       self.held)
+                belief = ctx.beliefs[ctx.object_name]
+                kind.belief_from_hands(ctx.object, belief, measured, self.held)
+                if getattr(kind, "relocalise_heading", False):
+                    # measured in the present odometry frame: the IMU's heading drift
+                    # from here on is what a later re-location corrects
+                    belief.heading_drift_rad = motion.heading_drift(ctx)
             if self.motion.done(ctx):
                 motion.free_hands(ctx, self.hands)
                 motion.set_fingers(ctx, self.hands, closed=False)

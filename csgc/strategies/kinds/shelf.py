@@ -186,6 +186,11 @@ class ShelfBehaviour(ObjectBehaviour):
     (:func:`csgc.strategies.pivot.relocalise_from_bars`)."""
     """The push follows the IMU's heading drift of the objective pose
     (:func:`csgc.strategies.pivot.track_objective`): the pivot after it goes on to that pose."""
+    relocalise_heading = True
+    """The reach re-expresses the shelf's belief by the IMU's heading drift since it was
+    last measured (re-located from the bars, or followed through the holding hands up to
+    the release): after a failed re-grip the re-reaches met the bars 1.5 cm off, the
+    robot having turned 1.35 deg on its soles since (truth probe, 18 kg, fail2 twice)."""
     tumbling_threshold_deg = 1.0
     tumbling_release_deg = 0.6
     grip_back_m: float = 0.0
