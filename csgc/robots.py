@@ -114,13 +114,16 @@ class HandGeometry(_Strict):
     Each jaw is a capsule of ``finger_radius_m`` hinged at ``hinge_offset_m`` from the grasp
     axis; at angle 0 it points along the approach direction; positive angles close it.
     The grasp point (handle centre of a good grasp) lies ``hinge_to_grasp_m`` beyond the
-    hinge line along the approach direction.
+    hinge line along the approach direction, and ``palm_to_grasp_m`` beyond the palm's
+    face (a handle pushed into the open hand stops there: the touch searches of
+    :mod:`csgc.strategies.grasp` locate a bar by it).
     """
 
     hinge_offset_m: float = Field(gt=0)
     hinge_to_grasp_m: float = Field(gt=0)
     finger_length_m: float = Field(gt=0)
     finger_radius_m: float = Field(gt=0)
+    palm_to_grasp_m: float = Field(gt=0)
 
 
 class GroupGains(_Strict):

@@ -32,7 +32,7 @@ the bars only, and the jaws do not centre a bar along the approach (a bar 2 cm o
 the jaws' centre reads fail2, 2 cm in a deep grasp far from success). So, before the
 bar-search, the open hands go on along their approach axes by up to that distance,
 each stopping where its bar meets the palm (:class:`csgc.strategies.touch_search.TouchSearch`);
-where each hand is then, beyond its grasp frame, against the kind's ``depth_touch_m``
+where each hand is then, beyond its grasp frame, against :func:`depth_touch_m` (the robot's palm)
 tells how far along its approach the bar really is; the belief moves by the hands' mean
 and the hands go to the corrected grasp frames and close.
 """
@@ -265,7 +265,7 @@ class Grasp(ManipulationStrategy):
         belief = ctx.beliefs[ctx.object_name]
         touched = self.search.touched
         if touched:
-            expected = float(self.kind.depth_touch_m)
+            expected = depth_touch_m(ctx.robot)
             moves = [(s - expected) * self.search.dirs[h] for h, s in touched.items()]
             shift = np.mean(moves, axis=0)
             shift[2] = 0.0
@@ -282,6 +282,13 @@ class Grasp(ManipulationStrategy):
         self.motion.move(ctx, self.grasps, speed_mps=0.08, min_s=0.5)
         self.depth_searched = True
         self.stage, self.t_stage = "approach", ctx.t
+
+
+def depth_touch_m(robot) -> float:
+    """How far past a centred grasp (m, along the approach) the open hand is when a bar
+    meets its palm: the robot's ``hand_geometry.palm_to_grasp_m`` less the radius of its
+    reference handle (``handle_diameter_m``; the task file gives no bar diameters)."""
+    return float(robot.hand_geometry.palm_to_grasp_m) - 0.5 * float(robot.handle_diameter_m)
 
 
 def _moved_along_approach(T: np.ndarray, distance_m: float) -> np.ndarray:

@@ -61,6 +61,7 @@ hand_geometry:
   hinge_to_grasp_m: 0.045
   finger_length_m: 0.09
   finger_radius_m: 0.009
+  palm_to_grasp_m: 0.048        # the palm's face is 3 mm before the hinge line
 handle_diameter_m: 0.032
 
 # reference finger postures for grasp classification (paper Fig. 9), [thumb, fingers]:

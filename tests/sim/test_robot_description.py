@@ -140,6 +140,14 @@ def test_hand_geometry_matches_urdf(desc, urdf_joints):
     cyl = thumb_link.find("collision/geometry/cylinder")
     assert float(cyl.get("radius")) == pytest.approx(g.finger_radius_m)
     assert float(cyl.get("length")) == pytest.approx(g.finger_length_m)
+    # the palm's collision box ends palm_to_grasp_m above the grasp frame (the approach
+    # is the hand link's -z)
+    hand_link = next(link for link in root.iter("link") if link.get("name") == "left_hand_link")
+    box = hand_link.find("collision")
+    z_box = float(box.find("origin").get("xyz").split()[2])
+    half_z = float(box.find("geometry/box").get("size").split()[2]) / 2
+    grasp_z = [float(v) for v in urdf_joints["left_grasp_frame"].find("origin").get("xyz").split()][2]
+    assert (z_box - half_z) - grasp_z == pytest.approx(g.palm_to_grasp_m)
 
 
 def test_every_urdf_joint_has_limits(urdf_joints):

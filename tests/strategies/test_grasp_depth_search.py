@@ -8,7 +8,8 @@ from types import SimpleNamespace
 
 import pytest
 
-from csgc.strategies.grasp import Grasp
+from csgc.robots import load_robot
+from csgc.strategies.grasp import Grasp, depth_touch_m
 from csgc.strategies.kinds import ObjectBelief, behaviour_for
 
 BASKET = {"kind": "basket", "size_m": [0.3, 0.3, 0.25],
@@ -26,6 +27,7 @@ def _end_search(belief: ObjectBelief, touched: dict[str, float]) -> tuple[Grasp,
     events = []
     moves = []
     ctx = SimpleNamespace(object=BASKET, object_name="basket", beliefs={"basket": belief},
+                          robot=load_robot("hrp2box"),
                           t=1.0, task=SimpleNamespace(name="t"),
                           emit=lambda t, type_, **f: events.append((type_, f)))
     g = Grasp()
@@ -45,7 +47,7 @@ def test_a_basket_displaced_across_its_bars_is_found_by_the_palms():
     # 2.3 cm towards world -x of the belief, i.e. 2.3 cm along the left hand's approach
     # (the basket's -y = world -x) and against the right hand's
     belief = ObjectBelief(2.5, -1.5, math.radians(-90.0), 0.8)
-    touch = behaviour_for("basket").depth_touch_m
+    touch = depth_touch_m(load_robot("hrp2box"))
     g, events = _end_search(belief, {"left_hand": touch + 0.023, "right_hand": touch - 0.023})
     assert belief.x == pytest.approx(2.5 - 0.023, abs=1e-9)
     assert belief.y == pytest.approx(-1.5, abs=1e-9)
@@ -57,14 +59,14 @@ def test_a_basket_displaced_across_its_bars_is_found_by_the_palms():
 
 def test_a_centred_basket_is_left_where_it_is():
     belief = ObjectBelief(0.8, 0.0, 0.0, 0.8)
-    touch = behaviour_for("basket").depth_touch_m
+    touch = depth_touch_m(load_robot("hrp2box"))
     _end_search(belief, {"left_hand": touch, "right_hand": touch})
     assert (belief.x, belief.y) == pytest.approx((0.8, 0.0), abs=1e-12)
 
 
 def test_one_touching_hand_alone_moves_the_belief():
     belief = ObjectBelief(0.8, 0.0, 0.0, 0.8)
-    touch = behaviour_for("basket").depth_touch_m
+    touch = depth_touch_m(load_robot("hrp2box"))
     _end_search(belief, {"right_hand": touch + 0.01})  # right approaches along +y
     assert (belief.x, belief.y) == pytest.approx((0.8, 0.01), abs=1e-12)
 
@@ -77,12 +79,8 @@ def test_no_touch_keeps_the_belief_and_says_so():
 
 
 def test_depth_touch_matches_the_hrp2box_hand():
-    # palm face 3 mm before the jaws' hinge line, which is hinge_to_grasp_m behind the
-    # grasp point; the bar of the reference diameter meets it
-    from csgc.robots import load_robot
-
-    geo = load_robot("hrp2box").hand_geometry
-    kind = behaviour_for("basket")
-    assert kind.PALM_FACE_BEHIND_GRASP_M == pytest.approx(geo.hinge_to_grasp_m + 0.003)
-    assert kind.depth_touch_m == pytest.approx(0.032)
-    assert kind.depth_search_m > kind.depth_touch_m + 0.03
+    # the palm's face 48 mm behind the grasp point (robot.yaml, checked against the URDF
+    # in tests/sim/test_robot_description.py); the reference bar of 32 mm meets it 32 mm on
+    assert depth_touch_m(load_robot("hrp2box")) == pytest.approx(0.032)
+    for kind in ("basket", "cart"):
+        assert behaviour_for(kind).depth_search_m > 0.032 + 0.03

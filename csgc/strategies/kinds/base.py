@@ -21,17 +21,6 @@ import numpy as np
 from csgc.strategies.object_frames import T_object_grasp, T_world_object, handles_for
 
 
-PALM_FACE_BEHIND_GRASP_M = 0.048
-"""hrp2box: the palm's face is this far behind the grasp point along the approach (m):
-3 mm before the jaws' hinge line, which is ``hand_geometry.hinge_to_grasp_m`` (0.045 m)
-behind it (tools/build_hrp2box_urdf.py)."""
-REFERENCE_BAR_RADIUS_M = 0.016
-"""Radius of the robot's reference handle bar (robot.yaml ``handle_diameter_m`` / 2, m)."""
-PALM_TOUCH_M = PALM_FACE_BEHIND_GRASP_M - REFERENCE_BAR_RADIUS_M
-"""How far past a centred grasp (m, along the approach) the open hand is when a bar of
-the reference diameter meets its palm (the search across the bar,
-:mod:`csgc.strategies.grasp`)."""
-
 
 @dataclass
 class ObjectBelief:

@@ -17,8 +17,6 @@ from typing import Any
 import numpy as np
 
 from csgc.strategies.kinds.base import (
-    PALM_FACE_BEHIND_GRASP_M,
-    PALM_TOUCH_M,
     ObjectBehaviour,
     ObjectBelief,
     register_behaviour,
@@ -66,12 +64,9 @@ class BasketBehaviour(ObjectBehaviour):
     # odometry was 2.3 cm off across the bars, the left bar sat 2.1 cm out of its jaws'
     # centre (fingers stopped at 0.34 rad: fail2) and the right one 2.4 cm in (0.71 rad).
     # So the open hands go on along their approach until the bar meets the palm
-    # (csgc.strategies.grasp); a bar of the reference diameter (0.032 m) meets the palm
-    # with the hand 0.032 m past a centred grasp (kinds.base.PALM_TOUCH_M).
+    # (csgc.strategies.grasp; where, from the robot's hand geometry: grasp.depth_touch_m).
     depth_search_m = 0.07
     depth_search_speed_mps = 0.02
-    PALM_FACE_BEHIND_GRASP_M = PALM_FACE_BEHIND_GRASP_M
-    depth_touch_m = PALM_TOUCH_M
 
     body_clearance_m = 0.09
     """Room kept between the mid-feet point and the basket's near wall (m): the trunk's

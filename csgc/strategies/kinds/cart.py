@@ -20,7 +20,6 @@ from typing import Any
 import numpy as np
 
 from csgc.strategies.kinds.base import (
-    PALM_TOUCH_M,
     ObjectBehaviour,
     ObjectBelief,
     register_behaviour,
@@ -51,7 +50,6 @@ class CartBehaviour(ObjectBehaviour):
     # the 60 s push of tests/scenarios/test_cart_push.py out of time).
     depth_search_m = 0.07
     depth_search_speed_mps = 0.04
-    depth_touch_m = PALM_TOUCH_M
 
     def turning_axis_world(self, model: Mapping[str, Any], belief: ObjectBelief) -> np.ndarray:
         """Point (3,) of the cart's turning axis (deck centre, at the floor), world."""
