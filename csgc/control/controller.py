@@ -233,6 +233,7 @@ class ContactForceController:
         self._alpha = float(1.0 - np.exp(-2 * np.pi * self.cfg.wrench_cutoff_hz * self.dt))
         self._comp_alpha = float(1.0 - np.exp(-2 * np.pi * self.cfg.zmp_hand_cutoff_hz * self.dt))
         self._comp_scale, self._comp_offset = 1.0, np.zeros(2)
+        self._comp_lean = np.zeros(2)  # the COM shift the hand-force compensation asks for
         self.inputs = ControllerInputs()
         targets = self._targets(feet_T={s: f.T_world_sole() for s, f in feet.items()},
                                 com_xy=com[:2], disp={h: np.zeros(3) for h in HANDS})
@@ -442,7 +443,7 @@ class ContactForceController:
         only in single support and would swing the arms' mass against the ZMP)."""
         T = (walk_frame(feet_T[LEFT], feet_T[RIGHT]) if T_walk is None else T_walk).copy()
         # the lean that balances the hand forces is not a hand motion: take it out
-        lean = self._comp_offset if self.cfg.hand_force_in_zmp else 0.0
+        lean = self._comp_lean if self.cfg.hand_force_in_zmp else 0.0
         T[:2, 3] = np.asarray(com_ref_xy)[:2] - lean - T[:2, :2] @ self._com_in_walk
         return T
 
@@ -578,6 +579,13 @@ class ContactForceController:
             ox, oy = self._comp_offset.tolist()
             self._comp_offset = np.array((ox + b * (raw_ox - ox), oy + b * (raw_oy - oy)))
         sc, off = self._comp_scale, self._comp_offset
+        # The preview tracks sc * ref + off: standing still, the COM sits there, so the
+        # lean (COM minus the reference) is (sc - 1) ref + off. The offset alone is not it:
+        # it holds moments about the world origin, which the scale's term cancels (a hand
+        # pressing 133 N on a cart 2.4 m from the origin: off 0.51 m, lean -0.07 m; the
+        # hands had moved by the difference when a walk started and the solve failed).
+        self._comp_lean = np.array(((sc - 1.0) * float(zmp_now[0]) + float(off[0]),
+                                    (sc - 1.0) * float(zmp_now[1]) + float(off[1])))
         self.preview.step(zmp_now, zmp_future, sc, off)
         com_ref = self.preview.com
         # ---- measured centres of pressure and ZMP (foot F/T on the estimated soles)
