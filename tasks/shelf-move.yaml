@@ -4,20 +4,21 @@
 # (its centre of mass is high), switch to pivoting it (dual-arm pivot).
 # World frame: z up; the robot starts at the origin facing +x.
 #
-# Status (seed 0): succeeds at 15 kg (truth 2.5 cm / 0.2 deg from the goal, 213 s sim)
-# and 12 kg (2.3 cm / 0.0 deg, 155 s). The push tips the shelf, the detector fires at
-# ~1 deg, the hands let go (it stands upright), the robot retreats, switches to the pivot,
-# re-grasps and pivots it step after step (5-9 steps of 3-8 deg). Between steps it
-# re-grips (opens, hands off and down, walks to the new stance, hands back on the bars,
-# closes) instead of walking with the hands welded to the shelf (that slid the robot and
-# dragged the shelf). The shelf is re-located from the closed hands after every grasp and
-# step (bar in the jaws from the jaw encoders), and the world goal is followed in the
-# odometry frame through the IMU's heading drift. Still weak: at 18 and 22 kg the first
-# pivot grasp after the push reads fail2 (a jaw on the side panel; the belief of the
-# released shelf is ~1.5 deg off after the walks) and the release that follows drags the
-# shelf (whole-body COM failure); each pivot step moves the shelf only ~half the planned
-# distance (the corner slides), so the goal is near (0.25 m, 20 deg) and the time limit
-# generous. tests/scenarios/test_shelf_move.py runs it (15 kg).
+# Status (seed 0, bench/run_tasks.py): succeeds at 12 / 15 / 18 / 22 kg (truth 1.7 / 1.5 /
+# 1.6 / 3.2 cm from the goal, 0.4 / 1.7 / 2.2 / 1.9 deg; 152 / 100 / 103 / 108 s sim). The
+# push tips the shelf, the detector fires at ~1 deg, the hands let go (it stands upright),
+# the robot retreats, switches to the pivot, re-grasps and pivots it step after step.
+# Between steps it re-grips (opens, hands off and down, walks to the new stance, hands
+# back on the bars, closes) instead of walking with the hands welded to the shelf (that
+# slid the robot and dragged the shelf); the re-grip follows the IMU's heading drift (the
+# robot twists on its soles as the jaws open). The shelf is re-located from the closed
+# hands after every grasp and step (bar in the jaws from the jaw encoders), and the world
+# goal is followed in the odometry frame through the IMU's heading drift. The tilt axis is
+# skewed 28 deg and the hands' heights follow the measured error, so both far corners
+# clear the floor and each step moves about the planned distance. Still weak: turns come
+# up 0.4-1.6 deg short (the next steps make it up); at 25 kg the far hand reaches its IK
+# limit (4.0 cm from the goal). tests/scenarios/test_shelf_move.py runs it at 15, 18 and
+# 22 kg.
 
 csgc: 1
 robot: hrp2box
