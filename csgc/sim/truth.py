@@ -21,6 +21,8 @@ key                       meaning                                               
 ``hinge_stiffness_nm_per_rad``  door-closer spring (N m/rad)                      door
 ``pose_xyz_yaw``          object frame now: [x, y, z (m), yaw (deg)], world       all
 ``hinge_deg``             door opening angle now (deg)                            door
+``hinge_resistance_nm``   mean hinge resistance while the leaf opened (N m)       door
+``leaf_inertia_kgm2``     the leaf's inertia about its hinge axis (kg m^2)        door
 ``tilt_deg``              angle of the object's z axis from vertical now (deg)    shelf
 ========================  ======================================================  =====
 """
@@ -40,7 +42,8 @@ TRUTH_KEYS: dict[str, frozenset[str]] = {
     "basket": frozenset({"mass_kg", "com_m", "com_world_m", "pose_xyz_yaw"}),
     "shelf": frozenset({"mass_kg", "com_m", "friction", "pose_xyz_yaw", "tilt_deg"}),
     "door": frozenset({"hinge_deg", "hinge_damping", "hinge_friction_nm",
-                       "hinge_stiffness_nm_per_rad", "mass_kg", "pose_xyz_yaw"}),
+                       "hinge_stiffness_nm_per_rad", "hinge_resistance_nm",
+                       "leaf_inertia_kgm2", "mass_kg", "pose_xyz_yaw"}),
 }
 
 
