@@ -239,9 +239,14 @@ class Grasp(ManipulationStrategy):
         else:
             ctx.emit(ctx.t, "bar_touch_not_found", task=ctx.task.name,
                      searched_m=self.bar_search_m)
-        self.grasps = self.kind.grasp_frames(ctx.object, belief, self.hands)
-        self.motion.move(ctx, self.grasps, speed_mps=0.03, min_s=0.5)
         self.bar_searched = True
+        self._approach_corrected(ctx, belief, speed_mps=0.03)
+
+    def _approach_corrected(self, ctx, belief, speed_mps: float) -> None:
+        """After a touch search: the hands go to the grasp frames of the corrected belief
+        (m/s) and the approach goes on from there."""
+        self.grasps = self.kind.grasp_frames(ctx.object, belief, self.hands)
+        self.motion.move(ctx, self.grasps, speed_mps=speed_mps, min_s=0.5)
         self.stage, self.t_stage = "approach", ctx.t
 
     # ------------------------------------------------------------ search across the bars
@@ -277,11 +282,9 @@ class Grasp(ManipulationStrategy):
         else:
             ctx.emit(ctx.t, "depth_touch_not_found", task=ctx.task.name,
                      searched_m=self.depth_search_m)
-        self.grasps = self.kind.grasp_frames(ctx.object, belief, self.hands)
-        # straight back along the approach, the bar between the open jaws: approach speed
-        self.motion.move(ctx, self.grasps, speed_mps=0.08, min_s=0.5)
         self.depth_searched = True
-        self.stage, self.t_stage = "approach", ctx.t
+        # straight back along the approach, the bar between the open jaws: approach speed
+        self._approach_corrected(ctx, belief, speed_mps=0.08)
 
 
 def depth_touch_m(robot) -> float:
