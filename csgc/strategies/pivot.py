@@ -230,6 +230,17 @@ def _objective_pose(ctx: Any) -> tuple[float, float, float]:
     return (goal.x, goal.y, goal.yaw)
 
 
+def _backed_off(grasps: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """The grasp frames drawn ``REGRIP_BACK_M`` back along their approach axes (4x4,
+    world): where the open hands wait off the bars during a re-grip."""
+    out = {}
+    for h, T in grasps.items():
+        B = T.copy()
+        B[:3, 3] -= REGRIP_BACK_M * T[:3, 0]
+        out[h] = B
+    return out
+
+
 def _lift_corrected(ctx: Any, goals: dict[str, np.ndarray], correction: dict[str, float],
                     scale: float | None = None) -> tuple[dict[str, np.ndarray], dict[str, float]]:
     """One tick of the vertical measured-hand correction while the hands carry the object:
@@ -418,20 +429,13 @@ class PivotCheck(ManipulationStrategy):
         change = motion.relocalise_by_heading(ctx, belief)
         if abs(change) < math.radians(0.05):
             return False
-        hands = tuple(self.hold_poses)
-        hold = self.kind.grasp_frames(ctx.object, belief, hands)
+        nominal = self.kind.grasp_frames(ctx.object, belief, tuple(self.hold_poses))
+        hold = {h: T.copy() for h, T in nominal.items()}
         # any inward shift of the re-closings so far is kept (in the hold frame)
-        for h in hands:
-            shift = self.hold_poses[h][:3, 3] - self.hold_nominal[h][:3, 3]
-            hold[h][:3, 3] += shift
-        self.hold_nominal = {h: T.copy() for h, T in self.kind.grasp_frames(
-            ctx.object, belief, hands).items()}
-        self.hold_poses = hold
-        self.back_poses = {}
-        for h, T in hold.items():
-            B = T.copy()
-            B[:3, 3] -= REGRIP_BACK_M * T[:3, 0]
-            self.back_poses[h] = B
+        for h in hold:
+            hold[h][:3, 3] += self.hold_poses[h][:3, 3] - self.hold_nominal[h][:3, 3]
+        self.hold_nominal, self.hold_poses = nominal, hold
+        self.back_poses = _backed_off(hold)
         ctx.emit(ctx.t, "belief_relocalised", task=ctx.task.name, by="heading-drift",
                  heading_change_deg=round(math.degrees(change), 3),
                  belief=[round(v, 4) for v in belief.as_list()])
@@ -530,13 +534,8 @@ class PivotCheck(ManipulationStrategy):
             # the bars, the jaws caught them as the body stepped (the soles slid, the
             # odometry missed 11 cm and the shelf turned 4 deg, measured)
             self.hand_motion = motion.HandMotion()
-            backs = {}
-            for h, T in self.hold_poses.items():
-                B = T.copy()
-                B[:3, 3] -= REGRIP_BACK_M * T[:3, 0]
-                backs[h] = B
-            self.back_poses = backs
-            self.hand_motion.move(ctx, backs, speed_mps=0.15, min_s=REGRIP_MOVE_S)
+            self.back_poses = _backed_off(self.hold_poses)
+            self.hand_motion.move(ctx, self.back_poses, speed_mps=0.15, min_s=REGRIP_MOVE_S)
             # free hands: the default impedance, the hand-force ZMP term back (as a reach)
             motion.free_hands(ctx, hands)
             self._to(ctx, "withdraw")
