@@ -172,7 +172,7 @@ class HingeOpening:
         from csgc.strategies import motion
 
         p_sensor, f_on_hand, n_on_hand = motion.hand_wrench_world(ctx, self.hand)
-        hinge = (self.belief.T_world_object() @ self.kind.T_object_leaf(self.model, 0.0))[:3, 3]
+        hinge = self.kind.hinge_point(self.model, self.belief)
         r = p_sensor - hinge
         tz = -(r[0] * f_on_hand[1] - r[1] * f_on_hand[0]) - n_on_hand[2]
         return self.kind.opening_sign(self.model) * float(tz)
@@ -202,7 +202,7 @@ class HingeOpening:
 
         T_model = (self.belief.T_world_object() @ self.kind.T_object_leaf(self.model, theta)
                    @ self.T_leaf_hand)
-        hinge = (self.belief.T_world_object() @ self.kind.T_object_leaf(self.model, 0.0))[:3, 3]
+        hinge = self.kind.hinge_point(self.model, self.belief)
         p = motion.measured_hand(ctx, self.hand)[:3, 3]
         turn = self.kind.opening_sign(self.model) * (theta - self.theta)
         c, s = math.cos(turn), math.sin(turn)

@@ -83,11 +83,16 @@ class DoorBehaviour(ObjectBehaviour):
         """World pose (4x4) of the front knob's grasp frame at ``hinge_rad``."""
         return belief.T_world_object() @ T_object_hinge(model) @ T_hinge_knob(model, hinge_rad)
 
+    @staticmethod
+    def hinge_point(model: Mapping[str, Any], belief: ObjectBelief) -> np.ndarray:
+        """A point (3,) of the hinge axis (world), at the believed door pose."""
+        return (belief.T_world_object() @ T_object_hinge(model))[:3, 3]
+
     def knob_tangent(self, model: Mapping[str, Any], belief: ObjectBelief,
                      hinge_rad: float) -> np.ndarray:
         """Unit direction (3,) the knob moves in when the hinge angle grows (world)."""
         p = self.knob_frame(model, belief, hinge_rad)[:3, 3]
-        hinge = (belief.T_world_object() @ T_object_hinge(model))[:3, 3]
+        hinge = self.hinge_point(model, belief)
         r = p - hinge
         r[2] = 0.0
         t = hinge_direction(model) * np.cross([0.0, 0.0, 1.0], r)
