@@ -21,7 +21,6 @@ import numpy as np
 from csgc.strategies.object_frames import T_object_grasp, T_world_object, handles_for
 
 
-
 @dataclass
 class ObjectBelief:
     """The robot's estimate of an object's planar pose (world) and joint state.

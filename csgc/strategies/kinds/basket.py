@@ -16,11 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from csgc.strategies.kinds.base import (
-    ObjectBehaviour,
-    ObjectBelief,
-    register_behaviour,
-)
+from csgc.strategies.kinds.base import ObjectBehaviour, ObjectBelief, register_behaviour
 
 
 def support_top_height(support: Mapping[str, Any]) -> float:

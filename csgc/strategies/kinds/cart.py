@@ -19,11 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from csgc.strategies.kinds.base import (
-    ObjectBehaviour,
-    ObjectBelief,
-    register_behaviour,
-)
+from csgc.strategies.kinds.base import ObjectBehaviour, ObjectBelief, register_behaviour
 
 
 @register_behaviour
