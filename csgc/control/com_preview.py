@@ -104,8 +104,10 @@ class ZmpPreviewController:
 
     def __init__(self, gains: PreviewGains, com_xy: np.ndarray | None = None) -> None:
         self.gains = gains
-        self._x = np.zeros((3, 2))  # rows: pos, vel, acc; columns: x, y
-        self._err_sum = np.zeros(2)
+        # the state per axis on Python floats: [[x, vx, ax], [y, vy, ay]] (m, m/s, m/s^2);
+        # the per-tick update runs on floats (numpy's per-call cost dominates at this size)
+        self._state = [[0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]
+        self._err_sum = [0.0, 0.0]
         self._gd_sum = float(gains.gd.sum())
         # the 3-state model as floats: the per-tick update runs on Python floats
         self._A = gains.A.tolist()
@@ -117,21 +119,39 @@ class ZmpPreviewController:
 
     def reset(self, com_xy: np.ndarray) -> None:
         """Restart at rest at ``com_xy`` (the integral of the ZMP error is cleared)."""
-        self._x[:] = 0.0
-        self._x[0] = np.asarray(com_xy, dtype=float)[:2]
-        self._err_sum[:] = 0.0
+        x, y = np.asarray(com_xy, dtype=float)[:2].tolist()
+        self._state = [[x, 0.0, 0.0], [y, 0.0, 0.0]]
+        self._err_sum = [0.0, 0.0]
+
+    @property
+    def _x(self) -> np.ndarray:
+        """The state as a (3, 2) array: rows position, velocity, acceleration; columns x, y."""
+        return np.array(self._state).T
 
     @property
     def com(self) -> np.ndarray:
-        return self._x[0].copy()
+        return np.array((self._state[0][0], self._state[1][0]))
 
     @property
     def com_vel(self) -> np.ndarray:
-        return self._x[1].copy()
+        return np.array((self._state[0][1], self._state[1][1]))
 
     @property
     def com_acc(self) -> np.ndarray:
-        return self._x[2].copy()
+        return np.array((self._state[0][2], self._state[1][2]))
+
+    def com_and_vel_xy(self) -> tuple[float, float, float, float]:
+        """(x, y, vx, vy) of the COM state as Python floats (m, m/s)."""
+        (x, vx, _), (y, vy, _) = self._state
+        return x, y, vx, vy
+
+    def transform(self, R_xy: np.ndarray, pivot_xy: np.ndarray) -> None:
+        """Turn the COM state by the 2x2 rotation ``R_xy`` about ``pivot_xy`` (world)."""
+        X = self._x
+        X[0] = R_xy @ (X[0] - pivot_xy) + pivot_xy
+        X[1] = R_xy @ X[1]
+        X[2] = R_xy @ X[2]
+        self._state = X.T.tolist()
 
     @property
     def zmp(self) -> np.ndarray:
@@ -165,8 +185,8 @@ class ZmpPreviewController:
         # the horizon's weighted sum is the one sizeable product (N x 2)
         preview = (g.gd @ fut[:n]).tolist()
         A, B, C, gx, gi = self._A, self._B, self._C, self._gx, g.gi
-        x = self._x.T.tolist()  # per axis: [position, velocity, acceleration]
-        err_sum = self._err_sum.tolist()
+        x = self._state  # per axis: [position, velocity, acceleration]
+        err_sum = self._err_sum
         for j in range(2):
             xj = x[j]
             now = scale * ref_now[j] + off[j]
@@ -174,10 +194,10 @@ class ZmpPreviewController:
             u = (-gi * err_sum[j] - (gx[0] * xj[0] + gx[1] * xj[1] + gx[2] * xj[2])
                  - (scale * preview[j] + self._gd_sum * off[j]))
             x[j] = [A[r][0] * xj[0] + A[r][1] * xj[1] + A[r][2] * xj[2] + B[r] * u for r in range(3)]
-        self._err_sum = np.array(err_sum)
-        self._x = np.array(x).T.copy()
-        return self._x[0]
+        return np.array((x[0][0], x[1][0]))
 
     def offset(self, delta_xy: np.ndarray) -> None:
         """Translate the COM state (used when the ZMP reference is translated)."""
-        self._x[0] += np.asarray(delta_xy, dtype=float)
+        dx, dy = np.asarray(delta_xy, dtype=float)[:2].tolist()
+        self._state[0][0] += dx
+        self._state[1][0] += dy

@@ -527,12 +527,19 @@ class ContactForceController:
             placed = sch.planar_feet_at(t)
             T_walk = walk_frame(feet_T[LEFT], feet_T[RIGHT])
         # ---- wrist forces to the world, filtered
-        a = self._alpha
+        # (on Python floats: R @ f and the two first-order filters, per hand)
+        a, b = self._alpha, self._servo_force_alpha
         for h in HANDS:
-            R = est.frames[self.sensor_frames[h]][:3, :3]
-            f_world = R @ np.asarray(w[h][:3], dtype=float)
-            self._hand_force_f[h] += a * (f_world - self._hand_force_f[h])
-            self._hand_force_servo[h] += self._servo_force_alpha * (self._hand_force_f[h] - self._hand_force_servo[h])
+            (r00, r01, r02, _), (r10, r11, r12, _), (r20, r21, r22, _), _ = \
+                est.frames[self.sensor_frames[h]].tolist()
+            wx, wy, wz = np.asarray(w[h][:3], dtype=float).tolist()
+            fx, fy, fz_ = self._hand_force_f[h].tolist()
+            fx += a * ((r00 * wx + r01 * wy + r02 * wz) - fx)
+            fy += a * ((r10 * wx + r11 * wy + r12 * wz) - fy)
+            fz_ += a * ((r20 * wx + r21 * wy + r22 * wz) - fz_)
+            self._hand_force_f[h] = np.array((fx, fy, fz_))
+            sx, sy, sz = self._hand_force_servo[h].tolist()
+            self._hand_force_servo[h] = np.array((sx + b * (fx - sx), sy + b * (fy - sy), sz + b * (fz_ - sz)))
         # ---- hand admittance
         disp = {}
         # the payload in the model weighs on the hands: expected, not a force error
@@ -604,11 +611,10 @@ class ContactForceController:
         com_cmd = com_ref + offset
         # ---- sole tilts: gyro damping of the rocking mode + ankle damping control
         R_world_imu = est.T_world_trunk[:3, :3] @ self.est.R_imu_trunk.T
-        tilt = self.tilt_damper.update(R_world_imu @ np.asarray(frame.imu_gyro, dtype=float))
+        tilt_x, tilt_y = self.tilt_damper.update_xy(R_world_imu @ np.asarray(frame.imu_gyro, dtype=float))
         fz_tot = max(fz[LEFT], 0.0) + max(fz[RIGHT], 0.0)
         feet_T = dict(feet_T)
         # (per sole, on Python floats: two components each)
-        tilt_x, tilt_y = tilt.tolist()
         zmp_x, zmp_y = zmp_now.tolist()
         box_x, box_y = self._cop_box.tolist()
         for s_, key in ((LEFT, "left_foot"), (RIGHT, "right_foot")):
@@ -677,7 +683,7 @@ class ContactForceController:
         st.com_cmd = np.array((com_cmd[0], com_cmd[1], self.com_height))
         st.com_meas = est.com
         st.zmp_ref, st.zmp_meas, st.stabilizer_offset = zmp_now, zmp_meas, offset
-        st.hand_forces_world = {h: self._hand_force_f[h].copy() for h in HANDS}
+        st.hand_forces_world = dict(self._hand_force_f)  # (new arrays every tick, never changed in place)
         st.hand_displacement = disp
         st.zmp_compensation = self._comp_offset.copy()
         return self.q_cmd
@@ -723,11 +729,7 @@ class ContactForceController:
         sch.correct_placements(t, new)
         self._schedule_orig.correct_placements(t, new)
         # the COM reference turns with the body about the stance foot
-        R = rot_z(dyaw)[:2, :2]
-        x = self.preview._x
-        x[0] = R @ (x[0] - P_s.xy) + P_s.xy
-        x[1] = R @ x[1]
-        x[2] = R @ x[2]
+        self.preview.transform(rot_z(dyaw)[:2, :2], P_s.xy)
         self._rebuild_zmp_grid()
         self.landing_corrections.append((t, dyaw, *d_l, dyaw_l))
 

@@ -22,12 +22,11 @@ change smoothly.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from csgc.control.smallmath import mat3_mul, rodrigues_rows
+from csgc.control.smallmath import rodrigues_rows
 from csgc.control.zmp import GRAVITY
 
 
@@ -54,32 +53,50 @@ class TiltDamper:
         self.gain_s = gain_s
         self.max_tilt_rad = max_tilt_rad
         self._alpha = float(1.0 - np.exp(-2 * np.pi * cutoff_hz * dt))  # a Python float
-        self._omega = np.zeros(2)
-        self.tilt = np.zeros(2)
+        self._omega_xy = (0.0, 0.0)  # low-passed gyro x, y (rad/s), Python floats
+        self._tilt_xy = (0.0, 0.0)
 
     def reset(self) -> None:
-        self._omega[:] = 0.0
-        self.tilt = np.zeros(2)
+        self._omega_xy = (0.0, 0.0)
+        self._tilt_xy = (0.0, 0.0)
 
     def update(self, omega_world: np.ndarray) -> np.ndarray:
         """Returns the sole tilt (rotation vector x, y components, rad, world)."""
+        return np.array(self.update_xy(omega_world))
+
+    def update_xy(self, omega_world: np.ndarray) -> tuple[float, float]:
+        """:meth:`update` returning the tilt as two Python floats (the controller's tick)."""
         wx, wy = np.asarray(omega_world, dtype=float)[:2].tolist()
-        ox, oy = self._omega.tolist()
+        ox, oy = self._omega_xy
         a, k, m = self._alpha, self.gain_s, self.max_tilt_rad
         ox += a * (wx - ox)
         oy += a * (wy - oy)
-        self._omega = np.array([ox, oy])
-        self.tilt = np.array([min(max(k * ox, -m), m), min(max(k * oy, -m), m)])
-        return self.tilt.copy()
+        self._omega_xy = (ox, oy)
+        self._tilt_xy = (min(max(k * ox, -m), m), min(max(k * oy, -m), m))
+        return self._tilt_xy
+
+    @property
+    def tilt(self) -> np.ndarray:
+        """The last sole tilt (rotation vector x, y, rad, world)."""
+        return np.array(self._tilt_xy)
+
+    @tilt.setter
+    def tilt(self, value) -> None:
+        x, y = np.asarray(value, dtype=float)[:2].tolist()
+        self._tilt_xy = (x, y)
 
     @staticmethod
     def tilt_sole(T_world_sole: np.ndarray, tilt_xy: np.ndarray, weight: float) -> np.ndarray:
         """The sole target turned by ``weight * tilt`` about world x, y (4x4)."""
         # on Python floats: this runs for each sole every tick (numpy costs more on 3x3)
-        r0, r1, r2, r3 = np.asarray(T_world_sole, dtype=float).tolist()
-        tilt = rodrigues_rows(weight * tilt_xy[0], weight * tilt_xy[1], 0.0)
-        R0, R1, R2 = mat3_mul(tilt, (r0[:3], r1[:3], r2[:3]))
-        return np.array([[*R0, r0[3]], [*R1, r1[3]], [*R2, r2[3]], r3])
+        (a, b, c, px), (d, e, f, py), (g, h, i, pz), r3 = np.asarray(T_world_sole, dtype=float).tolist()
+        (t00, t01, t02), (t10, t11, t12), (t20, t21, t22) = rodrigues_rows(
+            weight * tilt_xy[0], weight * tilt_xy[1], 0.0)
+        # (mat3_mul(tilt, R) written out, with the translation column in place)
+        return np.array(((t00 * a + t01 * d + t02 * g, t00 * b + t01 * e + t02 * h, t00 * c + t01 * f + t02 * i, px),
+                         (t10 * a + t11 * d + t12 * g, t10 * b + t11 * e + t12 * h, t10 * c + t11 * f + t12 * i, py),
+                         (t20 * a + t21 * d + t22 * g, t20 * b + t21 * e + t22 * h, t20 * c + t21 * f + t22 * i, pz),
+                         r3))
 
 
 @dataclass(frozen=True)
@@ -119,18 +136,16 @@ class WalkingStabilizer:
         self._prev_com: list[float] | None = None
         self._vel = [0.0, 0.0]
         self._zmp_offset = [0.0, 0.0]
-        self.offset = np.zeros(2)
         self._offset = [0.0, 0.0]
         self._offset_rate = [0.0, 0.0]
         self._wn = 2 * np.pi * self.gains.offset_cutoff_hz
-        self.dcm_error = np.zeros(2)
-        self.zmp_error = np.zeros(2)
+        self._dcm_error = [0.0, 0.0]
+        self._zmp_error = [0.0, 0.0]
 
     def reset(self) -> None:
         self._prev_com = None
         self._vel = [0.0, 0.0]
         self._zmp_offset = [0.0, 0.0]
-        self.offset = np.zeros(2)
         self._offset = [0.0, 0.0]
         self._offset_rate = [0.0, 0.0]
 
@@ -173,15 +188,32 @@ class WalkingStabilizer:
             acc = wn ** 2 * (raw - offset[i]) - 2.0 * wn * rate[i]
             rate[i] = rate[i] + dt * acc
             offset[i] = offset[i] + dt * rate[i]
-        self.dcm_error = np.array(dcm_error)
+        self._dcm_error = dcm_error
         if use_zmp:
-            self.zmp_error = np.array(zmp_error)
-        self.offset = np.array(offset)
-        return self.offset.copy()
+            self._zmp_error = zmp_error
+        return np.array(offset)
+
+    @property
+    def offset(self) -> np.ndarray:
+        """The current COM target offset (2,) world (m)."""
+        return np.array(self._offset)
+
+    @property
+    def dcm_error(self) -> np.ndarray:
+        """The last DCM error, measured minus reference (2,) (m)."""
+        return np.array(self._dcm_error)
+
+    @property
+    def zmp_error(self) -> np.ndarray:
+        """The last ZMP error, measured minus reference (2,) (m); zero until the ZMP
+        feedback has run."""
+        return np.array(self._zmp_error)
 
 
 def _xy(v) -> list[float]:
     """The first two components of a vector as Python floats."""
+    if type(v) is np.ndarray and v.dtype == np.float64:  # the tick's case, a cheaper path
+        return v[:2].tolist()
     return np.asarray(v, dtype=float)[:2].tolist()
 
 

@@ -125,11 +125,11 @@ class KinematicStateEstimator:
         sx = sy = sz = 0.0
         for s, weight in zip(sides, side_weights):
             wi = weight / total
-            ax, ay, az = np.asarray(foot_anchors[s], dtype=float).tolist()
+            ax, ay, az = foot_anchors[s]
             fx, fy, fz = poses[self._frame_index[self.foot_frames[s]], :3, 3].tolist()
-            sx += wi * (ax - fx)
-            sy += wi * (ay - fy)
-            sz += wi * (az - fz)
+            sx += wi * (float(ax) - fx)
+            sy += wi * (float(ay) - fy)
+            sz += wi * (float(az) - fz)
         shift = np.array([sx, sy, sz])
         poses[:, :3, 3] += shift
         frames = dict(zip(self.frame_names, poses))  # name -> its 4x4 (a view)

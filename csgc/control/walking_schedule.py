@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 from bisect import bisect_right
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -37,9 +38,12 @@ class GaitTiming:
     zmp_inward_m: float = 0.01
 
 
-@dataclass(frozen=True)
-class Phase:
-    """One support phase. ``swing`` is None in double support."""
+class Phase(NamedTuple):
+    """One support phase. ``swing`` is None in double support.
+
+    (A named tuple: a walk's phases are rebuilt at every placement correction, up to
+    every tick of a landing ramp, and a tuple is several times cheaper to make than a
+    frozen dataclass.)"""
 
     t_start: float
     t_end: float
@@ -101,6 +105,9 @@ class WalkingSchedule:
         # per-tick queries bisect the phase end times (non-decreasing) instead of scanning
         # the phases; placed[i] = the feet on the ground when phase i starts
         self._phase_ends = [ph.t_end for ph in self._phases]
+        # the ZMP reference's breakpoints (zmp_reference interpolates between them)
+        self._zmp_times = np.array([self._phases[0].t_start, *self._phase_ends])
+        self._zmp_points = np.array([self._phases[0].zmp_start, *(ph.zmp_end for ph in self._phases)])
         feet = dict(self.start_feet)
         self._placed_before = []
         for ph in self._phases:
@@ -155,7 +162,9 @@ class WalkingSchedule:
         if d == 0.0:
             return stance.xy
         sign = -1.0 if stance.side == LEFT else 1.0  # the left sole's inside is its -y
-        return stance.xy + sign * d * np.array([-math.sin(stance.yaw), math.cos(stance.yaw)])
+        # (on floats, the same products as stance.xy + sign * d * (-sin, cos))
+        sd = sign * d
+        return np.array((stance.x + sd * -math.sin(stance.yaw), stance.y + sd * math.cos(stance.yaw)))
 
     def replace_future_steps(self, t_now: float, new_steps: list[Footstep]) -> None:
         """Replace the footsteps whose swing starts after ``t_now`` (same count & sides)."""
@@ -213,13 +222,9 @@ class WalkingSchedule:
 
     def zmp_reference(self, times: np.ndarray) -> np.ndarray:
         """ZMP reference (len(times), 2) world (m); held constant outside the walk."""
-        tb = [self.phases[0].t_start]
-        pb = [self.phases[0].zmp_start]
-        for ph in self.phases:
-            tb.append(ph.t_end)
-            pb.append(ph.zmp_end)
-        tb_a = np.asarray(tb)
-        pb_a = np.asarray(pb)
+        if self._stale:
+            self._build()
+        tb_a, pb_a = self._zmp_times, self._zmp_points
         times = np.asarray(times, dtype=float)
         return np.stack([np.interp(times, tb_a, pb_a[:, 0]), np.interp(times, tb_a, pb_a[:, 1])],
                         axis=1)
