@@ -14,6 +14,7 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from itertools import repeat
 
 import mujoco
 import numpy as np
@@ -95,6 +96,9 @@ class ClosedLoop:
         self._foot_bodies = np.array([self._foot_body[k] for k in FOOT_KEYS])
         self._trunk_body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY,
                                              handles.name(desc.frames.trunk))
+        # the bodies whose true positions are recorded: the soles, then the trunk
+        self._xpos_bodies = np.array([*self._foot_bodies, self._trunk_body])
+        self._pending = {k: [] for k in _PENDING_KEYS}
         # the sole corners in the sole frame (x, y), counter-clockwise (foot_corners_world)
         hx, hy = desc.foot.length_m / 2.0, desc.foot.width_m / 2.0
         self._sole_corners = ((hx, hy), (-hx, hy), (-hx, -hy), (hx, -hy))
@@ -120,95 +124,180 @@ class ClosedLoop:
         up_z = 1 - 2 * (q1 ** 2 + q2 ** 2)  # z component of the base z axis
         return bool(z < 0.5 * self.desc.standing.trunk_height_m or up_z < 0.7)
 
-    def _evaluate_zmp(self, frame) -> tuple[np.ndarray | None, float]:
-        # the same computation as zmp_from_foot_wrenches / foot_corners_world /
-        # convex_hull_ccw / support_polygon_margin on the true poses, written out on Python
-        # floats (numpy's per-call cost dominated this per-tick evaluation)
-        d = self.data
-        wrenches = [frame.wrench[k] for k in FOOT_KEYS]
-        fz_tot = mx = my = 0.0
-        for w, (r00, r01, r02, r10, r11, r12, r20, r21, r22), (px, py, pz) in zip(
-                wrenches, d.site_xmat[self._foot_sites].tolist(), d.site_xpos[self._foot_sites].tolist()):
-            wfx, wfy, wfz, wtx, wty, wtz = w.tolist()
-            fx = r00 * wfx + r01 * wfy + r02 * wfz
-            fy = r10 * wfx + r11 * wfy + r12 * wfz
-            fz = r20 * wfx + r21 * wfy + r22 * wfz
-            tx = r00 * wtx + r01 * wty + r02 * wtz
-            ty = r10 * wtx + r11 * wty + r12 * wtz
-            fz_tot += fz
-            mx += py * fz - pz * fy + tx
-            my += pz * fx - px * fz + ty
-        if fz_tot < _MIN_ZMP_FORCE_N:
-            return None, float("nan")
-        zx, zy = -my / fz_tot, mx / fz_tot
-        zmp = np.array([zx, zy])
-        in_contact = [i for i, w in enumerate(wrenches) if w[2] > self.contact_threshold_n]
-        if not in_contact:
-            return zmp, float("nan")
-        bodies = self._foot_bodies[in_contact]
-        corners = []
-        for (r00, r01, _, r10, r11, _, _, _, _), (px, py, _) in zip(d.xmat[bodies].tolist(),
-                                                                    d.xpos[bodies].tolist()):
-            corners.append([(r00 * cx + r01 * cy + px, r10 * cx + r11 * cy + py)
-                            for cx, cy in self._sole_corners])
-        # one sole's corners are already convex and counter-clockwise
-        poly = corners[0] if len(corners) == 1 else _hull_ccw(corners[0] + corners[1])
-        return zmp, polygon_margin(zx, zy, poly)
+    def _evaluate_zmp(self, frame) -> None:
+        """Keep this tick's inputs of the truth-based ZMP evaluation: the foot wrenches the
+        sensors measured (``frame``) and the true poses of the foot sensors and soles. The
+        ZMP and its margin are computed for the whole run at its end (:meth:`_flush`),
+        vectorised over the ticks, with the same arithmetic as :func:`_zmp_and_margin`."""
+        d, p = self.data, self._pending
+        w = frame.wrench
+        # the frame's own arrays (a reading: nothing writes into a SensorFrame's arrays)
+        p["left_foot"].append(w["left_foot"])
+        p["right_foot"].append(w["right_foot"])
+        # (``take`` along an axis: a faster copy than indexing with an array, same values)
+        p["site_xmat"].append(d.site_xmat.take(self._foot_sites, 0))
+        p["site_xpos"].append(d.site_xpos.take(self._foot_sites, 0))
+        p["sole_xmat"].append(d.xmat.take(self._foot_bodies, 0))
+        p["threshold"].append(self.contact_threshold_n)
 
     def run(self, duration_s: float,
             on_tick: Callable[["ClosedLoop", float], None] | None = None,
             stop_when_fallen: bool = True) -> LoopRecord:
         """Run for ``duration_s`` of sim time; ``on_tick(loop, t)`` runs before each tick
-        (set controller inputs, apply test forces through ``data.xfrc_applied``)."""
+        (set controller inputs, apply test forces through ``data.xfrc_applied``). The
+        record's evaluation (ZMP, margins, true base and feet) is computed from the ticks'
+        inputs when the run ends (:meth:`_flush`): complete when ``run`` returns or raises."""
         m, d, h, ctl, rec = self.model, self.data, self.handles, self.controller, self.record
         n_ticks = int(round(duration_s / (self.substeps * m.opt.timestep)))
         h.require_bound()
-        fa, trunk = h.free_qpos_adr, self._trunk_body
-        act_ids, hand_act_ids, q_shape = h.actuator_ids, h.hand_actuator_ids, (len(h.joints),)
-        foot_bodies = [self._foot_body["left_foot"], self._foot_body["right_foot"]]
+        fa, xpos_bodies = h.free_qpos_adr, self._xpos_bodies
+        act_ids, q_shape = h.actuator_ids, (len(h.joints),)
+        # each hand's actuators as a slice where they are consecutive (a cheaper write)
+        hand_act_ids = {hand: slice(int(ids[0]), int(ids[-1]) + 1)
+                        if len(ids) and np.array_equal(ids, np.arange(ids[0], ids[0] + len(ids)))
+                        else ids for hand, ids in h.hand_actuator_ids.items()}
+        # the record's inputs, kept per tick and turned into the record at the end (_flush)
+        self._pending = p = {k: [] for k in _PENDING_KEYS}
+        p_t, p_qpos, p_xpos, p_est_i, p_est = p["t"], p["qpos"], p["xpos"], p["est_i"], p["est"]
         wall0 = time.perf_counter()
-        for _ in range(n_ticks):
-            frame = read_sensors(m, d, h, self.noise)
-            if on_tick is not None:
-                on_tick(self, frame.t)
-            t0 = time.perf_counter()
-            try:
-                q_cmd = ctl.step(frame)
-            except Exception as exc:  # recorded; the caller decides (tests re-raise)
-                rec.error = f"{type(exc).__name__}: {exc}"
-                raise
-            rec.tick_wall_s.append(time.perf_counter() - t0)
-            # apply_joint_targets / apply_hand_targets, with the ids looked up once
-            q_cmd = np.asarray(q_cmd, dtype=float)
-            if q_cmd.shape != q_shape:
-                apply_joint_targets(d, h, q_cmd)  # raises with the expected shape
-            d.ctrl[act_ids] = q_cmd
-            for hand, ft in ctl.finger_targets().items():
-                d.ctrl[hand_act_ids[hand]] = ft
-            zmp, margin = self._evaluate_zmp(frame)
-            # the true base (evaluation): position and yaw from one read of the free joint
-            bx, by, bz, q0, q1, q2, q3 = d.qpos[fa : fa + 7].tolist()
-            rec.t.append(frame.t)
-            rec.zmp.append(zmp if zmp is not None else np.full(2, np.nan))
-            if math.isfinite(margin):
-                rec.zmp_margin.append(margin)
-            rec.base_xyz.append(np.array((bx, by, bz)))
-            rec.base_yaw.append(math.atan2(2 * (q0 * q3 + q1 * q2), 1 - 2 * (q2 ** 2 + q3 ** 2)))
-            (lx, ly, _), (rx, ry, _) = d.xpos[foot_bodies].tolist()
-            rec.feet_mid.append(np.array((0.5 * (lx + rx), 0.5 * (ly + ry))))
-            est = getattr(ctl, "estimated", None)
-            if est is not None:
-                rec.est_trunk_xyz.append(est.T_world_trunk[:3, 3].copy())
-                rec.trunk_xyz.append(d.xpos[trunk].copy())
-            for _ in range(self.substeps):
-                mujoco.mj_step(m, d)
-            if self._fallen():
-                rec.fell = True
-                rec.fall_time = float(d.time)
-                if stop_when_fallen:
-                    break
+        try:
+            for _ in range(n_ticks):
+                frame = read_sensors(m, d, h, self.noise)
+                if on_tick is not None:
+                    on_tick(self, frame.t)
+                t0 = time.perf_counter()
+                try:
+                    q_cmd = ctl.step(frame)
+                except Exception as exc:  # recorded; the caller decides (tests re-raise)
+                    rec.error = f"{type(exc).__name__}: {exc}"
+                    raise
+                rec.tick_wall_s.append(time.perf_counter() - t0)
+                # apply_joint_targets / apply_hand_targets, with the ids looked up once
+                q_cmd = np.asarray(q_cmd, dtype=float)
+                if q_cmd.shape != q_shape:
+                    apply_joint_targets(d, h, q_cmd)  # raises with the expected shape
+                d.ctrl[act_ids] = q_cmd
+                for hand, ft in ctl.finger_targets().items():
+                    d.ctrl[hand_act_ids[hand]] = ft
+                self._evaluate_zmp(frame)
+                # the truth for the record: the free joint (base), the soles and the trunk
+                p_t.append(frame.t)
+                p_qpos.append(d.qpos[fa : fa + 7].copy())
+                p_xpos.append(d.xpos.take(xpos_bodies, 0))
+                est = getattr(ctl, "estimated", None)
+                if est is not None:
+                    p_est_i.append(len(p_t) - 1)
+                    p_est.append(est.T_world_trunk[:3, 3].copy())
+                for _ in range(self.substeps):
+                    mujoco.mj_step(m, d)
+                if self._fallen():
+                    rec.fell = True
+                    rec.fall_time = float(d.time)
+                    if stop_when_fallen:
+                        break
+        finally:
+            self._flush(rec)
         rec.wall_time_s += time.perf_counter() - wall0
         return rec
+
+    def _flush(self, rec: LoopRecord) -> None:
+        """Append the pending ticks to ``rec``: the values the per-tick recording gave (the
+        same arithmetic, elementwise on arrays over the ticks, and on Python floats where
+        numpy's routines could round differently: ``math.atan2``, ``pow``)."""
+        p, self._pending = self._pending, {k: [] for k in _PENDING_KEYS}
+        n = len(p["t"])
+        if n == 0:
+            return
+        rec.t.extend(p["t"])
+        # the base: position, and yaw on floats (math.atan2 and ** as before)
+        qpos = np.array(p["qpos"])
+        rec.base_xyz.extend(np.array(qpos[:, :3]))  # rows of a copy (3,) each
+        q0, q1, q2, q3 = qpos[:, 3:7].T
+        rec.base_yaw.extend(map(math.atan2, (2 * (q0 * q3 + q1 * q2)).tolist(),
+                                (1 - 2 * (_pow(q2, 2) + _pow(q3, 2))).tolist()))
+        xpos = np.array(p["xpos"])  # (n, 3, 3): left sole, right sole, trunk
+        rec.feet_mid.extend(np.stack([0.5 * (xpos[:, 0, 0] + xpos[:, 1, 0]),
+                                      0.5 * (xpos[:, 0, 1] + xpos[:, 1, 1])], axis=1))
+        rec.est_trunk_xyz.extend(p["est"])
+        rec.trunk_xyz.extend(xpos[p["est_i"], 2])  # rows of a copy
+        zmp, margin = _zmp_and_margin(np.stack([np.array(p[k]) for k in FOOT_KEYS], axis=1),
+                                      np.array(p["site_xmat"]),
+                                      np.array(p["site_xpos"]), np.array(p["sole_xmat"]),
+                                      xpos[:, :2], np.array(p["threshold"]), self._sole_corners)
+        rec.zmp.extend(zmp)
+        rec.zmp_margin.extend(x for x in margin if math.isfinite(x))
+
+
+_PENDING_KEYS = ("t", "qpos", "xpos", "est_i", "est", *FOOT_KEYS, "site_xmat", "site_xpos",
+                 "sole_xmat", "threshold")
+
+
+@np.errstate(divide="ignore", invalid="ignore", over="ignore")  # floats do not warn either
+def _zmp_and_margin(wrench, site_xmat, site_xpos, sole_xmat, sole_xpos, threshold, corners):
+    """The truth-based ZMP evaluation of ``n`` ticks: the ZMP (n, 2) measured by the foot
+    sensors (``wrench`` (n, 2, 6), sensor frames) expressed with the true sensor poses
+    (``site_xmat`` (n, 2, 9), ``site_xpos`` (n, 2, 3)), NaN below ``_MIN_ZMP_FORCE_N`` of
+    vertical force, and its margin (a list of n floats, NaN without ZMP or contact) inside
+    the true support polygon of the soles (``sole_xmat`` (n, 2, 9), ``sole_xpos`` (n, 2, 3),
+    sole ``corners`` (x, y) in the sole frame) pressed with more than ``threshold`` (n,) N.
+
+    The same computation as zmp_from_foot_wrenches / foot_corners_world /
+    convex_hull_ccw / support_polygon_margin, and the same values as the per-tick float
+    code it replaced (``_hull_ccw``, ``polygon_margin``): the same float expressions in
+    the same order, elementwise over the ticks (numpy rounds each operation as Python
+    does), ``pow`` from Python where the float code has ``**``; the few ticks the
+    vectorised hull or margin cannot decide exactly go through the float code.
+    """
+    fz_tot = mx = my = 0.0
+    for j in range(2):
+        r, (wfx, wfy, wfz, wtx, wty, wtz) = site_xmat[:, j].T, wrench[:, j].T
+        px, py, pz = site_xpos[:, j].T
+        fx = r[0] * wfx + r[1] * wfy + r[2] * wfz
+        fy = r[3] * wfx + r[4] * wfy + r[5] * wfz
+        fz = r[6] * wfx + r[7] * wfy + r[8] * wfz
+        tx = r[0] * wtx + r[1] * wty + r[2] * wtz
+        ty = r[3] * wtx + r[4] * wty + r[5] * wtz
+        fz_tot = fz_tot + fz
+        mx = mx + (py * fz - pz * fy + tx)
+        my = my + (pz * fx - px * fz + ty)
+    has_zmp = ~(fz_tot < _MIN_ZMP_FORCE_N)
+    zx, zy = -my / fz_tot, mx / fz_tot  # (ticks without ZMP: computed, not used)
+    zmp = np.where(has_zmp[:, None], np.stack([zx, zy], axis=1), np.nan)
+    contact = wrench[:, :, 2] > threshold[:, None]
+    # the sole corners in the world (x, y): (n, 2 soles, 4 corners)
+    r00, r01, r10, r11 = (sole_xmat[:, :, k, None] for k in (0, 1, 3, 4))
+    cx, cy = (np.array([c[k] for c in corners]) for k in (0, 1))
+    corner_x = r00 * cx + r01 * cy + sole_xpos[:, :, 0, None]
+    corner_y = r10 * cx + r11 * cy + sole_xpos[:, :, 1, None]
+    # the support polygon per tick: one sole's corners (already convex, counter-clockwise)
+    # or the hull of both soles; then the margin, both vectorised over the ticks
+    c0, c1 = contact[:, 0], contact[:, 1]
+    use = has_zmp & (c0 | c1)
+    rows = np.flatnonzero(use)
+    # (m, 8): one sole's 4 corners (padded), or the hull of the 8 corners of both
+    poly_x = np.tile(np.where(c0[rows, None], corner_x[rows, 0], corner_x[rows, 1]), 2)
+    poly_y = np.tile(np.where(c0[rows, None], corner_y[rows, 0], corner_y[rows, 1]), 2)
+    poly_n = np.full(rows.size, 4)
+    both = np.flatnonzero(c0[rows] & c1[rows])
+    hx, hy, hn, hull_ok = _hulls_ccw(corner_x[rows[both]].reshape(-1, 8),
+                                     corner_y[rows[both]].reshape(-1, 8))
+    poly_x[both], poly_y[both], poly_n[both] = hx, hy, hn
+    mg, mg_ok = _polygon_margins(zx[rows], zy[rows], poly_x, poly_y, poly_n)
+    mg_ok[both] &= hull_ok
+    margin = np.full(len(zx), np.nan)
+    margin[rows] = mg
+    margin = margin.tolist()
+    # the few ticks the vectorised path does not decide exactly (repeated corners, NaN,
+    # a zero-length edge): per tick on floats, as the loop computed them before
+    for i in rows[~mg_ok].tolist():
+        xs, ys = corner_x[i].ravel().tolist(), corner_y[i].ravel().tolist()  # left, right
+        if c0[i] and c1[i]:
+            poly = _hull_ccw(list(zip(xs, ys)))
+        else:
+            k = 0 if c0[i] else 4
+            poly = list(zip(xs[k : k + 4], ys[k : k + 4]))
+        margin[i] = polygon_margin(float(zx[i]), float(zy[i]), poly)
+    return zmp, margin
 
 
 def _hull_ccw(points: list[tuple[float, float]]) -> list[tuple[float, float]]:
@@ -220,6 +309,114 @@ def _hull_ccw(points: list[tuple[float, float]]) -> list[tuple[float, float]]:
         return pts
     lower, upper = _half_hull(pts), _half_hull(reversed(pts))
     return lower[:-1] + upper[:-1]
+
+
+def _pow(a: np.ndarray, y: float) -> np.ndarray:
+    """``x ** y`` of each element with Python's float power (libm ``pow``), as the per-tick
+    float code computes it (numpy's ``** 2`` is a product, ``** 0.5`` a ``sqrt``, either
+    may round the other way)."""
+    return np.array(list(map(pow, a.ravel().tolist(), repeat(y)))).reshape(a.shape)
+
+
+def _half_hulls(px: np.ndarray, py: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`csgc.control.zmp._half_hull` of each row of the (m, k) points, vectorised over
+    the rows: the same left-turn test, the same pops. Returns the chains padded (m, k) and
+    their lengths (m,)."""
+    m, k = px.shape
+    hx, hy = np.zeros((m, k)), np.zeros((m, k))
+    n = np.zeros(m, dtype=int)
+    all_rows = np.arange(m)
+    for j in range(k):
+        qx, qy = px[:, j], py[:, j]
+        rows = np.flatnonzero(n >= 2)
+        while rows.size:
+            ln = n[rows]
+            ox, oy = hx[rows, ln - 2], hy[rows, ln - 2]
+            ax, ay = hx[rows, ln - 1], hy[rows, ln - 1]
+            bx, by = qx[rows], qy[rows]
+            pop = ~((ax - ox) * (by - oy) - (ay - oy) * (bx - ox) > 0)
+            rows = rows[pop]
+            n[rows] -= 1
+            rows = rows[n[rows] >= 2]
+        hx[all_rows, n], hy[all_rows, n] = qx, qy
+        n += 1
+    return hx, hy, n
+
+
+def _hulls_ccw(px: np.ndarray, py: np.ndarray):
+    """:func:`_hull_ccw` of each row of the (m, k) points, vectorised over the rows.
+
+    Returns the hulls padded to (m, k) (the padding repeats the first vertex), their
+    vertex counts (m,), and which rows are exact (False: repeated points after the
+    rounding, or non-finite points; use :func:`_hull_ccw` for those)."""
+    k = px.shape[1]
+    # round(x * 1e12) / 1e12 of Python: the same half-to-even rounding; + 0.0 gives the
+    # +0.0 of Python's integer zero where numpy's rint keeps -0.0
+    rx, ry = np.rint(px * 1e12) / 1e12 + 0.0, np.rint(py * 1e12) / 1e12 + 0.0
+    order = np.lexsort((ry, rx), axis=1)  # sorted() of (x, y) tuples
+    sx, sy = np.take_along_axis(rx, order, 1), np.take_along_axis(ry, order, 1)
+    ok = (np.all(np.isfinite(sx) & np.isfinite(sy), axis=1)
+          & ~np.any((sx[:, 1:] == sx[:, :-1]) & (sy[:, 1:] == sy[:, :-1]), axis=1))
+    sx, sy = np.where(ok[:, None], sx, 0.0), np.where(ok[:, None], sy, np.arange(k))
+    lx, ly, ln = _half_hulls(sx, sy)
+    ux, uy, un = _half_hulls(sx[:, ::-1], sy[:, ::-1])
+    # lower[:-1] + upper[:-1]
+    n = (ln - 1) + (un - 1)
+    j = np.arange(k)[None, :]  # a hull of k distinct points has at most k vertices
+    from_upper = j >= (ln - 1)[:, None]
+    ju = np.clip(j - (ln - 1)[:, None], 0, k - 1)
+    jl = np.clip(j, 0, k - 1)
+    hx = np.where(from_upper, np.take_along_axis(ux, ju, 1), np.take_along_axis(lx, jl, 1))
+    hy = np.where(from_upper, np.take_along_axis(uy, ju, 1), np.take_along_axis(ly, jl, 1))
+    pad = j >= n[:, None]
+    hx, hy = np.where(pad, hx[:, :1], hx), np.where(pad, hy[:, :1], hy)
+    return hx, hy, n, ok & (n >= 3)
+
+
+def _polygon_margins(px, py, poly_x, poly_y, poly_n):
+    """:func:`csgc.control.zmp.polygon_margin` of each point (m,) in its polygon (rows of
+    (m, k) vertices, the first ``poly_n`` of a row used), vectorised over the rows: the
+    same float expressions, the same order over the edges, ``min``/``max`` as Python's.
+    Returns the margins (m,) and which rows are exact (False: non-finite inputs or a
+    zero-length edge; use ``polygon_margin`` for those)."""
+    m, k = poly_x.shape
+    rows = np.arange(m)
+    ok = (np.isfinite(px) & np.isfinite(py)
+          & np.all(np.isfinite(poly_x) & np.isfinite(poly_y), axis=1))
+    px, py = np.where(ok, px, 0.0), np.where(ok, py, 0.0)
+    poly_x, poly_y = np.where(ok[:, None], poly_x, 0.0), np.where(ok[:, None], poly_y, 0.0)
+    inside = np.full(m, np.inf)
+    outside = np.zeros(m, dtype=bool)
+    edges = []
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for i in range(k):
+            valid = i < poly_n
+            nxt = np.where(i + 1 < poly_n, i + 1, 0)
+            ax, ay = poly_x[:, i], poly_y[:, i]
+            bx, by = poly_x[rows, nxt], poly_y[rows, nxt]
+            ex, ey = bx - ax, by - ay
+            sq = ex * ex + ey * ey
+            ok &= ~(valid & (sq == 0))
+            signed = ((px - ax) * ey - (py - ay) * ex) / _pow(sq, 0.5)
+            outside |= valid & (signed > 0)
+            inside = np.where(valid & (-signed < inside), -signed, inside)
+            edges.append((valid, ax, ay, ex, ey, sq))
+        margin = inside
+        out = np.flatnonzero(outside)
+        if out.size:
+            best = np.full(out.size, np.inf)
+            qx, qy = px[out], py[out]
+            for valid, ax, ay, ex, ey, sq in edges:
+                valid, ax, ay, ex, ey, sq = valid[out], ax[out], ay[out], ex[out], ey[out], sq[out]
+                t = ((qx - ax) * ex + (qy - ay) * ey) / sq
+                t = np.where(t > 0.0, t, 0.0)  # max(0.0, t)
+                t = np.where(t < 1.0, t, 1.0)  # min(1.0, t)
+                dx, dy = qx - (ax + t * ex), qy - (ay + t * ey)
+                dist = _pow(dx * dx + dy * dy, 0.5)
+                best = np.where(valid & (dist < best), dist, best)
+            margin = margin.copy()
+            margin[out] = -best
+    return margin, ok
 
 
 def _poses(xmat: np.ndarray, xpos: np.ndarray) -> np.ndarray:

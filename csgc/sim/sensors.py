@@ -60,22 +60,26 @@ def environment_wrenches(
     about the sensor origin. Computed from MuJoCo's force/torque sensors (parent -> child
     subtree) with the static weight of the child subtree removed (see module docstring).
     """
-    raw = data.sensordata[handles.wrench_sensor_idx]  # (4, 6): parent on child, sensor frame
     sites, bodies = handles.wrench_site_idx, handles.wrench_body_idx
-    rot = data.site_xmat[sites].reshape(-1, 3, 3)  # world <- sensor
+    # (rows of a 2-D array: ``take`` is a faster copy than indexing with an array)
+    raw = data.sensordata[handles.wrench_sensor_idx]  # (4, 6): parent on child, sensor frame
+    rot = data.site_xmat.take(sites, 0).reshape(-1, 3, 3)  # world <- sensor
     # the subtrees' weights and their torques about the sensors (world) per sensor on
     # Python floats (numpy's per-call cost dominates on 3-vectors; this runs every tick)
     gx, gy, gz = model.opt.gravity.tolist()
-    weight_wrench = []  # [force, torque] per sensor, world
-    for (px, py, pz), (cx, cy, cz), m in zip(data.site_xpos[sites].tolist(),
-                                              data.subtree_com[bodies].tolist(),
+    weight_wrench = []  # per sensor: force, torque (world), flat
+    for (px, py, pz), (cx, cy, cz), m in zip(data.site_xpos.take(sites, 0).tolist(),
+                                              data.subtree_com.take(bodies, 0).tolist(),
                                               model.body_subtreemass[bodies].tolist()):
         wx, wy, wz = m * gx, m * gy, m * gz  # N
         lx, ly, lz = cx - px, cy - py, cz - pz  # lever, m
-        weight_wrench.append(((wx, wy, wz), (ly * wz - lz * wy, lz * wx - lx * wz, lx * wy - ly * wx)))
+        weight_wrench += (wx, wy, wz, ly * wz - lz * wy, lz * wx - lx * wz, lx * wy - ly * wx)
     # express in the sensor frames: v_s = R^T v_w (rows: v_w^T R), one stacked product
-    weight_s = np.matmul(np.array(weight_wrench), rot).reshape(-1, 6)
-    return -raw - weight_s
+    # (the same (n, 2, 3) @ (n, 3, 3) product as always: its rounding is BLAS's)
+    weight_s = np.matmul(np.array(weight_wrench).reshape(-1, 2, 3), rot).reshape(-1, 6)
+    np.negative(raw, out=raw)  # -raw - weight_s, in the copy read above
+    raw -= weight_s
+    return raw
 
 
 def environment_wrench(
@@ -96,14 +100,14 @@ def read_sensors(
     sd = data.sensordata
     wrenches = environment_wrenches(model, data, handles)
     quat_i, gyro_i, acc_i = handles.imu_sensor_idx
-    frame = SensorFrame(
-        t=float(data.time),
-        q=sd[handles.q_sensor_idx],
-        dq=sd[handles.dq_sensor_idx],
-        hand_q={h: sd[idx] for h, idx in handles.hand_q_sensor_idx.items()},
-        wrench=dict(zip(handles.wrench_keys, wrenches)),  # rows of the (4, 6) array
-        imu_quat_wxyz=sd[quat_i],
-        imu_gyro=sd[gyro_i],
-        imu_acc=sd[acc_i],
+    frame = SensorFrame(  # positional (faster): t, q, dq, hand_q, wrench, imu quat, gyro, acc
+        float(data.time),
+        sd[handles.q_sensor_idx],
+        sd[handles.dq_sensor_idx],
+        {h: sd[idx] for h, idx in handles.hand_q_sensor_idx.items()},
+        dict(zip(handles.wrench_keys, wrenches)),  # rows of the (4, 6) array
+        sd[quat_i],
+        sd[gyro_i],
+        sd[acc_i],
     )
     return frame if noise is None else noise.apply(frame)
