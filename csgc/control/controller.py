@@ -461,8 +461,11 @@ class ContactForceController:
             T_walk = walk_frame(feet_T[LEFT], feet_T[RIGHT])
         T_hands = self._hand_frame(feet_T, com_xy if com_ref_xy is None else com_ref_xy, T_walk)
         hands = {}
+        targets = self.inputs.hand_targets or {}
         for h in HANDS:
-            T = self._hand_nominal(h, T_hands).copy()
+            T = self._hand_nominal(h, T_hands)
+            if h in targets and targets[h].frame == "world":
+                T = T.copy()  # the input's own array (the walk-frame ones are products, new)
             T[:3, 3] += disp[h]
             hands[h] = T
         return WholeBodyTargets(

@@ -197,6 +197,56 @@ def polygon_margin(px: float, py: float, poly) -> float:
     return -float(best)
 
 
+def support_margins(points_xy: np.ndarray, corners_xy: np.ndarray, active: np.ndarray,
+                    chunk: int = 2048) -> np.ndarray:
+    """:func:`support_polygon_margin` of many points at once, each in the convex hull of
+    its own corner set: point ``i`` (``points_xy`` (n, 2), m) against the hull of
+    ``corners_xy[i]`` ((n, k, 2), m) restricted to ``active[i]`` ((n, k) bool). Positive
+    inside (distance to the nearest edge), negative outside (minus the distance to the
+    polygon), NaN when the active corners span no polygon (fewer than 3 not collinear).
+
+    No hull is built: a pair of active corners is a hull edge when every other active
+    corner lies on one side of its line (within 1e-9 m); corners on a hull edge only add
+    sub-segments of the same line, which give the same distances. k corners give
+    k (k - 1) / 2 candidate edges (28 for two soles); ``chunk`` rows at a time bound the
+    memory (the evaluation of a long run).
+    """
+    z = np.asarray(points_xy, dtype=float)
+    P = np.asarray(corners_xy, dtype=float)
+    act = np.asarray(active, dtype=bool)
+    out = np.empty(len(z))
+    for i0 in range(0, len(z), chunk):
+        out[i0 : i0 + chunk] = _support_margins(z[i0 : i0 + chunk], P[i0 : i0 + chunk],
+                                                act[i0 : i0 + chunk])
+    return out
+
+
+def _support_margins(z: np.ndarray, P: np.ndarray, act: np.ndarray) -> np.ndarray:
+    k = P.shape[1]
+    i, j = np.triu_indices(k, 1)
+    A = P[:, i]  # (n, m, 2): the candidate edges' start and direction
+    e = P[:, j] - A
+    length = np.hypot(e[..., 0], e[..., 1])
+    safe = np.where(length > 0.0, length, 1.0)
+    # the side of every corner relative to every candidate edge (distance, m)
+    d = P[:, None, :, :] - A[:, :, None, :]  # (n, m, k, 2)
+    side = (e[..., None, 0] * d[..., 1] - e[..., None, 1] * d[..., 0]) / safe[..., None]
+    ignored = ~act[:, None, :]
+    left = np.all((side >= -1e-9) | ignored, axis=2)
+    right = np.all((side <= 1e-9) | ignored, axis=2)
+    edge = act[:, i] & act[:, j] & (length > 1e-9) & (left ^ right)  # both: all collinear
+    # the point's signed distance to each edge line, positive on the polygon's side
+    dz = z[:, None, :] - A
+    signed = np.where(left, 1.0, -1.0) * (e[..., 0] * dz[..., 1] - e[..., 1] * dz[..., 0]) / safe
+    inside = np.min(np.where(edge, signed, np.inf), axis=1)
+    # outside: the distance to the nearest point of the edges (as segments)
+    t = np.clip(np.sum(dz * e, axis=-1) / (safe * safe), 0.0, 1.0)
+    gap = np.hypot(dz[..., 0] - t * e[..., 0], dz[..., 1] - t * e[..., 1])
+    outside = -np.min(np.where(edge, gap, np.inf), axis=1)
+    margin = np.where(inside >= 0.0, inside, outside)
+    return np.where(edge.any(axis=1), margin, np.nan)
+
+
 def convex_hull_ccw(points_xy: np.ndarray) -> np.ndarray:
     """Convex hull (counter-clockwise, monotone chain) of 2-D points, shape (m, 2)."""
     pts = sorted(set(map(tuple, np.round(np.asarray(points_xy, dtype=float), 12).tolist())))

@@ -14,13 +14,12 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from itertools import repeat
 
 import mujoco
 import numpy as np
 
 from csgc.control.controller import ContactForceController, ControllerConfig
-from csgc.control.zmp import _half_hull, polygon_margin
+from csgc.control.zmp import support_margins
 from csgc.sim.robot import apply_joint_targets, build_robot_only_model, set_initial_posture
 from csgc.sim.sensors import read_sensors
 
@@ -201,20 +200,18 @@ class ClosedLoop:
         return rec
 
     def _flush(self, rec: LoopRecord) -> None:
-        """Append the pending ticks to ``rec``: the values the per-tick recording gave (the
-        same arithmetic, elementwise on arrays over the ticks, and on Python floats where
-        numpy's routines could round differently: ``math.atan2``, ``pow``)."""
+        """Append the pending ticks to ``rec``: the truth-based evaluation of the run,
+        computed over all its ticks at once (vectorised)."""
         p, self._pending = self._pending, {k: [] for k in _PENDING_KEYS}
         n = len(p["t"])
         if n == 0:
             return
         rec.t.extend(p["t"])
-        # the base: position, and yaw on floats (math.atan2 and ** as before)
+        # the base: position and yaw (from the free joint's quaternion w, x, y, z)
         qpos = np.array(p["qpos"])
         rec.base_xyz.extend(np.array(qpos[:, :3]))  # rows of a copy (3,) each
         q0, q1, q2, q3 = qpos[:, 3:7].T
-        rec.base_yaw.extend(map(math.atan2, (2 * (q0 * q3 + q1 * q2)).tolist(),
-                                (1 - 2 * (_pow(q2, 2) + _pow(q3, 2))).tolist()))
+        rec.base_yaw.extend(np.arctan2(2 * (q0 * q3 + q1 * q2), 1 - 2 * (q2 * q2 + q3 * q3)).tolist())
         xpos = np.array(p["xpos"])  # (n, 3, 3): left sole, right sole, trunk
         rec.feet_mid.extend(np.stack([0.5 * (xpos[:, 0, 0] + xpos[:, 1, 0]),
                                       0.5 * (xpos[:, 0, 1] + xpos[:, 1, 1])], axis=1))
@@ -232,200 +229,46 @@ _PENDING_KEYS = ("t", "qpos", "xpos", "est_i", "est", *FOOT_KEYS, "site_xmat", "
                  "sole_xmat", "threshold")
 
 
-@np.errstate(divide="ignore", invalid="ignore", over="ignore")  # floats do not warn either
 def _zmp_and_margin(wrench, site_xmat, site_xpos, sole_xmat, sole_xpos, threshold, corners):
-    """The truth-based ZMP evaluation of ``n`` ticks: the ZMP (n, 2) measured by the foot
-    sensors (``wrench`` (n, 2, 6), sensor frames) expressed with the true sensor poses
-    (``site_xmat`` (n, 2, 9), ``site_xpos`` (n, 2, 3)), NaN below ``_MIN_ZMP_FORCE_N`` of
-    vertical force, and its margin (a list of n floats, NaN without ZMP or contact) inside
-    the true support polygon of the soles (``sole_xmat`` (n, 2, 9), ``sole_xpos`` (n, 2, 3),
-    sole ``corners`` (x, y) in the sole frame) pressed with more than ``threshold`` (n,) N.
+    """The truth-based ZMP evaluation of ``n`` ticks at once: the ZMP (n, 2) measured by
+    the foot sensors (``wrench`` (n, 2, 6), sensor frames) expressed with the true sensor
+    poses (``site_xmat`` (n, 2, 9), ``site_xpos`` (n, 2, 3)), NaN below
+    ``_MIN_ZMP_FORCE_N`` of vertical force, and its margin (a list of n floats, NaN
+    without ZMP or contact) inside the true support polygon: the hull of the ``corners``
+    ((x, y) in the sole frame) of the soles (``sole_xmat`` (n, 2, 9), ``sole_xpos``
+    (n, 2, 3)) pressed with more than ``threshold`` (n,) N
+    (:func:`csgc.control.zmp.support_margins`).
 
-    The same computation as zmp_from_foot_wrenches / foot_corners_world /
-    convex_hull_ccw / support_polygon_margin, and the same values as the per-tick float
-    code it replaced (``_hull_ccw``, ``polygon_margin``): the same float expressions in
-    the same order, elementwise over the ticks (numpy rounds each operation as Python
-    does), ``pow`` from Python where the float code has ``**``; the few ticks the
-    vectorised hull or margin cannot decide exactly go through the float code.
+    Raises:
+        ValueError: a sole pose is not finite (the simulation diverged).
     """
-    fz_tot = mx = my = 0.0
-    for j in range(2):
-        r, (wfx, wfy, wfz, wtx, wty, wtz) = site_xmat[:, j].T, wrench[:, j].T
-        px, py, pz = site_xpos[:, j].T
-        fx = r[0] * wfx + r[1] * wfy + r[2] * wfz
-        fy = r[3] * wfx + r[4] * wfy + r[5] * wfz
-        fz = r[6] * wfx + r[7] * wfy + r[8] * wfz
-        tx = r[0] * wtx + r[1] * wty + r[2] * wtz
-        ty = r[3] * wtx + r[4] * wty + r[5] * wtz
-        fz_tot = fz_tot + fz
-        mx = mx + (py * fz - pz * fy + tx)
-        my = my + (pz * fx - px * fz + ty)
-    has_zmp = ~(fz_tot < _MIN_ZMP_FORCE_N)
-    zx, zy = -my / fz_tot, mx / fz_tot  # (ticks without ZMP: computed, not used)
-    zmp = np.where(has_zmp[:, None], np.stack([zx, zy], axis=1), np.nan)
-    contact = wrench[:, :, 2] > threshold[:, None]
-    # the sole corners in the world (x, y): (n, 2 soles, 4 corners)
-    r00, r01, r10, r11 = (sole_xmat[:, :, k, None] for k in (0, 1, 3, 4))
-    cx, cy = (np.array([c[k] for c in corners]) for k in (0, 1))
-    corner_x = r00 * cx + r01 * cy + sole_xpos[:, :, 0, None]
-    corner_y = r10 * cx + r11 * cy + sole_xpos[:, :, 1, None]
-    # the support polygon per tick: one sole's corners (already convex, counter-clockwise)
-    # or the hull of both soles; then the margin, both vectorised over the ticks
-    c0, c1 = contact[:, 0], contact[:, 1]
-    use = has_zmp & (c0 | c1)
-    rows = np.flatnonzero(use)
-    # (m, 8): one sole's 4 corners (padded), or the hull of the 8 corners of both
-    poly_x = np.tile(np.where(c0[rows, None], corner_x[rows, 0], corner_x[rows, 1]), 2)
-    poly_y = np.tile(np.where(c0[rows, None], corner_y[rows, 0], corner_y[rows, 1]), 2)
-    poly_n = np.full(rows.size, 4)
-    both = np.flatnonzero(c0[rows] & c1[rows])
-    hx, hy, hn, hull_ok = _hulls_ccw(corner_x[rows[both]].reshape(-1, 8),
-                                     corner_y[rows[both]].reshape(-1, 8))
-    poly_x[both], poly_y[both], poly_n[both] = hx, hy, hn
-    mg, mg_ok = _polygon_margins(zx[rows], zy[rows], poly_x, poly_y, poly_n)
-    mg_ok[both] &= hull_ok
-    margin = np.full(len(zx), np.nan)
-    margin[rows] = mg
-    margin = margin.tolist()
-    # the few ticks the vectorised path does not decide exactly (repeated corners, NaN,
-    # a zero-length edge): per tick on floats, as the loop computed them before
-    for i in rows[~mg_ok].tolist():
-        xs, ys = corner_x[i].ravel().tolist(), corner_y[i].ravel().tolist()  # left, right
-        if c0[i] and c1[i]:
-            poly = _hull_ccw(list(zip(xs, ys)))
-        else:
-            k = 0 if c0[i] else 4
-            poly = list(zip(xs[k : k + 4], ys[k : k + 4]))
-        margin[i] = polygon_margin(float(zx[i]), float(zy[i]), poly)
-    return zmp, margin
-
-
-def _hull_ccw(points: list[tuple[float, float]]) -> list[tuple[float, float]]:
-    """:func:`csgc.control.zmp.convex_hull_ccw` of a few points given as Python floats:
-    the same rounding to 12 decimals (``round(x * 1e12) / 1e12`` is numpy's rounding for
-    these magnitudes, up to the sign of zero), the same monotone chain."""
-    pts = sorted({(round(x * 1e12) / 1e12, round(y * 1e12) / 1e12) for x, y in points})
-    if len(pts) <= 2:
-        return pts
-    lower, upper = _half_hull(pts), _half_hull(reversed(pts))
-    return lower[:-1] + upper[:-1]
-
-
-def _pow(a: np.ndarray, y: float) -> np.ndarray:
-    """``x ** y`` of each element with Python's float power (libm ``pow``), as the per-tick
-    float code computes it (numpy's ``** 2`` is a product, ``** 0.5`` a ``sqrt``, either
-    may round the other way)."""
-    return np.array(list(map(pow, a.ravel().tolist(), repeat(y)))).reshape(a.shape)
-
-
-def _half_hulls(px: np.ndarray, py: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """:func:`csgc.control.zmp._half_hull` of each row of the (m, k) points, vectorised over
-    the rows: the same left-turn test, the same pops. Returns the chains padded (m, k) and
-    their lengths (m,)."""
-    m, k = px.shape
-    hx, hy = np.zeros((m, k)), np.zeros((m, k))
-    n = np.zeros(m, dtype=int)
-    all_rows = np.arange(m)
-    for j in range(k):
-        qx, qy = px[:, j], py[:, j]
-        rows = np.flatnonzero(n >= 2)
-        while rows.size:
-            ln = n[rows]
-            ox, oy = hx[rows, ln - 2], hy[rows, ln - 2]
-            ax, ay = hx[rows, ln - 1], hy[rows, ln - 1]
-            bx, by = qx[rows], qy[rows]
-            pop = ~((ax - ox) * (by - oy) - (ay - oy) * (bx - ox) > 0)
-            rows = rows[pop]
-            n[rows] -= 1
-            rows = rows[n[rows] >= 2]
-        hx[all_rows, n], hy[all_rows, n] = qx, qy
-        n += 1
-    return hx, hy, n
-
-
-def _hulls_ccw(px: np.ndarray, py: np.ndarray):
-    """:func:`_hull_ccw` of each row of the (m, k) points, vectorised over the rows.
-
-    Returns the hulls padded to (m, k) (the padding repeats the first vertex), their
-    vertex counts (m,), and which rows are exact (False: repeated points after the
-    rounding, or non-finite points; use :func:`_hull_ccw` for those)."""
-    k = px.shape[1]
-    # round(x * 1e12) / 1e12 of Python: the same half-to-even rounding; + 0.0 gives the
-    # +0.0 of Python's integer zero where numpy's rint keeps -0.0
-    rx, ry = np.rint(px * 1e12) / 1e12 + 0.0, np.rint(py * 1e12) / 1e12 + 0.0
-    order = np.lexsort((ry, rx), axis=1)  # sorted() of (x, y) tuples
-    sx, sy = np.take_along_axis(rx, order, 1), np.take_along_axis(ry, order, 1)
-    ok = (np.all(np.isfinite(sx) & np.isfinite(sy), axis=1)
-          & ~np.any((sx[:, 1:] == sx[:, :-1]) & (sy[:, 1:] == sy[:, :-1]), axis=1))
-    sx, sy = np.where(ok[:, None], sx, 0.0), np.where(ok[:, None], sy, np.arange(k))
-    lx, ly, ln = _half_hulls(sx, sy)
-    ux, uy, un = _half_hulls(sx[:, ::-1], sy[:, ::-1])
-    # lower[:-1] + upper[:-1]
-    n = (ln - 1) + (un - 1)
-    j = np.arange(k)[None, :]  # a hull of k distinct points has at most k vertices
-    from_upper = j >= (ln - 1)[:, None]
-    ju = np.clip(j - (ln - 1)[:, None], 0, k - 1)
-    jl = np.clip(j, 0, k - 1)
-    hx = np.where(from_upper, np.take_along_axis(ux, ju, 1), np.take_along_axis(lx, jl, 1))
-    hy = np.where(from_upper, np.take_along_axis(uy, ju, 1), np.take_along_axis(ly, jl, 1))
-    pad = j >= n[:, None]
-    hx, hy = np.where(pad, hx[:, :1], hx), np.where(pad, hy[:, :1], hy)
-    return hx, hy, n, ok & (n >= 3)
-
-
-def _polygon_margins(px, py, poly_x, poly_y, poly_n):
-    """:func:`csgc.control.zmp.polygon_margin` of each point (m,) in its polygon (rows of
-    (m, k) vertices, the first ``poly_n`` of a row used), vectorised over the rows: the
-    same float expressions, the same order over the edges, ``min``/``max`` as Python's.
-    Returns the margins (m,) and which rows are exact (False: non-finite inputs or a
-    zero-length edge; use ``polygon_margin`` for those)."""
-    m, k = poly_x.shape
-    rows = np.arange(m)
-    ok = (np.isfinite(px) & np.isfinite(py)
-          & np.all(np.isfinite(poly_x) & np.isfinite(poly_y), axis=1))
-    px, py = np.where(ok, px, 0.0), np.where(ok, py, 0.0)
-    poly_x, poly_y = np.where(ok[:, None], poly_x, 0.0), np.where(ok[:, None], poly_y, 0.0)
-    inside = np.full(m, np.inf)
-    outside = np.zeros(m, dtype=bool)
-    edges = []
+    if not (np.isfinite(sole_xmat).all() and np.isfinite(sole_xpos).all()):
+        bad = int(np.flatnonzero(~(np.isfinite(sole_xmat).all(axis=(1, 2))
+                                   & np.isfinite(sole_xpos).all(axis=(1, 2))))[0])
+        raise ValueError(f"NaN or infinite sole pose at evaluated tick {bad}: the simulation diverged")
+    R = site_xmat.reshape(-1, 2, 3, 3)
+    f_world = np.einsum("nsij,nsj->nsi", R, wrench[:, :, :3])
+    t_world = np.einsum("nsij,nsj->nsi", R, wrench[:, :, 3:])
+    px, py, pz = site_xpos[..., 0], site_xpos[..., 1], site_xpos[..., 2]
+    fx, fy, fz = f_world[..., 0], f_world[..., 1], f_world[..., 2]
     with np.errstate(divide="ignore", invalid="ignore"):
-        for i in range(k):
-            valid = i < poly_n
-            nxt = np.where(i + 1 < poly_n, i + 1, 0)
-            ax, ay = poly_x[:, i], poly_y[:, i]
-            bx, by = poly_x[rows, nxt], poly_y[rows, nxt]
-            ex, ey = bx - ax, by - ay
-            sq = ex * ex + ey * ey
-            ok &= ~(valid & (sq == 0))
-            signed = ((px - ax) * ey - (py - ay) * ex) / _pow(sq, 0.5)
-            outside |= valid & (signed > 0)
-            inside = np.where(valid & (-signed < inside), -signed, inside)
-            edges.append((valid, ax, ay, ex, ey, sq))
-        margin = inside
-        out = np.flatnonzero(outside)
-        if out.size:
-            best = np.full(out.size, np.inf)
-            qx, qy = px[out], py[out]
-            for valid, ax, ay, ex, ey, sq in edges:
-                valid, ax, ay, ex, ey, sq = valid[out], ax[out], ay[out], ex[out], ey[out], sq[out]
-                t = ((qx - ax) * ex + (qy - ay) * ey) / sq
-                t = np.where(t > 0.0, t, 0.0)  # max(0.0, t)
-                t = np.where(t < 1.0, t, 1.0)  # min(1.0, t)
-                dx, dy = qx - (ax + t * ex), qy - (ay + t * ey)
-                dist = _pow(dx * dx + dy * dy, 0.5)
-                best = np.where(valid & (dist < best), dist, best)
-            margin = margin.copy()
-            margin[out] = -best
-    return margin, ok
+        fz_tot = fz.sum(axis=1)
+        mx = (py * fz - pz * fy + t_world[..., 0]).sum(axis=1)
+        my = (pz * fx - px * fz + t_world[..., 1]).sum(axis=1)
+        zmp = np.stack([-my / fz_tot, mx / fz_tot], axis=1)
+    has_zmp = fz_tot >= _MIN_ZMP_FORCE_N
+    zmp[~has_zmp] = np.nan
+    contact = wrench[:, :, 2] > threshold[:, None]  # (n, 2)
+    # the sole corners in the world (n, 2 soles, 4 corners, xy), all 8 with a mask
+    local = np.asarray(corners, dtype=float)  # (4, 2)
+    Rs = sole_xmat.reshape(-1, 2, 3, 3)[:, :, :2, :2]
+    world = np.einsum("nsij,cj->nsci", Rs, local) + sole_xpos[:, :, None, :2]
+    active = np.repeat(contact, local.shape[0], axis=1)
+    margin = np.full(len(zmp), np.nan)
+    rows = np.flatnonzero(has_zmp & contact.any(axis=1) & np.isfinite(zmp).all(axis=1))
+    margin[rows] = support_margins(zmp[rows], world[rows].reshape(len(rows), -1, 2), active[rows])
+    return zmp, margin.tolist()
 
-
-def _poses(xmat: np.ndarray, xpos: np.ndarray) -> np.ndarray:
-    """(n, 4, 4) homogeneous poses from MuJoCo's (n, 9) rotations and (n, 3) positions."""
-    T = np.zeros((xmat.shape[0], 4, 4))
-    T[:, :3, :3] = xmat.reshape(-1, 3, 3)
-    T[:, :3, 3] = xpos
-    T[:, 3, 3] = 1.0
-    return T
 
 
 def build_payload_world(desc, mass_kg: float, size_x_m: float = 0.2, size_z_m: float = 0.2):

@@ -74,3 +74,39 @@ def test_polygon_margin_and_hull():
     T2 = np.eye(4); T2[1, 3] = -0.2
     hull2 = convex_hull_ccw(np.vstack([sq, foot_corners_world(T2, 0.2, 0.1)]))
     assert support_polygon_margin([0, -0.1], hull2) == pytest.approx(0.1)
+
+
+def test_support_margins_match_the_hull_margin_without_building_hulls():
+    from csgc.control.zmp import convex_hull_ccw, support_margins, support_polygon_margin
+
+    rng = np.random.default_rng(0)
+    n = 400
+    # two 0.24 x 0.14 soles, side by side or apart, turned; a corner set of 8 per row
+    local = np.array([(0.12, 0.07), (-0.12, 0.07), (-0.12, -0.07), (0.12, -0.07)])
+    corners = []
+    for _ in range(n):
+        soles = []
+        for y0 in (0.1, -0.1 + rng.normal(0, 0.05)):
+            c, s = np.cos(rng.normal(0, 0.3)), np.sin(rng.normal(0, 0.3))
+            soles.append(local @ np.array([[c, s], [-s, c]]) + (rng.normal(0, 0.1), y0))
+        corners.append(np.concatenate(soles))
+    corners = np.array(corners)
+    active = np.ones((n, 8), dtype=bool)
+    active[: n // 3, 4:] = False  # single support: the first sole alone
+    points = rng.normal(0, 0.2, (n, 2))
+    got = support_margins(points, corners, active, chunk=64)
+    ref = [support_polygon_margin(p, convex_hull_ccw(c[a])) for p, c, a in zip(points, corners, active)]
+    assert np.allclose(got, ref, atol=1e-12)
+    assert (np.array(ref) > 0).sum() > 50 and (np.array(ref) < 0).sum() > 50
+
+
+def test_support_margins_of_a_square_with_collinear_and_missing_corners():
+    from csgc.control.zmp import support_margins
+
+    square = np.array([(0, 0), (1, 0), (1, 1), (0, 1), (0.5, 0), (0.5, 0), (2, 2), (3, 3)], float)
+    active = np.array([True] * 6 + [False] * 2)  # a mid-edge corner, twice; two ignored
+    points = np.array([(0.5, 0.5), (0.5, 0.1), (1.5, 0.5), (2.0, 2.0), (0.0, 0.0)])
+    got = support_margins(points, np.repeat(square[None], 5, 0), np.repeat(active[None], 5, 0))
+    assert np.allclose(got, [0.5, 0.1, -0.5, -np.sqrt(2), 0.0])
+    line = np.array([(0, 0), (1, 0), (2, 0), (3, 0)], float)  # collinear: no polygon
+    assert np.isnan(support_margins(np.zeros((1, 2)), line[None], np.ones((1, 4), bool)))[0]

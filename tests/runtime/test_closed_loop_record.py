@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from csgc.control.inputs import ControllerInputs, WalkCommand
-from csgc.control.zmp import polygon_margin
+from csgc.control.zmp import convex_hull_ccw, support_polygon_margin
 from csgc.robots import load_robot
-from csgc.runtime.closed_loop import _MIN_ZMP_FORCE_N, FOOT_KEYS, ClosedLoop, _hull_ccw
+from csgc.runtime.closed_loop import _MIN_ZMP_FORCE_N, FOOT_KEYS, ClosedLoop
 
 pytestmark = pytest.mark.physics
 
@@ -49,8 +49,8 @@ def _reference_zmp(loop: ClosedLoop, frame):
             d.xmat[loop._foot_bodies[in_contact]].tolist(), d.xpos[loop._foot_bodies[in_contact]].tolist()):
         corners.append([(r00 * cx + r01 * cy + px, r10 * cx + r11 * cy + py)
                         for cx, cy in loop._sole_corners])
-    poly = corners[0] if len(corners) == 1 else _hull_ccw(corners[0] + corners[1])
-    return zmp, polygon_margin(zx, zy, poly)
+    poly = corners[0] if len(corners) == 1 else convex_hull_ccw(np.array(corners[0] + corners[1]))
+    return zmp, support_polygon_margin(zmp, poly)
 
 
 class _ReferenceLoop(ClosedLoop):
@@ -80,10 +80,17 @@ class _ReferenceLoop(ClosedLoop):
             r["trunk_xyz"].append(d.xpos[self._trunk_body].copy())
 
 
-def _same(a, b) -> bool:
+def _same(a, b, tol: float = 0.0) -> bool:
     a, b = np.asarray(a), np.asarray(b)
-    return (a.shape == b.shape and a.dtype == b.dtype and np.array_equal(a, b, equal_nan=True)
-            and np.array_equal(np.signbit(a), np.signbit(b)))
+    if a.shape != b.shape or a.dtype != b.dtype:
+        return False
+    if tol == 0.0:
+        return np.array_equal(a, b, equal_nan=True)
+    return np.allclose(a, b, rtol=0.0, atol=tol, equal_nan=True)
+
+
+# the margin and the yaw are computed vectorised at the end (another summation order)
+_TOLERANCE = {"zmp": 1e-12, "zmp_margin": 1e-12, "base_yaw": 1e-12}
 
 
 def _assert_record_matches(loop: _ReferenceLoop) -> None:
@@ -92,7 +99,7 @@ def _assert_record_matches(loop: _ReferenceLoop) -> None:
     for key, ref in loop.ref.items():
         got = getattr(rec, key)
         assert len(got) == len(ref), key
-        assert _same(got, ref), key
+        assert _same(got, ref, _TOLERANCE.get(key, 0.0)), key
         if key != "base_yaw" and key != "zmp_margin":
             assert all(type(x) is np.ndarray and x.dtype == float for x in got), key
         else:
@@ -143,15 +150,6 @@ def test_a_controller_failure_keeps_the_record_of_the_ticks_before(desc):
     _assert_record_matches(loop)
 
 
-def _scalar_margin(zx, zy, xs, ys, both):
-    """The per-tick margin as before: one sole's 4 corners, or the hull of 8 corners."""
-    try:
-        poly = _hull_ccw(list(zip(xs, ys))) if both else list(zip(xs[:4], ys[:4]))
-        return polygon_margin(zx, zy, poly)
-    except (ValueError, ZeroDivisionError, OverflowError) as exc:
-        return type(exc)
-
-
 def _hard_cases(n: int, seed: int = 3):
     """Inputs of _zmp_and_margin: soles side by side with aligned edges (collinear hull
     points), touching or apart, turned or not, the same sole twice (repeated corners);
@@ -185,7 +183,7 @@ def _hard_cases(n: int, seed: int = 3):
     return wrench, site_xmat, site_xpos, sole_xmat, sole_xpos, np.full(n, 10.0), corners
 
 
-def test_vectorised_hull_and_margin_equal_the_float_ones_on_hard_cases():
+def test_vectorised_margin_equals_the_hull_margin_on_hard_cases():
     from csgc.runtime.closed_loop import _zmp_and_margin
 
     n = 3000
@@ -196,18 +194,18 @@ def test_vectorised_hull_and_margin_equal_the_float_ones_on_hard_cases():
     seen = {"inside": 0, "outside": 0, "double": 0, "single": 0, "none": 0}
     for i in range(n):
         contact = [bool(wrench[i, j, 2] > threshold[i]) for j in range(2)]
-        if wrench[i, 0, 2] + wrench[i, 1, 2] < _MIN_ZMP_FORCE_N or not any(contact):
+        if (wrench[i, 0, 2] + wrench[i, 1, 2] < _MIN_ZMP_FORCE_N or not any(contact)
+                or not np.isfinite(zmp[i]).all()):
             assert math.isnan(margin[i])
             seen["none"] += 1
             continue
-        xs, ys = [], []
+        pts = []
         for j in (0, 1) if all(contact) else (contact.index(True),):
             (r00, r01, _, r10, r11), (px, py, _) = sole_xmat[i, j, :5].tolist(), sole_xpos[i, j].tolist()
-            xs += [r00 * cx + r01 * cy + px for cx, cy in corners]
-            ys += [r10 * cx + r11 * cy + py for cx, cy in corners]
-        poly = _hull_ccw(list(zip(xs, ys))) if all(contact) else list(zip(xs, ys))
-        ref = polygon_margin(float(zmp[i, 0]), float(zmp[i, 1]), poly)
-        assert _same(margin[i], ref), (i, margin[i], ref)
+            pts += [(r00 * cx + r01 * cy + px, r10 * cx + r11 * cy + py) for cx, cy in corners]
+        poly = convex_hull_ccw(np.array(pts))
+        ref = support_polygon_margin(zmp[i], poly)
+        assert abs(margin[i] - ref) < 1e-9, (i, margin[i], ref)
         seen["double" if all(contact) else "single"] += 1
         seen["inside" if ref >= 0 else "outside"] += 1
     assert min(seen.values()) > 100, seen
@@ -219,5 +217,5 @@ def test_non_finite_soles_raise_as_the_per_tick_evaluation_did():
     wrench, site_xmat, site_xpos, sole_xmat, sole_xpos, threshold, corners = _hard_cases(50)
     wrench[:, :, 2] = 200.0  # both soles in contact
     sole_xpos[30, 1, 0] = np.nan
-    with pytest.raises(ValueError, match="NaN"):  # round(nan) in the hull, as before
+    with pytest.raises(ValueError, match="NaN"):  # a diverged simulation is not evaluated
         _zmp_and_margin(wrench, site_xmat, site_xpos, sole_xmat, sole_xpos, threshold, corners)
