@@ -18,6 +18,7 @@ Pure numpy (plus the controller's footstep dataclass); no simulator, no truth.
 from __future__ import annotations
 
 import math
+from bisect import bisect_right
 from dataclasses import dataclass
 
 import numpy as np
@@ -163,7 +164,7 @@ class ObjectPath:
             return self.poses[0].copy()
         if t >= ts[-1]:
             return self.poses[-1].copy()
-        i = int(np.searchsorted(ts, t, side="right")) - 1
+        i = bisect_right(ts, t) - 1  # (np.searchsorted would copy the list)
         u = (t - ts[i]) / (ts[i + 1] - ts[i])
         return (1 - u) * self.poses[i] + u * self.poses[i + 1]
 
@@ -172,7 +173,7 @@ class ObjectPath:
         ts = self.t
         if t <= ts[0] or t >= ts[-1]:
             return 0.0
-        i = int(np.searchsorted(ts, t, side="right")) - 1
+        i = bisect_right(ts, t) - 1  # (np.searchsorted would copy the list)
         return float(self.speed_scale[i])
 
     def direction_at(self, t: float, dt: float = 0.05) -> np.ndarray:
