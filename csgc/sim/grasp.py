@@ -112,6 +112,10 @@ class _HandState:
     held: str | None = None
     missing_steps: int = 0
 
+    def __post_init__(self) -> None:
+        span = self.closed_ctrl - self.open_ctrl
+        self.span_or_one = np.where(span == 0, 1.0, span)  # per finger: travel, 1 if none
+
 
 @dataclass
 class GraspEvent:
@@ -185,15 +189,16 @@ class GraspSupervisor:
         """
         st = self._hands[hand]
         if np.ndim(target) == 0:
-            closure = float(np.clip(target, 0.0, 1.0))
+            closure = min(max(float(target), 0.0), 1.0)
             ctrl = st.open_ctrl + closure * (st.closed_ctrl - st.open_ctrl)
         else:
             ctrl = np.asarray(target, dtype=float)
             if ctrl.shape != st.open_ctrl.shape:
                 raise ValueError(f"hand {hand!r} has {st.open_ctrl.size} fingers, "
                                  f"got {ctrl.size} targets")
-            span = st.closed_ctrl - st.open_ctrl
-            closure = float(np.mean((ctrl - st.open_ctrl) / np.where(span == 0, 1, span)))
+            # the mean closure of the fingers (a finger without travel counts as its ratio to 1)
+            ratios = ((ctrl - st.open_ctrl) / st.span_or_one).tolist()
+            closure = sum(ratios) / len(ratios)
         if st.override is not None:
             if closure >= CLOSING_THRESHOLD:
                 st.override_saw_close = True
@@ -257,7 +262,7 @@ class GraspSupervisor:
         result = {}
         for key, by_finger in pushes.items():
             rot = data.xmat[self._hands[key[0]].frame_id].reshape(3, 3)  # world <- grasp
-            dirs = [rot.T @ np.mean(v, axis=0) for v in by_finger.values()]
+            dirs = [rot.T @ (sum(v) / len(v)) for v in by_finger.values()]  # mean push per finger
             dirs = [d / max(np.linalg.norm(d), 1e-12) for d in dirs]
             holding = [d for d in dirs if d[0] <= MAX_OUTWARD_PUSH]
             enclosing = (any(d[2] >= MIN_CLOSING_ALIGNMENT for d in holding)
