@@ -148,6 +148,7 @@ class ContactForceController:
             {LEFT: fr.left_foot, RIGHT: fr.right_foot},
             extra_frames=(*self.sensor_frames.values(), fr.left_hand, fr.right_hand))
         self._kp = np.array([desc.gains_for(j).kp for j in desc.joint_names])
+        self._R_trunk_imu_rows = self.est.R_imu_trunk.T.tolist()  # IMU frame -> trunk frame
         self.admittance = {h: HandAdmittance(self.dt, self.cfg.hand_gains) for h in HANDS}
         self._open_fingers = {h: np.asarray(desc.hands[h].open, dtype=float) for h in HANDS}
         self.modifier = FootstepModifier()
@@ -613,8 +614,14 @@ class ContactForceController:
         offset = self.stabilizer.update(com_ref, self.preview.com_vel, zmp_now, est.com[:2], zmp_meas)
         com_cmd = com_ref + offset
         # ---- sole tilts: gyro damping of the rocking mode + ankle damping control
-        R_world_imu = est.T_world_trunk[:3, :3] @ self.est.R_imu_trunk.T
-        tilt_x, tilt_y = self.tilt_damper.update_xy(R_world_imu @ np.asarray(frame.imu_gyro, dtype=float))
+        # the gyro (IMU frame) in the world: R_world_trunk @ R_imu_trunk^T @ omega, on floats
+        gx, gy, gz = np.asarray(frame.imu_gyro, dtype=float).tolist()
+        (a00, a01, a02), (a10, a11, a12), (a20, a21, a22) = self._R_trunk_imu_rows
+        ox, oy, oz = (a00 * gx + a01 * gy + a02 * gz, a10 * gx + a11 * gy + a12 * gz,
+                      a20 * gx + a21 * gy + a22 * gz)  # in the trunk frame
+        (t00, t01, t02, _), (t10, t11, t12, _) = est.T_world_trunk[:2].tolist()
+        tilt_x, tilt_y = self.tilt_damper.update_xy((t00 * ox + t01 * oy + t02 * oz,
+                                                     t10 * ox + t11 * oy + t12 * oz))
         fz_tot = max(fz[LEFT], 0.0) + max(fz[RIGHT], 0.0)
         feet_T = dict(feet_T)
         # (per sole, on Python floats: two components each)

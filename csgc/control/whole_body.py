@@ -149,11 +149,12 @@ class WholeBodySolver:
         equilibrium, so double support is the weighted sum. The payload in the model is
         included.
         """
-        tau = np.zeros(len(self.joint_names))
+        tau = None  # over all dofs; indexed once
         for frame, w in support_weights.items():
             if w > 0:
-                tau += w * self.robot.static_gravity_compensation_torques(frame)[self._v_idx]
-        return tau
+                t = w * self.robot.static_gravity_compensation_torques(frame)
+                tau = t if tau is None else tau + t
+        return np.zeros(len(self.joint_names)) if tau is None else tau[self._v_idx]
 
     def external_force_torques(self, forces_world: dict[str, np.ndarray]) -> np.ndarray:
         """Joint torques (N m, servo order) the servos need against forces on frames.
