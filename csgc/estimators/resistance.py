@@ -52,19 +52,33 @@ from .registry import register
 
 
 class _LinearFit2:
-    """Running least squares of y = b0 a0 + b1 x with a ridge on b1, and standard errors."""
+    """Running least squares of y = b0 a0 + b1 x with a ridge on b1, and standard errors.
+
+    The normal equations are 2 x 2: kept and solved on Python floats (closed form), as
+    this runs every control tick."""
 
     def __init__(self, ridge: float) -> None:
         self.ridge = float(ridge)
-        self.AtA = np.zeros((2, 2))
-        self.Atb = np.zeros(2)
+        self._s00 = self._s01 = self._s11 = 0.0  # A^T A (symmetric)
+        self._b0 = self._b1 = 0.0  # A^T y
         self.btb = 0.0
         self.n = 0
 
+    @property
+    def AtA(self) -> np.ndarray:
+        return np.array([[self._s00, self._s01], [self._s01, self._s11]])
+
+    @property
+    def Atb(self) -> np.ndarray:
+        return np.array([self._b0, self._b1])
+
     def add(self, x: float, y: float, a0: float = 1.0) -> None:
-        a = np.array([a0, x])
-        self.AtA += np.outer(a, a)
-        self.Atb += a * y
+        x, y, a0 = float(x), float(y), float(a0)
+        self._s00 += a0 * a0
+        self._s01 += a0 * x
+        self._s11 += x * x
+        self._b0 += a0 * y
+        self._b1 += x * y
         self.btb += y * y
         self.n += 1
 
@@ -72,14 +86,22 @@ class _LinearFit2:
         """(coefficients (2,), standard errors (2,)); NaN if no data."""
         if self.n == 0:
             return np.full(2, math.nan), np.full(2, math.inf)
-        M = self.AtA + np.diag([0.0, self.ridge * self.n])
-        beta = np.linalg.solve(M, self.Atb)
-        rss = self.btb - 2.0 * beta @ self.Atb + beta @ self.AtA @ beta
+        s00, s01, s11, b0, b1 = self._s00, self._s01, self._s11, self._b0, self._b1
+        m11 = s11 + self.ridge * self.n
+        det = s00 * m11 - s01 * s01
+        if det == 0.0 or not math.isfinite(det):
+            raise np.linalg.LinAlgError("singular normal equations")
+        beta0 = (m11 * b0 - s01 * b1) / det
+        beta1 = (s00 * b1 - s01 * b0) / det
+        beta = np.array([beta0, beta1])
         if self.n <= 2:
             return beta, np.full(2, math.inf)
+        rss = (self.btb - 2.0 * (beta0 * b0 + beta1 * b1)
+               + beta0 * (s00 * beta0 + s01 * beta1) + beta1 * (s01 * beta0 + s11 * beta1))
         sigma2 = max(rss, 0.0) / (self.n - 2)
-        cov = sigma2 * np.linalg.inv(M)
-        return beta, np.sqrt(np.maximum(np.diag(cov), 0.0))
+        # the diagonal of sigma2 * inv(M)
+        return beta, np.array([math.sqrt(max(sigma2 * m11 / det, 0.0)),
+                               math.sqrt(max(sigma2 * s00 / det, 0.0))])
 
 
 @register("resistance")
