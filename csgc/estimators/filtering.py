@@ -55,7 +55,13 @@ def polyfit_derivatives(
     scale = max(float(np.ptp(t)), 1e-9)
     s = (t - t_eval) / scale
     V = np.vander(s, degree + 1, increasing=True)  # columns 1, s, s^2, ...
-    coef, *_ = np.linalg.lstsq(V, x, rcond=None)
+    # the normal equations: with the times centred and scaled (|s| <= 1) the Gram matrix
+    # of a low degree is well conditioned, and a (degree+1)^2 solve is several times
+    # cheaper than the SVD of lstsq (this runs every control tick)
+    try:
+        coef = np.linalg.solve(V.T @ V, V.T @ x)
+    except np.linalg.LinAlgError:  # too few distinct times: the minimum-norm fit
+        coef, *_ = np.linalg.lstsq(V, x, rcond=None)
     value = coef[0]
     d1 = coef[1] / scale if degree >= 1 else np.zeros_like(coef[0])
     d2 = 2.0 * coef[2] / scale**2 if degree >= 2 else np.zeros_like(coef[0])
