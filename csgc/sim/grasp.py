@@ -240,7 +240,8 @@ class GraspSupervisor:
         ncon = data.ncon
         if ncon == 0:
             return {}
-        geoms = data.contact.geom[:ncon]
+        contact = data.contact  # (each access of data.contact builds a new view)
+        geoms = contact.geom[:ncon]
         finger1 = self._finger_of_geom[geoms[:, 0]]
         finger2 = self._finger_of_geom[geoms[:, 1]]
         handle1 = self._handle_of_geom[geoms[:, 0]]
@@ -257,7 +258,7 @@ class GraspSupervisor:
                 continue
             # The contact frame's first row points from geom1 to geom2: orient it as the
             # direction in which the finger pushes the handle.
-            direction = sign * np.asarray(data.contact.frame[i, :3])
+            direction = sign * contact.frame[i, :3]
             pushes.setdefault((finger[0], obj), {}).setdefault(finger[1], []).append(direction)
         result = {}
         for key, by_finger in pushes.items():
