@@ -17,8 +17,10 @@ checked equal to the loop's.
 
 A second run of the same walk times the parts of one loop period outside the controller
 (median wall and CPU time, and mean CPU time, per period): the physics substeps
-(``mj_step``), the sensor reading (``read_sensors``) and the truth-based evaluation
-(``ClosedLoop._evaluate_zmp``); with the tick's mean CPU time they explain the loop's CPU
+(``mj_step``), the sensor reading (``read_sensors``) and the truth-based evaluation's
+per-tick capture (``ClosedLoop._evaluate_zmp``: it keeps the raw reads; the ZMP and margin
+are computed once at the end of the run, vectorised, and that share lands in ``rest``);
+with the tick's mean CPU time they explain the loop's CPU
 time per period (``rest_cpu_mean_ms``: the remainder: servo targets, recording...). That run is instrumented
 (two clock reads per part), so its loop real-time factor is not reported.
 """
