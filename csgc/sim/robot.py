@@ -39,12 +39,20 @@ DEFAULT_TIMESTEP_S = 0.002
 ROBOT_CONTYPE = 2  # bit 1: robot geoms
 ROBOT_CONAFFINITY = 1  # collide with bit 0 (the world's default contype)
 FINGER_SOLREF_TIMECONST = 0.004  # s; MuJoCo clamps it to >= 2 x timestep
+CONTACT_IMPRATIO = 10.0  # frictional to normal constraint impedance (set_physics_options)
 
 
 def set_physics_options(spec: mujoco.MjSpec, timestep: float = DEFAULT_TIMESTEP_S) -> None:
-    """Integrator ``implicitfast`` (stable with stiff servos) and the physics step (s)."""
+    """The physics of every csgc world (task worlds and the robot-only benches alike):
+    integrator ``implicitfast`` (stable with stiff servos), the physics step (s), and
+    elliptic friction cones with impedance ratio ``CONTACT_IMPRATIO``, which make static
+    friction nearly rigid: a shelf pushed at 0.8 mu m g creeps < 1 mm/s (pyramidal cones,
+    impratio 1: 3.5 mm/s), and a sole loaded under a 20 N push per hand no longer creeps
+    (the 1 m bench walk's odometry error 2.2 -> 0.1 cm)."""
     spec.option.timestep = timestep
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    spec.option.impratio = CONTACT_IMPRATIO
     spec.compiler.fusestatic = False  # keep fixed-joint frames (feet, hands, sensors) as bodies
 
 

@@ -35,7 +35,6 @@ from csgc.sim.objects.registry import object_kind
 from csgc.sim.objects.room import Room, build_room
 
 DEFAULT_PHYSICS_DT_S = 0.002
-CONTACT_IMPRATIO = 10.0
 
 
 @dataclass
@@ -201,12 +200,9 @@ def build_world(
 
     spec = mujoco.MjSpec()
     spec.modelname = "csgc_world"
-    spec.option.timestep = physics_dt
-    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
-    # Elliptic friction cones with a high impedance ratio make static friction nearly
-    # rigid: a shelf pushed below mu m g creeps < 1 mm/s (pyramidal, impratio 1: 3.5 mm/s).
-    spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
-    spec.option.impratio = CONTACT_IMPRATIO
+    from csgc.sim.robot import set_physics_options
+
+    set_physics_options(spec, physics_dt)  # (add_robot sets the same again)
     spec.compiler.fusestatic = False
     spec.compiler.degree = False  # every angle given to this spec is in radians
 
