@@ -140,11 +140,6 @@ class ZmpPreviewController:
     def com_acc(self) -> np.ndarray:
         return np.array((self._state[0][2], self._state[1][2]))
 
-    def com_and_vel_xy(self) -> tuple[float, float, float, float]:
-        """(x, y, vx, vy) of the COM state as Python floats (m, m/s)."""
-        (x, vx, _), (y, vy, _) = self._state
-        return x, y, vx, vy
-
     def transform(self, R_xy: np.ndarray, pivot_xy: np.ndarray) -> None:
         """Turn the COM state by the 2x2 rotation ``R_xy`` about ``pivot_xy`` (world)."""
         X = self._x

@@ -432,11 +432,13 @@ class ContactForceController:
 
     # ------------------------------------------------------------------ tick
     def _hand_nominal(self, h: str, T_walk: np.ndarray) -> np.ndarray:
+        """Hand ``h``'s target before the admittance (4x4, a new array): its input target,
+        in the world or on ``T_walk``, else its default pose on ``T_walk``."""
         targets = self.inputs.hand_targets or {}
         ht: HandTarget | None = targets.get(h)
         if ht is None:
             return T_walk @ self.default_hands[h]
-        return ht.T if ht.frame == "world" else T_walk @ ht.T
+        return np.array(ht.T, dtype=float) if ht.frame == "world" else T_walk @ ht.T
 
     def _hand_frame(self, feet_T, com_ref_xy, T_walk=None) -> np.ndarray:
         """The frame the "walk" hand targets ride on: heading of the feet, origin moving
@@ -462,11 +464,8 @@ class ContactForceController:
             T_walk = walk_frame(feet_T[LEFT], feet_T[RIGHT])
         T_hands = self._hand_frame(feet_T, com_xy if com_ref_xy is None else com_ref_xy, T_walk)
         hands = {}
-        targets = self.inputs.hand_targets or {}
         for h in HANDS:
-            T = self._hand_nominal(h, T_hands)
-            if h in targets and targets[h].frame == "world":
-                T = T.copy()  # the input's own array (the walk-frame ones are products, new)
+            T = self._hand_nominal(h, T_hands)  # (a new array)
             T[:3, 3] += disp[h]
             hands[h] = T
         return WholeBodyTargets(
