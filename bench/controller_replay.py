@@ -70,7 +70,7 @@ def check(path: str, repeats: int) -> float:
 
     desc = load_robot("hrp2box")
     with open(path, "rb") as f:
-        walks = pickle.load(f)  # noqa: S301 (a file this script recorded on this machine)
+        walks = pickle.load(f)
     worst = 0.0
     for walk, (frame0, args, kwargs), log in walks:
         runs, diff = [], 0.0
