@@ -162,6 +162,8 @@ class Grasp(ManipulationStrategy):
             return "contact"
         ctx.memory["release_reason"] = "grasp-failed"
         ctx.memory["grasp_failures"] = ctx.memory.get("grasp_failures", 0) + 1
+        if getattr(self.kind, "relocalise_on_failed_grasp", False):
+            relocalise_from_closed_hands(ctx, self.kind, self.hands, labels)
         return "grasp-failed"
 
     def _servo(self, ctx) -> bool:
@@ -285,6 +287,50 @@ class Grasp(ManipulationStrategy):
         self.depth_searched = True
         # straight back along the approach, the bar between the open jaws: approach speed
         self._approach_corrected(ctx, belief, speed_mps=0.08)
+
+
+def relocalise_from_closed_hands(ctx, kind, hands: tuple[str, ...],
+                                 labels: dict[str, str]) -> bool:
+    """After a failed grasp: move the belief of the object (position only, heading kept)
+    so that its bars sit where the hands that did close on a bar (``success``) hold
+    them: the bar's centre from the hand's measured pose and its two jaw encoders
+    (:func:`csgc.strategies.kinds.shelf.handle_in_hand`), against the kind's
+    ``bar_frames`` at the belief. The mean over those hands; nothing when none closed
+    on its bar or their jaw angles fit no two-jaw contact (a jaw blocked on a panel's
+    edge). The re-grasp that follows then goes to the corrected grasps. Returns whether
+    the belief moved."""
+    from csgc.strategies import motion
+    from csgc.strategies.kinds.shelf import handle_in_hand
+
+    belief = ctx.beliefs[ctx.object_name]
+    believed = kind.bar_frames(ctx.object, belief, hands)
+    radius = 0.5 * float(ctx.robot.handle_diameter_m)
+    shifts, in_hand = [], {}
+    for h in hands:
+        if labels.get(h) != "success":
+            continue
+        q = np.asarray(ctx.frame.hand_q[h], dtype=float)
+        fit = handle_in_hand(ctx.robot.hand_geometry, radius, float(q[0]), float(q[1]))
+        if fit is None:
+            continue
+        T = motion.measured_hand(ctx, h)
+        bar = T[:3, 3] + T[:3, :3] @ np.array([fit[0], 0.0, fit[1]])
+        shifts.append(bar[:2] - believed[h][:2, 3])
+        in_hand[h] = [round(100 * float(v), 2) for v in fit]
+    if not shifts:
+        return False
+    shift = np.mean(shifts, axis=0)
+    before = belief.as_list()
+    belief.x += float(shift[0])
+    belief.y += float(shift[1])
+    # measured in the present odometry frame: the heading drift from here on is what a
+    # later re-location corrects
+    belief.heading_drift_rad = motion.heading_drift(ctx)
+    ctx.emit(ctx.t, "belief_relocalised", task=ctx.task.name, by="failed-grasp-bars",
+             hands=sorted(in_hand), bar_in_hand_cm=in_hand,
+             shift_m=[round(float(v), 4) for v in shift], before=before,
+             belief=belief.as_list())
+    return True
 
 
 def depth_touch_m(robot) -> float:

@@ -70,6 +70,17 @@ class Reach(ManipulationStrategy):
         self.kind = behaviour_for(ctx.object["kind"])
         self.motion = motion.HandMotion()
         belief = ctx.beliefs[ctx.object_name]
+        if self.kind.relocalise_heading:
+            # the heading drift acquired so far turned the odometry about where the robot
+            # stands now, not about where it will stand after the walk: walked with it,
+            # the robot's true path bends off the planned one (drift x distance walked).
+            # Corrected here, before the walk is planned; the settle after the walk only
+            # corrects what the walk itself adds. Truth probe, paper task 3 (3.4 m walk,
+            # 0.55 deg of drift at its start): the shelf was believed 4.9 cm off across
+            # on arrival when corrected only there, 2.4 cm corrected here as well.
+            change = motion.relocalise_by_heading(ctx, belief)
+            ctx.emit(ctx.t, "belief_relocalised", task=ctx.task.name, by="heading-before-walk",
+                     heading_change_deg=math.degrees(change), belief=belief.as_list())
         stance = self.kind.stance(ctx.object, belief, self.hands)
         motion.set_fingers(ctx, motion.HANDS, closed=False)
         motion.release_hand_targets(ctx, motion.HANDS)

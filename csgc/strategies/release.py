@@ -28,11 +28,22 @@ RETREAT_M = 0.10
 RAISED_M = 0.15
 """A hand this much above its standing pose (m) withdraws horizontally before lowering."""
 WITHDRAW_FRACTION = 0.75
-"""Fraction of the horizontal way to the standing pose done at the raised height."""
+"""Fraction of the horizontal way to the standing pose done at the raised height (the
+lowering without a step back)."""
 STEP_BACK_RAISE_M = 0.12
-"""Before stepping back, the opened hands rise this much (m) as they draw back toward
-their standing poses (``WITHDRAW_FRACTION`` of the way): at a basket's handles the
-finger links are 5 cm below the bars."""
+"""Before stepping back, the opened hands rise this much (m), straight up (at a basket's
+handles the finger links are 5 cm below the bars). They used to draw back 75% of the way
+toward their standing poses at that height too, keeping the grasp orientation: close to
+the body at 1.14 m, palms facing each other, both shoulder rolls (1.79 of 1.8 rad), both
+wrist rolls (1.3 of 1.3) and the chest pitch (-0.2 of -0.2) sat on their limits for the
+7 s of the step back and the lowering, until the whole-body solve escaped them with a
+flip of the arms at the 5 rad/s velocity cap (truth probe, paper task 2, t = 177.7 s): the
+feet spun 5.7 deg on the floor (the trunk rose 2.9 cm, a sole unloaded in turn), which
+the odometry (heading from the plan) never saw, and the shelf of task 3, 3.4 m away, was
+then believed 31 cm off (4.6 cm after the reach's IMU heading correction). Drawn back
+by the step back instead (:func:`way_down_step_back`), the arms stay as at the grasp:
+the robot's true heading then moved 0.2 deg and its feet 0.1 cm from the odometry
+over the whole retreat (same probe)."""
 STEP_BACK_INCREMENT_M = 0.05
 MAX_STEP_BACK_M = 0.4
 """The retreat steps back in increments of this, at most this far (m)."""
@@ -221,6 +232,31 @@ def step_back_distance(ctx, standing: dict[str, np.ndarray],
     return MAX_STEP_BACK_M
 
 
+def way_down_step_back(ctx, raised: dict[str, np.ndarray],
+                       standing: dict[str, np.ndarray], samples: int = 21) -> float:
+    """How far (m) the robot must step back along its heading so that the straight way
+    of each hand from its ``raised`` pose down to its ``standing`` pose (4x4, world; both
+    move back with the feet) passes over no known object below its top (footprint and top
+    from the task file's model, pose from the robot's belief); ``MAX_STEP_BACK_M`` at
+    most. The hands are drawn back by the step back itself, not by the arms."""
+    from csgc.strategies import motion
+
+    _, _, yaw = motion.mid_feet_pose(ctx)
+    back = -np.array([math.cos(yaw), math.sin(yaw)])
+    objects = getattr(ctx, "objects", None) or {}
+    beliefs = getattr(ctx, "beliefs", None) or {}
+    ways = [(np.asarray(raised[h])[:3, 3], np.asarray(standing[h])[:3, 3]) for h in raised]
+    s = np.linspace(0.0, 1.0, samples)
+    d = 0.0
+    while d <= MAX_STEP_BACK_M + 1e-9:
+        if not any(_lands_on(model, beliefs.get(name), a[:2] + u * (b[:2] - a[:2]) + d * back,
+                             a[2] + u * (b[2] - a[2]), a[2])
+                   for name, model in objects.items() for a, b in ways for u in s):
+            return d
+        d += STEP_BACK_INCREMENT_M
+    return MAX_STEP_BACK_M
+
+
 def _withdraws_raised_hands(ctx) -> bool:
     """Whether raised hands draw back at their height first (the object kind's
     ``retreat_withdraws_raised_hands``, default True).
@@ -272,21 +308,23 @@ class Retreat(ManipulationStrategy):
         now = {h: motion.reference_hand(ctx, h) for h in self.hands}
         self.back_m = step_back_distance(ctx, self.standing, now)
         if self.back_m > 0.0:
-            # first up and back toward the standing poses, clear of the object (all the
-            # way back at that height, the whole-body solve failed: COM error 3 cm)
+            # first straight up, clear of the object's top, keeping the grasp orientation
+            # (see STEP_BACK_RAISE_M: drawn back toward the body at that height as well, the
+            # arms sat on their joint limits); the step back then takes them back far
+            # enough for the straight way down to the standing poses to clear the object
             raised = {}
             for h in self.hands:
                 T = now[h].copy()
                 T[2, 3] += STEP_BACK_RAISE_M
-                T[:2, 3] += WITHDRAW_FRACTION * (self.standing[h][:2, 3] - T[:2, 3])
                 raised[h] = T
+            self.back_m = max(self.back_m, way_down_step_back(ctx, raised, self.standing))
             self.motion.move(ctx, raised)
             self.stage = "raise"
             return
         self._lower(ctx)
 
     def _step_back(self, ctx) -> None:
-        """The hands ride on the walking frame where they are (raised, drawn back) while
+        """The hands ride on the walking frame where they are (raised) while
         the feet step back ``back_m``; the standing poses are taken again on the new feet.
         That frame sways with the COM (7-10 cm sideways, measured): raised only 8 cm, an
         opened hand swept a basket's bar end. Held still in the world instead, the arms

@@ -79,3 +79,25 @@ def test_a_failed_grasp_draws_back_closed_only_when_every_hand_closed_on_air():
     assert not _closed_on_nothing(ctx("grasp-failed", one_on_bar))  # jaws round a bar: open first
     assert not _closed_on_nothing(ctx("contact-lost", both_air))
     assert not _closed_on_nothing(ctx(None, both_air))
+
+
+def test_the_step_back_clears_the_straight_way_down_from_the_raised_hands():
+    # after putting a basket on the cart: the opened hands raised straight up above the
+    # handles, 1.1 m up and 24 cm in front of the feet (over the deck), palms still facing
+    # each other; the step back itself draws them back, far enough for the straight way
+    # down to the standing poses (beside the hips) to pass clear of the deck's edge
+    from csgc.strategies.release import way_down_step_back
+
+    ctx = _ctx(-0.32, math.pi / 2, {"cart": CART}, {"cart": ObjectBelief(2.487, 0.0, 0.0)})
+    raised = {"left_hand": _hand(2.19, -0.08, 1.14), "right_hand": _hand(2.72, -0.08, 1.11)}
+    standing = {"left_hand": _hand(2.17, -0.237, 0.61), "right_hand": _hand(2.75, -0.232, 0.61)}
+    assert step_back_distance(ctx, standing) == pytest.approx(0.10)  # the standing poses alone
+    d = way_down_step_back(ctx, raised, standing)
+    # the right hand's way comes below the deck's top + 5 cm (0.80 m) 62% of the way down,
+    # at y = -0.174: 8 cm outside the deck (y < -0.33) needs more than 0.15 m (the paper
+    # run stepped back these 0.20 m)
+    assert d == pytest.approx(0.20)
+    assert way_down_step_back(ctx, {h: _hand(T[0, 3], T[1, 3] - 0.3, T[2, 3])
+                                    for h, T in raised.items()},
+                              {h: _hand(T[0, 3], T[1, 3] - 0.3, T[2, 3])
+                               for h, T in standing.items()}) == 0.0

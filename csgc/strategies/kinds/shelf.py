@@ -186,6 +186,18 @@ class ShelfBehaviour(ObjectBehaviour):
     (:func:`csgc.strategies.pivot.relocalise_from_bars`)."""
     """The push follows the IMU's heading drift of the objective pose
     (:func:`csgc.strategies.pivot.track_objective`): the pivot after it goes on to that pose."""
+    relocalise_on_failed_grasp = True
+    """A failed grasp re-locates the shelf from the hands that did close on their bar
+    (:func:`csgc.strategies.grasp.relocalise_from_closed_hands`). Paper task 3 (truth
+    probe, before the reach corrected the heading drift ahead of its walk): after the
+    3.4 m walk the belief was 4.9 cm off across the bars; every grasp read left fail2
+    (its bar 3.3 cm across the jaws, the outer jaw on the side panel), right success (its
+    bar 2.9 cm short of the grasp point along the approach, 1.8 cm across; the jaw fit:
+    3.3 and 0.8 cm), and the three re-grasps repeated it. Moved by the right hand's bar,
+    the belief was 2.8 cm off, mostly along the approach, and the re-grasp closed both
+    hands. With the drift corrected before the walk (2.4 cm off) the first grasp still
+    read the same; moved by (-2.2, -2.3) cm, the second closed both hands with the bars
+    0.0 / 0.3 cm along and 0.6 / 0.8 cm across in the jaws (seed 0)."""
     relocalise_heading = True
     """The reach re-expresses the shelf's belief by the IMU's heading drift since it was
     last measured (re-located from the bars, or followed through the holding hands up to
