@@ -58,7 +58,10 @@ class Reach(ManipulationStrategy):
     family = "reach"
     description = "walk to the object and bring the hands to their pre-contact poses"
     serves = (PhasePattern("sep-manip", role="reach"),)
-    outcomes = frozenset({"done"})
+    outcomes = frozenset({"done", "way-blocked"})
+    """``way-blocked``: the walk to the stance would run into another known object and no
+    via pose goes around it (:func:`csgc.strategies.walk_path.blocked_walk`); the robot
+    does not walk (no graph arc takes this outcome: the task ends, with the reason)."""
     estimators = ()
     implemented = True
 
@@ -89,10 +92,20 @@ class Reach(ManipulationStrategy):
         turned = abs(math.remainder(stance[2] - here[2], math.tau)) > STANCE_TOLERANCE_RAD
         self.stage, self.t_stage = "walk", ctx.t
         self.then_walk_to = None
+        self.blocked = False
         if far or turned:
-            from csgc.strategies.walk_path import obstacles, walk_via
+            from csgc.strategies.walk_path import blocked_walk, obstacles, walk_via
 
-            via = walk_via(here, stance, obstacles(ctx)) if far else None
+            obs = obstacles(ctx)
+            via = walk_via(here, stance, obs) if far else None
+            blocked = blocked_walk(here, stance, obs) if (far and via is None) else None
+            if blocked is not None:
+                index, nearest = blocked
+                names = [n for n, m in (ctx.objects or {}).items() if m is obs[index][0]]
+                ctx.emit(ctx.t, "walk_refused", task=ctx.task.name, target=list(stance),
+                         blocked_by=names[0] if names else None, nearest_m=round(nearest, 3))
+                self.blocked, self.walk_started = True, False
+                return
             if via is not None:
                 # around another known object first (csgc.strategies.walk_path)
                 motion.walk_to(ctx, via)
@@ -107,6 +120,8 @@ class Reach(ManipulationStrategy):
     def tick(self, ctx) -> str | None:
         from csgc.strategies import motion
 
+        if self.blocked:
+            return "way-blocked"
         if self.stage == "walk":
             # the controller starts a queued walk at its next step
             if ctx.controller.walking or (self.walk_started and ctx.t - self.t_stage < 0.05):

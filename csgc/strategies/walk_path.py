@@ -16,8 +16,9 @@ or ends next to an object, e.g. at the stand the basket waits on, may be that cl
 there, no closer on the way). A straight walk that breaks the rule gets one via pose,
 the shortest of the candidates (the footprints' corners moved out by
 ``BODY_CLEARANCE_M + VIA_MARGIN_M`` along both of the object's axes) whose two legs keep
-the rule; none found: straight on (the old behaviour). Frames: the controller's world
-(odometry) frame, z up, metres and radians.
+the rule; none found: straight on, unless the straight walk would run into an object
+(:func:`blocked_walk`): then the reach refuses to walk (outcome ``way-blocked``). Frames:
+the controller's world (odometry) frame, z up, metres and radians.
 """
 
 from __future__ import annotations
@@ -35,6 +36,10 @@ VIA_MARGIN_M = 0.05
 """Via corners lie this much further out than the clearance (m)."""
 SAMPLE_STEP_M = 0.02
 """Spacing of the points checked along a leg (m)."""
+BLOCKED_M = 0.15
+"""A straight walk whose mid-feet point comes nearer than this (m) to a footprint it is not
+next to at its start or end, with no via around, runs into the object: the robot's trunk
+and hanging arms reach about 0.25 m beside and ahead of the mid-feet point."""
 TOLERANCE_M = 0.01
 """Slack on the start/target distances (m): a leg that leaves an object no closer than it
 started is clear."""
@@ -90,6 +95,25 @@ def _corners(model: Mapping[str, Any], belief: Any) -> list[np.ndarray]:
             u, v = su * out_u, sv * out_v
             pts.append(np.array([belief.x + c * u - s * v, belief.y + s * u + c * v]))
     return pts
+
+
+def blocked_walk(start: tuple[float, float, float], target: tuple[float, float, float],
+                 obs: list[tuple[Mapping[str, Any], Any]]) -> tuple[int, float] | None:
+    """Whether the straight walk ``start`` -> ``target`` runs into a known object: the
+    index in ``obs`` of the first object whose footprint the mid-feet point comes nearer
+    than ``BLOCKED_M`` on the way, nearer than at both ends, and that nearest distance
+    (m); None when no object is in the way. (A walk that starts or ends that close to an
+    object, at a stand or a wall, is not blocked by it.)"""
+    a = np.array(start[:2], dtype=float)
+    b = np.array(target[:2], dtype=float)
+    n = max(2, math.ceil(float(np.linalg.norm(b - a)) / SAMPLE_STEP_M) + 1)
+    for i, (model, belief) in enumerate(obs):
+        ends = min(footprint_distance(model, belief, a), footprint_distance(model, belief, b))
+        nearest = min(footprint_distance(model, belief, a + s * (b - a))
+                      for s in np.linspace(0.0, 1.0, n))
+        if nearest < BLOCKED_M and nearest < ends - TOLERANCE_M:
+            return i, nearest
+    return None
 
 
 def walk_via(start: tuple[float, float, float], target: tuple[float, float, float],

@@ -11,6 +11,7 @@ import pytest
 from csgc.strategies.kinds import ObjectBelief
 from csgc.strategies.walk_path import (
     BODY_CLEARANCE_M,
+    blocked_walk,
     footprint_distance,
     obstacles,
     walk_via,
@@ -66,3 +67,31 @@ def test_obstacles_skip_the_task_object_and_objects_without_a_footprint():
                  "door": ObjectBelief(7, 0, 0)})
     obs = obstacles(ctx)
     assert [m for m, _ in obs] == [CART]
+
+
+SHELF = {"kind": "shelf", "size_m": [0.4, 0.8, 1.6]}
+
+
+def test_a_walk_through_a_shelf_between_two_stances_next_to_it_is_blocked():
+    # paper experiment, task 3 -> 4 (seed 0): the pivot left the shelf believed at
+    # (6.03, -0.08), 20.5 deg, the robot at its last stance before it; the door's stance
+    # is 0.2 m behind the shelf. Walked straight, the robot ran into it and fell.
+    shelf = ObjectBelief(6.03, -0.084, math.radians(20.5))
+    start, stance = (5.35, -0.472, 0.477), (6.554, -0.196, -0.0466)
+    obs = [(SHELF, shelf)]
+    assert footprint_distance(SHELF, shelf, stance[:2]) < 0.3  # 0.25 m
+    assert walk_via(start, stance, obs) is None  # no via keeps the walk's own limits
+    index, nearest = blocked_walk(start, stance, obs)
+    assert index == 0 and nearest == 0.0
+
+
+def test_walks_ending_next_to_an_object_or_passing_it_are_not_blocked():
+    stand = ObjectBelief(2.5, -1.73, math.pi)
+    # the basket's stance next to its stand: nearest at the end of the walk
+    assert blocked_walk((0.0, 0.0, 0.0), (2.5, -1.26, -math.pi / 2), [(STAND, stand)]) is None
+    # passing 0.3 m beside the shelf
+    shelf = ObjectBelief(6.0, 0.0, 0.0)
+    assert blocked_walk((5.0, 0.7, 0.0), (7.0, 0.7, 0.0), [(SHELF, shelf)]) is None
+    # passing 0.1 m beside it is
+    assert blocked_walk((5.0, 0.5, 0.0), (7.0, 0.5, 0.0), [(SHELF, shelf)])[0] == 0
+
