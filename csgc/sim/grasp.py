@@ -247,18 +247,18 @@ class GraspSupervisor:
         handle1 = self._handle_of_geom[geoms[:, 0]]
         handle2 = self._handle_of_geom[geoms[:, 1]]
         hits = np.flatnonzero(((finger1 >= 0) & (handle2 >= 0)) | ((finger2 >= 0) & (handle1 >= 0)))
-        force = np.zeros(6)
-        for i in hits:
-            if finger1[i] >= 0:
-                finger, obj, sign = self._fingers[finger1[i]], self._objects[handle2[i]], 1.0
-            else:
-                finger, obj, sign = self._fingers[finger2[i]], self._objects[handle1[i]], -1.0
-            mujoco.mj_contactForce(self.model, data, int(i), force)
-            if force[0] < self.min_force_n:
-                continue
-            # The contact frame's first row points from geom1 to geom2: orient it as the
-            # direction in which the finger pushes the handle.
-            direction = sign * contact.frame[i, :3]
+        if hits.size == 0:
+            return {}
+        normal = self._normal_forces(data, contact, hits)
+        first = finger1[hits] >= 0  # the finger is geom1 (else geom2)
+        hits, first = hits[normal >= self.min_force_n], first[normal >= self.min_force_n]
+        fingers = np.where(first, finger1[hits], finger2[hits]).tolist()
+        handles_ = np.where(first, handle2[hits], handle1[hits]).tolist()
+        # The contact frame's first row points from geom1 to geom2: oriented as the
+        # direction in which the finger pushes the handle.
+        directions = np.where(first[:, None], 1.0, -1.0) * contact.frame[hits, :3]
+        for f, o, direction in zip(fingers, handles_, directions):
+            finger, obj = self._fingers[f], self._objects[o]
             pushes.setdefault((finger[0], obj), {}).setdefault(finger[1], []).append(direction)
         result = {}
         for key, by_finger in pushes.items():
@@ -270,6 +270,19 @@ class GraspSupervisor:
                          and any(d[2] <= -MIN_CLOSING_ALIGNMENT for d in holding))
             result[key] = (len(dirs), enclosing)
         return result
+
+    def _normal_forces(self, data: mujoco.MjData, contact, ids: np.ndarray) -> np.ndarray:
+        """Normal force (N) of the contacts ``ids``: with elliptic cones the first of each
+        contact's constraint forces (what ``mj_contactForce`` copies; 0 for a contact
+        without constraint rows), else ``mj_contactForce`` one by one."""
+        if self.model.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC:
+            adr = contact.efc_address[ids]
+            return np.where(adr >= 0, data.efc_force[np.maximum(adr, 0)], 0.0)
+        force, out = np.zeros(6), np.empty(len(ids))
+        for k, i in enumerate(ids.tolist()):
+            mujoco.mj_contactForce(self.model, data, i, force)
+            out[k] = force[0]
+        return out
 
     def update(self, data: mujoco.MjData) -> list[GraspEvent]:
         """Switch welds on/off from the commands and the contacts now; return the changes.
