@@ -155,8 +155,10 @@ class TaskExecutor:
         self._emit(t, "phase_left", task=self.task.name, phase=source, outcome=outcome,
                    next=target)
         if target is None:
+            # a strategy may say why it ended that way (``failure_reason``, a sentence)
+            why = getattr(self._strategy, "failure_reason", None)
             return self._finish(t, False, f"phase '{source}' returned '{outcome}', which has "
-                                "no arc in the graph")
+                                "no arc in the graph" + (f": {why}" if why else ""))
         if outcome in RECOVERY_OUTCOMES:
             self.retries_used += 1
             if self.retries_used > self.limits.retry_budget:

@@ -102,8 +102,12 @@ class Reach(ManipulationStrategy):
             if blocked is not None:
                 index, nearest = blocked
                 names = [n for n, m in (ctx.objects or {}).items() if m is obs[index][0]]
+                name = names[0] if names else "another known object"
                 ctx.emit(ctx.t, "walk_refused", task=ctx.task.name, target=list(stance),
-                         blocked_by=names[0] if names else None, nearest_m=round(nearest, 3))
+                         blocked_by=name, nearest_m=round(nearest, 3))
+                self.failure_reason = (
+                    f"the walk to the stance at ({stance[0]:.2f}, {stance[1]:.2f}) m would run "
+                    f"into '{name}' and no via pose goes around it")
                 self.blocked, self.walk_started = True, False
                 return
             if via is not None:

@@ -127,3 +127,15 @@ def test_outcome_without_arc_is_a_failure_not_a_hang():
 
     result, _, _ = _run(_push_pull_plan(), script)
     assert not result.success and "'tumbling', which has no arc" in result.reason
+
+
+def test_an_outcome_without_arc_carries_the_strategys_reason():
+    refusing = Scripted("way-blocked", after=1)
+    refusing.failure_reason = "the walk would run into 'shelf'"
+
+    def script(name, visit):
+        return refusing if name == "sep1-manip" else _happy(name, visit)
+
+    result, _, _ = _run(_push_pull_plan(), script)
+    assert not result.success
+    assert result.reason.endswith("which has no arc in the graph: the walk would run into 'shelf'")
