@@ -127,7 +127,7 @@ class ClosedLoop:
         """Keep this tick's inputs of the truth-based ZMP evaluation: the foot wrenches the
         sensors measured (``frame``) and the true poses of the foot sensors and soles. The
         ZMP and its margin are computed for the whole run at its end (:meth:`_flush`),
-        vectorised over the ticks, with the same arithmetic as :func:`_zmp_and_margin`."""
+        vectorised over the ticks, by :func:`_zmp_and_margin`."""
         d, p = self.data, self._pending
         w = frame.wrench
         # the frame's own arrays (a reading: nothing writes into a SensorFrame's arrays)

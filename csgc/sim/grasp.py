@@ -249,9 +249,8 @@ class GraspSupervisor:
         hits = np.flatnonzero(((finger1 >= 0) & (handle2 >= 0)) | ((finger2 >= 0) & (handle1 >= 0)))
         if hits.size == 0:
             return {}
-        normal = self._normal_forces(data, contact, hits)
+        hits = hits[self._normal_forces(data, contact, hits) >= self.min_force_n]
         first = finger1[hits] >= 0  # the finger is geom1 (else geom2)
-        hits, first = hits[normal >= self.min_force_n], first[normal >= self.min_force_n]
         fingers = np.where(first, finger1[hits], finger2[hits]).tolist()
         handles_ = np.where(first, handle2[hits], handle1[hits]).tolist()
         # The contact frame's first row points from geom1 to geom2: oriented as the
