@@ -94,15 +94,15 @@ class Reach(ManipulationStrategy):
         self.then_walk_to = None
         self.blocked = False
         if far or turned:
-            from csgc.strategies.walk_path import blocked_walk, obstacles, walk_via
+            from csgc.strategies.walk_path import blocked_walk, named_obstacles, walk_via
 
-            obs = obstacles(ctx)
+            named = named_obstacles(ctx)
+            obs = list(named.values())
             via = walk_via(here, stance, obs) if far else None
             blocked = blocked_walk(here, stance, obs) if (far and via is None) else None
             if blocked is not None:
                 index, nearest = blocked
-                names = [n for n, m in (ctx.objects or {}).items() if m is obs[index][0]]
-                name = names[0] if names else "another known object"
+                name = list(named)[index]
                 ctx.emit(ctx.t, "walk_refused", task=ctx.task.name, target=list(stance),
                          blocked_by=name, nearest_m=round(nearest, 3))
                 self.failure_reason = (

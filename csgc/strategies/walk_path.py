@@ -56,23 +56,32 @@ def footprint_distance(model: Mapping[str, Any], belief: Any, xy: Iterable[float
     return math.hypot(max(abs(u) - hu, 0.0), max(abs(v) - hv, 0.0))
 
 
-def obstacles(ctx: Any) -> list[tuple[Mapping[str, Any], Any]]:
-    """(model, belief) of every known object with a footprint but the task's own."""
-    out = []
+def named_obstacles(ctx: Any) -> dict[str, tuple[Mapping[str, Any], Any]]:
+    """Name -> (model, belief) of every known object with a footprint but the task's own."""
+    out = {}
     for name, model in (ctx.objects or {}).items():
         if name == ctx.object_name or not isinstance(model, Mapping):
             continue
         belief = (ctx.beliefs or {}).get(name)
         if model.get("size_m") is None or belief is None:
             continue
-        out.append((model, belief))
+        out[name] = (model, belief)
     return out
 
 
-def _leg_clear(a: np.ndarray, b: np.ndarray, obs, limits: list[float]) -> bool:
+def obstacles(ctx: Any) -> list[tuple[Mapping[str, Any], Any]]:
+    """(model, belief) of every known object with a footprint but the task's own."""
+    return list(named_obstacles(ctx).values())
+
+
+def _leg_points(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Points (n, 2) along the straight leg ``a`` -> ``b``, ``SAMPLE_STEP_M`` apart or less."""
     n = max(2, math.ceil(float(np.linalg.norm(b - a)) / SAMPLE_STEP_M) + 1)
-    for s in np.linspace(0.0, 1.0, n):
-        p = a + s * (b - a)
+    return a + np.linspace(0.0, 1.0, n)[:, None] * (b - a)
+
+
+def _leg_clear(a: np.ndarray, b: np.ndarray, obs, limits: list[float]) -> bool:
+    for p in _leg_points(a, b):
         for (model, belief), limit in zip(obs, limits):
             if footprint_distance(model, belief, p) < limit:
                 return False
@@ -106,11 +115,10 @@ def blocked_walk(start: tuple[float, float, float], target: tuple[float, float, 
     object, at a stand or a wall, is not blocked by it.)"""
     a = np.array(start[:2], dtype=float)
     b = np.array(target[:2], dtype=float)
-    n = max(2, math.ceil(float(np.linalg.norm(b - a)) / SAMPLE_STEP_M) + 1)
+    points = _leg_points(a, b)
     for i, (model, belief) in enumerate(obs):
         ends = min(footprint_distance(model, belief, a), footprint_distance(model, belief, b))
-        nearest = min(footprint_distance(model, belief, a + s * (b - a))
-                      for s in np.linspace(0.0, 1.0, n))
+        nearest = min(footprint_distance(model, belief, p) for p in points)
         if nearest < BLOCKED_M and nearest < ends - TOLERANCE_M:
             return i, nearest
     return None
