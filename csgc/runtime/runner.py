@@ -136,6 +136,9 @@ class Runner:
         self.results: list[TaskResult] = []
         self.objective_checks: dict[str, dict] = {}
         self.task_estimates: dict[str, dict] = {}
+        self.task_truth: dict[str, dict] = {}
+        """Each finished task's object truth at the task's end (a cart's resistance
+        changes once a basket is put on it: task 1's truth is not the run's end)."""
         self.fell = False
         self.controller_failed = False
         self.interrupted = False
@@ -240,6 +243,7 @@ class Runner:
             self._sync_viewer()
         self.task_estimates[task.name] = dict(ctx.estimates)
         truth_end = self.world.truth()
+        self.task_truth[task.name] = truth_end.get(task.object, {})
         self.objective_checks[task.name] = objective_check(
             objective, truth_start, truth_end.get(task.object, {}), truth_end)
         self._emit(self.world.time, "objective_check", task=task.name,
@@ -305,7 +309,7 @@ class Runner:
         for r in self.results:
             task = self.plan.task(r.name)
             estimates = self.task_estimates.get(r.name, {})
-            truth = truth_now.get(task.object, {})
+            truth = self.task_truth.get(r.name, truth_now.get(task.object, {}))
             tasks.append({
                 "name": r.name,
                 "object": task.object,

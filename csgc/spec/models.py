@@ -105,6 +105,12 @@ class CartSim(ObjectSimBase):
     """Resistance force opposing translation while rolling (N)."""
     resistance_moment_nm: NonNegativeFloat = 0.8
     """Resistance moment opposing rotation about z (N m)."""
+    resistance_scales_with_load: bool = False
+    """When true, ``resistance_force_n`` and ``resistance_moment_nm`` are the empty
+    cart's and both grow in proportion to the weight on the wheels (rolling friction):
+    ``F = resistance_force_n * (mass_kg g + N_deck) / (mass_kg g)``, ``N_deck`` the
+    normal load of what rests on the deck (N). A 7.7 kg basket on a 12 kg cart makes
+    7.5 N into 12.3 N."""
 
 
 class Cart(ObjectBase):

@@ -130,3 +130,32 @@ def test_turned_cart_meets_the_same_resistance_along_its_new_heading():
     before, _ = _planar(world2)
     _run(world2, 1.0, force=0.97 * RESISTANCE_N * heading)
     assert np.linalg.norm(_planar(world2)[0] - before) < 5e-4
+
+
+def _loaded_cart(scales: bool):
+    cart = {"kind": "cart", "pose": {"xyz": [1.0, 0.0, 0.0]},
+            "sim": {"mass_kg": MASS, "resistance_force_n": RESISTANCE_N,
+                    "resistance_moment_nm": RESISTANCE_NM,
+                    "resistance_scales_with_load": scales}}
+    basket = {"kind": "basket", "pose": {"xyz": [1.0, 0.0, 0.75]}, "sim": {"mass_kg": 7.7}}
+    adapter = TypeAdapter(TaskObject)
+    return build_world({"cart": adapter.validate_python(cart, strict=False),
+                        "basket": adapter.validate_python(basket, strict=False)}, None)
+
+
+def test_a_load_on_the_deck_raises_the_resistance_in_proportion_to_the_weight():
+    world = _loaded_cart(scales=True)
+    _run(world, 1.5)  # the basket settles, the load filter converges
+    scale = (MASS + 7.7) / MASS
+    truth = world.truth()["cart"]
+    assert truth["resistance_force_n"] == pytest.approx(RESISTANCE_N * scale, rel=0.01)
+    assert truth["resistance_moment_nm"] == pytest.approx(RESISTANCE_NM * scale, rel=0.01)
+    # and the simulator applies it: the steady push force is the loaded resistance
+    force = _steady_effort(world, (1.0, 0.0, 0.0), 0.1)
+    assert force == pytest.approx(RESISTANCE_N * scale, rel=0.03)
+
+
+def test_without_load_scaling_the_basket_changes_nothing_but_the_inertia():
+    world = _loaded_cart(scales=False)
+    _run(world, 1.5)
+    assert world.truth()["cart"]["resistance_force_n"] == pytest.approx(RESISTANCE_N)

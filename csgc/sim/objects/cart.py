@@ -15,7 +15,12 @@ whatever its heading; a torque about the vertical turns it exactly above
 ``resistance_moment_nm``. The law is per axis of the cart (like wheels), not a circle:
 a push at 45 deg to the cart's axes meets the resistance on both. The cart does not touch the floor
 (wheels are visual, the lowest solid part is ``clearance_m`` above it) and has no
-vertical or tilting freedom, so a load on its deck changes nothing but the inertia.
+vertical or tilting freedom. A load on its deck changes the inertia and, with
+``resistance_scales_with_load``, the resistance: before every step both friction losses
+are set to the empty cart's times ``(m g + N_deck) / (m g)``, ``N_deck`` the normal
+force that bodies resting on the deck press it with (their contacts with the deck geom,
+low-passed with :data:`LOAD_FILTER_S`), as rolling friction grows with the weight on
+the wheels. The truth reports the resistance in force at the time it is read.
 
 Object frame: origin on the floor under the deck centre, x forward (away from the
 handle), y left, z up. The handle bar is at the back (-x), ``handle_height_m`` above the
@@ -45,6 +50,12 @@ from csgc.sim.objects.base import (
 )
 from csgc.sim.objects.registry import register_object_kind
 
+GRAVITY = 9.81
+"""m/s^2, for the load-scaled resistance."""
+LOAD_FILTER_S = 0.2
+"""Time constant (s) of the low-pass on the deck's normal load: contact forces chatter
+from step to step; a load put down reaches the resistance within about a second."""
+
 
 @dataclass(frozen=True)
 class CartParams:
@@ -63,6 +74,7 @@ class CartParams:
     handle_diameter_m: float = 0.032
     grip_spacing_m: float = 0.4
     clearance_m: float = 0.1
+    resistance_scales_with_load: bool = False
 
 
 @register_object_kind
@@ -82,6 +94,7 @@ class CartKind(ObjectKind):
             deck_height_m=obj.deck_height_m, handle_height_m=obj.handle_height_m,
             handle_width_m=obj.handle_width_m,
             grip_spacing_m=max(obj.handle_width_m - 0.2, 0.1),
+            resistance_scales_with_load=obj.sim.resistance_scales_with_load,
         )
 
     def build(self, spec: mujoco.MjSpec, name: str, p: CartParams) -> BuiltObject:
@@ -141,6 +154,32 @@ class CartKind(ObjectKind):
 
     needs_before_step = True
 
+    @staticmethod
+    def deck_load_n(model: mujoco.MjModel, data: mujoco.MjData, deck_geom: int) -> float:
+        """Normal force (N) other bodies press the deck geom ``deck_geom`` with, summed
+        over its contacts (the vertical part of each contact's normal force)."""
+        if data.ncon == 0:
+            return 0.0
+        geoms = data.contact.geom
+        rows = np.flatnonzero((geoms[:, 0] == deck_geom) | (geoms[:, 1] == deck_geom))
+        total, f6 = 0.0, np.zeros(6)
+        for i in rows:
+            mujoco.mj_contactForce(model, data, int(i), f6)
+            total += float(f6[0]) * abs(float(data.contact.frame[i, 2]))
+        return total
+
+    def _scale_resistance(self, model, data, built, fwd, lat, yaw) -> None:
+        p = built.params
+        load = self.deck_load_n(model, data, model.geom(f"{built.name}/deck").id)
+        alpha = min(1.0, model.opt.timestep / LOAD_FILTER_S)
+        filtered = built.stats.get("deck_load_n", 0.0)
+        filtered += alpha * (load - filtered)
+        built.stats["deck_load_n"] = filtered
+        scale = (p.mass_kg * GRAVITY + filtered) / (p.mass_kg * GRAVITY)
+        model.dof_frictionloss[fwd.dofadr[0]] = p.resistance_force_n * scale
+        model.dof_frictionloss[lat.dofadr[0]] = p.resistance_force_n * scale
+        model.dof_frictionloss[yaw.dofadr[0]] = p.resistance_moment_nm * scale
+
     def before_step(self, model: mujoco.MjModel, data: mujoco.MjData, built: BuiltObject) -> None:
         """Turn the slide axes onto the cart's current heading, keeping pose and velocity.
 
@@ -150,6 +189,8 @@ class CartKind(ObjectKind):
         re-expressed by projection.
         """
         fwd, lat, yaw = (model.joint(j) for j in built.joints)
+        if built.params.resistance_scales_with_load:
+            self._scale_resistance(model, data, built, fwd, lat, yaw)
         heading = data.qpos[yaw.qposadr[0]]
         new_f = np.array([np.cos(heading), np.sin(heading), 0.0])
         old_f = model.jnt_axis[fwd.id]
