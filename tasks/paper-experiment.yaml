@@ -4,12 +4,16 @@
 # room without knowing their masses or the forces they need.
 #   1. push the empty cart                      (dual-arm push-pull)
 #   2. carry the basket onto the cart           (dual-arm lift-up)
-#   3. move the shelf (see its task below)      (dual-arm push-pull, on tumbling: pivot)
+#   3. move the shelf out of the cart's way     (dual-arm push-pull, on tumbling: pivot)
 #   4. open the door, recovering a failed grasp (single-arm push-pull, right hand)
 #   5. push the cart with the basket out        (dual-arm push-pull, commanded velocity)
 #
 # World frame: z up, floor at z = 0; the robot starts at the origin facing +x.
-# The room is 8 m x 6 m; the door is in its +x wall (x = 7 m).
+# The room is 8 m x 6 m; the door is in its +x wall (x = 7 m), centred on y = 0.
+# Each task is needed by the next: task 1 leaves the cart at (2.5, 0); its way out
+# through the doorway is the corridor |y| <= 0.35 m (the cart's 0.5 m width + 0.2 m),
+# and the shelf stands across it (footprint y in [0.15, 0.55] m at x in [4.6, 5.4]);
+# the door is closed; outside it the floor goes on.
 # Everything under `sim:` is ground truth for the simulator; the robot never reads it.
 csgc: 1
 robot: hrp2box
@@ -27,7 +31,10 @@ objects:
     handle_height_m: 0.9
     handle_width_m: 0.5
     deck_height_m: 0.75
-    sim: {mass_kg: 12.0, resistance_force_n: 7.5, resistance_moment_nm: 0.8}
+    # rolling resistance of the empty cart; it grows with the weight on the wheels, so
+    # with the basket on board (task 5) it is 7.5 x 19.7 / 12 = 12.3 N (and 1.31 N m)
+    sim: {mass_kg: 12.0, resistance_force_n: 7.5, resistance_moment_nm: 0.8,
+          resistance_scales_with_load: true}
 
   # The basket waits on a stand (a heavy cart used as a table, deck at 0.8 m), as in
   # basket-carry.yaml: hrp2box keeps its trunk upright and reaches handles between about
@@ -46,9 +53,11 @@ objects:
     deck_height_m: 0.80
     sim: {mass_kg: 30.0, resistance_force_n: 30.0, resistance_moment_nm: 10.0}
 
+  # The shelf faces -y (its front, where the robot grips it, looks at the corridor's
+  # south side): the robot pushes and pivots it north, away from itself.
   shelf:
     kind: shelf
-    pose: {xyz: [5.8, 0.0, 0.0], yaw_deg: 0}
+    pose: {xyz: [5.0, 0.35, 0.0], yaw_deg: 90}
     size_m: [0.4, 0.8, 1.6]
     grasp_height_m: 1.0
     sim: {mass_kg: 15.0, friction: 0.6, com_m: [0.0, 0.0, 0.95]}
@@ -91,20 +100,12 @@ tasks:
     primitives:
       - {type: push-pull, arms: dual, priority: 1}
       - {type: pivot, arms: dual, priority: 2}
-    # The goal is the move of tasks/shelf-move.yaml (+0.25 m, -0.04 m, +20 deg from where
-    # the shelf stands), which the pivot reaches there in 100-150 s. It was (5.8, 1.8 m,
-    # 90 deg) in 180 s: far beyond the pivot. A pivot step (re-grip, tilt, turn, put down)
-    # takes ~22 s and moves the shelf at most ~6 cm and 8 deg, so 1.8 m and 90 deg need
-    # at least 29 steps, ~640 s of pivoting alone; run with it (seed 0, 3 tasks) the shelf
-    # was grasped, pushed until it tipped, then pivoted 4 steps before the 180 s ran out
-    # (24 deg of 90, 1.84 m from the goal). The paper reports the push, the tumbling
-    # switch and a completed pivot (Sec. VI, Fig. 8 (5)-(8)), not a distance. 300 s as in
-    # shelf-move.yaml: here a 3.4 m walk (~45 s) and a first grasp that misses (the belief
-    # is ~2.4 cm off across the bars after that walk; re-located from the bar the closed
-    # hand holds, the second grasp closes) come first. The shelf now stays in the way of
-    # task 5's cart (the cart's path needs it ~0.7 m aside: ~12 steps more).
+    # 0.45 m north, out of the corridor: at (5.0, 0.80) the footprint's south edge is at
+    # y = 0.60 m; anywhere within the tolerances (0.1 m, 10 deg) it stays at or above
+    # y = 0.43 m, clear of the corridor's edge at 0.35 m. The robot's way to the door
+    # runs south of the corridor's centre line and never came near it.
     objective:
-      pose: {xyz: [6.05, -0.04, 0.0], yaw_deg: 20}
+      pose: {xyz: [5.0, 0.80, 0.0], yaw_deg: 90}
       tolerance_m: 0.1
       tolerance_deg: 10
       time_limit_s: 300
@@ -122,9 +123,14 @@ tasks:
     object: cart
     primitives:
       - {type: push-pull, arms: dual}
+    # 0.18 m/s as the paper's joystick command; 5 m takes the cart's centre from 2.5 to
+    # 7.5 m: its footprint (x in [7.1, 7.9]) outside the room's wall (outer face 7.05 m).
+    # The open door leaf (70 deg, hinge at y = +0.45) reaches into the cart's way from
+    # x = 7.55 m: the cart touches it and swings it further open.
     objective:
       velocity: {vx_mps: 0.18, frame: world, distance_m: 5.0}
-      time_limit_s: 90
+      tolerance_m: 0.1
+      time_limit_s: 180   # with the walk back to the cart, around it (~70 s)
 
 faults:
   # The paper commanded the grasp too early so the first knob grasp fails (Fig. 8 (9)).

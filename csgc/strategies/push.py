@@ -262,6 +262,10 @@ class PushPull(ManipulationStrategy):
         self._next_publish = ctx.t
         self._published_ready = False
         self._weak_force_since: float | None = None
+        from csgc.strategies.unexpected_contact import UnexpectedContactDetector
+
+        self.contact_watch = UnexpectedContactDetector()
+        self._contact_started_t: float | None = None
 
     # ------------------------------------------------------------------ tick
     def tick(self, ctx) -> str | None:
@@ -326,9 +330,38 @@ class PushPull(ManipulationStrategy):
             self.distance_m += step
             self._last_belief_xy = xy
 
+    def _watch_contact(self, ctx) -> None:
+        """Feed the unexpected-contact detector (:mod:`csgc.strategies.unexpected_contact`)
+        at cruise speed, once the resistance is known; log the changes as events."""
+        cruising = self.resistance.force_ready and self.path.speed_scale_at(ctx.t) >= 0.95
+        watch = self.contact_watch
+        if not cruising and not watch.in_contact:
+            watch.reset_filter()
+            return
+        d = self.path.direction_at(ctx.t)
+        forces = ctx.controller.status.hand_forces_world
+        push = -sum(float(np.dot(forces[h][:2], d)) for h in self.hands if h in forces)
+        change = watch.update(ctx.t, push, self.push_force_n)
+        if change is None:
+            return
+        belief = ctx.beliefs[ctx.object_name]
+        if change == "started":
+            self._contact_started_t = ctx.t
+            ctx.memory["unexpected_contacts"] = ctx.memory.get("unexpected_contacts", 0) + 1
+            ctx.emit(ctx.t, "unexpected_contact", task=ctx.task.name,
+                     push_force_n=watch.filtered_n, expected_n=self.push_force_n,
+                     excess_n=watch.excess_n(self.push_force_n),
+                     bound_n=watch.bound_n(self.push_force_n), belief=belief.as_list(),
+                     objective_changed=False)
+        else:
+            ctx.emit(ctx.t, "unexpected_contact_ended", task=ctx.task.name,
+                     duration_s=ctx.t - (self._contact_started_t or ctx.t),
+                     belief=belief.as_list())
+
     def _update_estimators(self, ctx) -> None:
         from csgc.strategies import motion
 
+        self._watch_contact(ctx)
         p, f, n, R = [], [], [], []
         for h in self.hands:
             p_s, f_on_hand, n_on_hand = motion.hand_wrench_world(ctx, h)
@@ -340,7 +373,9 @@ class PushPull(ManipulationStrategy):
         axis = getattr(self.kind, "turning_axis_world", None)
         ref = axis(ctx.object, belief) if axis is not None else np.array([belief.x, belief.y, 0.0])
         p, f, n = np.array(p), np.array(f), np.array(n)
-        if self._plan_turns(ctx.t):
+        # while the object touches something unexpected the hands feel both: no samples
+        learning = not self.contact_watch.in_contact
+        if learning and self._plan_turns(ctx.t):
             self.turning.update(ctx.t, p, f, n, p_world_ref=ref)
         ref_force = ref
         if getattr(self.kind, "rolls_along_x", False):
@@ -355,7 +390,8 @@ class PushPull(ManipulationStrategy):
             self._roll_point = self._roll_point + float((ref - self._last_ref) @ x_obj) * x_obj
             self._last_ref = ref.copy()
             ref_force = self._roll_point
-        self.resistance.update(ctx.t, p, f, n, p_world_ref=ref_force)
+        if learning:
+            self.resistance.update(ctx.t, p, f, n, p_world_ref=ref_force)
         self.inclination.update(ctx.t, np.array(R))
         if self.resistance.force_ready:
             F = self.resistance.estimate()["resistance_force_n"]
@@ -431,7 +467,9 @@ class PushPull(ManipulationStrategy):
             belief = ctx.beliefs[ctx.object_name]
             ctx.emit(ctx.t, "push_converged", task=ctx.task.name, error_m=err_m,
                      error_deg=math.degrees(err_rad), distance_m=self.distance_m,
-                     belief=belief.as_list(), corrections=self.corrections)
+                     belief=belief.as_list(), corrections=self.corrections,
+                     unexpected_contacts=ctx.memory.get("unexpected_contacts", 0),
+                     max_excess_without_contact_n=self.contact_watch.max_excess_n)
             return "done"
         if self.corrections < MAX_CORRECTIONS:
             self._correct(ctx)
