@@ -104,8 +104,16 @@ def _dot_quote(text: str) -> str:
     return f'"{escaped}"'
 
 
-def to_dot(g: nx.MultiDiGraph) -> str:
-    """Graphviz DOT text of the graph (render with ``dot -Tsvg``)."""
+def to_dot(g: nx.MultiDiGraph, *, visited: Any = None,
+           taken: dict[tuple[str, str, str], list[int]] | None = None) -> str:
+    """Graphviz DOT text of the graph (render with ``dot -Tsvg``).
+
+    ``visited`` (optional): phase names drawn as the paper's red ellipses (red outline,
+    light fill); ``taken``: ``{(source, target, outcome): [step numbers]}`` arcs drawn
+    bold red with their step numbers in run order prefixed to the outcome label.
+    """
+    visited = set(visited or ())
+    taken = taken or {}
     task = g.graph.get("task", "")
     lines = [
         f"digraph {_dot_quote('csg ' + str(task))} {{",
@@ -117,6 +125,10 @@ def to_dot(g: nx.MultiDiGraph) -> str:
     def node_line(name: str, indent: str) -> str:
         kind = g.nodes[name].get("kind", "steady")
         style = _DOT_NODE_STYLE.get(kind, "shape=ellipse")
+        if name in visited and kind in ("steady", "transition"):
+            style += ', style=filled, fillcolor="mistyrose", color="red", penwidth=2.5'
+        elif name in visited:
+            style += ', color="red", penwidth=2.5'
         return f"{indent}{_dot_quote(name)} [label={_dot_quote(_local_label(name))}, {style}];"
 
     clustered = set()
@@ -135,9 +147,12 @@ def to_dot(g: nx.MultiDiGraph) -> str:
             lines.append(node_line(name, "  "))
     for u, v, data in _sorted_arcs(g):
         style = _DOT_EDGE_STYLE.get(arc_heuristic(data), "")
-        lines.append(
-            f"  {_dot_quote(u)} -> {_dot_quote(v)} [label={_dot_quote(data['outcome'])}{style}];"
-        )
+        label = data["outcome"]
+        steps = taken.get((u, v, data["outcome"]))
+        if steps:
+            label = f"[{','.join(str(k) for k in steps)}] {label}"
+            style += ', color="red", fontcolor="red", penwidth=2.5'
+        lines.append(f"  {_dot_quote(u)} -> {_dot_quote(v)} [label={_dot_quote(label)}{style}];")
     lines.append("}")
     return "\n".join(lines) + "\n"
 

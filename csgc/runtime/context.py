@@ -80,6 +80,11 @@ class PhaseContext:
             self._estimators[name] = estimator_registry.create(name, **kwargs)
         return self._estimators[name]
 
+    @property
+    def estimators(self) -> dict[str, Any]:
+        """The task's estimators created so far, by name (read-only view for logging)."""
+        return dict(self._estimators)
+
     def publish(self, **values: Any) -> None:
         """Record estimates (summary keys) and log them as one ``estimate`` event."""
         self.estimates.update(values)

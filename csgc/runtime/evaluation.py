@@ -82,3 +82,131 @@ def objective_check(objective: Any, truth_start: dict, truth_end: dict,
     if "tilt_deg" in truth_end:
         out["tilt_deg"] = truth_end["tilt_deg"]
     return out
+
+
+# --- the truth of every estimate -------------------------------------------------------
+
+#: Speed (m/s) of the pushed object's grip point above which a sample counts as moving
+#: for the resistance force's truth (the resistance estimator's ``min_speed_m_s``).
+MOVING_MPS = 0.03
+#: Yaw rate (rad/s) above which a sample counts as turning for the Coulomb moment's truth
+#: (the resistance estimator's ``min_turn_rate_rad_s``).
+TURNING_RAD_S = 0.02
+
+#: Estimate keys whose truth is another truth key, read when the estimate is published.
+TRUTH_ALIASES: dict[str, str] = {"inclination_deg": "tilt_deg"}
+
+
+class EstimateTruth:
+    """The simulator's truth for every estimate one task publishes.
+
+    The runtime feeds it the task object's truth (``csgc.sim.truth``) at every logged
+    sample (:meth:`observe`) and at every ``estimate`` event (:meth:`published`); it
+    keeps, per estimate key, the truth that belongs to the last published value:
+
+    - a key the object's truth has (``mass_kg``, ``com_m``, the cart's
+      ``resistance_force_n``, the door's ``hinge_deg`` ...): its value when published;
+    - ``inclination_deg``: the object's true ``tilt_deg`` (deg from vertical) when
+      published (the estimator measures the tilt since the hands closed on an upright
+      object);
+    - ``pivot_inclination_deg`` (the largest inclination of a pivot's tilt): the largest
+      true ``tilt_deg`` seen in the publishing phase's visit;
+    - ``com_root_m``: the COM in the true root-link frame (``robot_frame_truth``);
+    - ``resistance_force_n`` of an object without a resistance parameter (the shelf):
+      the mean of the static environment's horizontal force against the motion,
+      ``-F_env . v_hat`` (N), over the samples of the publishing phase (all its visits)
+      where the grip point moves faster than :data:`MOVING_MPS`; ``resistance_moment_nm``
+      likewise from ``env_moment_z_nm``: with the estimate's moment model ``coulomb``,
+      ``-M_env sign(yaw rate)`` over the samples turning faster than
+      :data:`TURNING_RAD_S`; ``steady``, ``-M_env`` (the moment the hands apply about +z)
+      over the moving samples.
+
+    Nothing here is handed to the robot.
+    """
+
+    def __init__(self) -> None:
+        self.truth: dict[str, Any] = {}
+        self.truth_t: dict[str, float] = {}
+        self._phase: str | None = None
+        self._phase_max_tilt = -math.inf
+        # per phase name: [sum F, n moving, sum M steady, sum M coulomb, n turning]
+        self._push: dict[str, list[float]] = {}
+
+    def observe(self, t: float, phase: str | None, truth: dict) -> None:  # noqa: ARG002
+        """One logged sample of the task object's truth while ``phase`` runs."""
+        if phase != self._phase:
+            self._phase, self._phase_max_tilt = phase, -math.inf
+        tilt = truth.get("tilt_deg")
+        if tilt is not None:
+            self._phase_max_tilt = max(self._phase_max_tilt, float(tilt))
+        if phase is None or truth.get("env_force_world_n") is None:
+            return
+        acc = self._push.setdefault(phase, [0.0, 0, 0.0, 0.0, 0])
+        v = np.asarray(truth["grip_velocity_world_mps"], dtype=float)[:2]
+        speed = float(np.linalg.norm(v))
+        f = np.asarray(truth["env_force_world_n"], dtype=float)[:2]
+        m = float(truth["env_moment_z_nm"])
+        if speed > MOVING_MPS:
+            acc[0] += -float(f @ (v / speed))
+            acc[1] += 1
+            acc[2] += -m
+        rate = float(truth.get("yaw_rate_rad_s", 0.0))
+        if abs(rate) > TURNING_RAD_S:
+            acc[3] += -m * math.copysign(1.0, rate)
+            acc[4] += 1
+
+    def published(self, t: float, phase: str | None, values: dict, truth: dict,
+                  robot_frame: dict | None = None, moment_model: str | None = None) -> None:
+        """An ``estimate`` event at sim time ``t`` (s): take the truth of its keys."""
+        robot_frame = robot_frame or {}
+        for key in values:
+            value = self._truth_of(key, phase, truth, robot_frame, moment_model)
+            if value is not None:
+                self.truth[key] = value
+                self.truth_t[key] = float(t)
+
+    def _truth_of(self, key: str, phase: str | None, truth: dict, robot_frame: dict,
+                  moment_model: str | None) -> Any:
+        if truth.get(key) is not None:
+            return truth[key]
+        if key in TRUTH_ALIASES:
+            return truth.get(TRUTH_ALIASES[key])
+        if key in robot_frame:
+            return robot_frame[key]
+        if key == "pivot_inclination_deg" and math.isfinite(self._phase_max_tilt):
+            return self._phase_max_tilt
+        acc = self._push.get(phase or "")
+        if acc is None:
+            return None
+        if key == "resistance_force_n" and acc[1] > 0:
+            return acc[0] / acc[1]
+        if key == "resistance_moment_nm":
+            if moment_model == "coulomb" and acc[4] > 0:
+                return acc[3] / acc[4]
+            if moment_model == "steady" and acc[1] > 0:
+                return acc[2] / acc[1]
+        return None
+
+
+def estimate_errors(estimates: dict, truth: dict) -> dict[str, Any]:
+    """Absolute and relative error of every estimate that has a truth under its key.
+
+    ``abs`` is the Euclidean norm of ``estimate - truth`` (the estimate's unit), ``rel``
+    that divided by the truth's norm (None for a zero truth). Non-numeric estimates and
+    shape mismatches are left out.
+    """
+    out = {}
+    for key, est in estimates.items():
+        if key not in truth or truth[key] is None or isinstance(est, (str, bool, dict)) \
+                or est is None:
+            continue
+        try:
+            e, tr = np.asarray(est, dtype=float), np.asarray(truth[key], dtype=float)
+        except (TypeError, ValueError):
+            continue
+        if e.shape != tr.shape:
+            continue
+        abs_err = float(np.linalg.norm(e - tr))
+        norm = float(np.linalg.norm(tr))
+        out[key] = {"abs": abs_err, "rel": abs_err / norm if norm > 1e-12 else None}
+    return out

@@ -8,6 +8,8 @@ interruption:
 - ``timeseries.npz``: named 1-D/2-D float arrays sampled at the logging rate (one row per
   sample, first column of every series is ``t``), rewritten atomically every few
   seconds of wall time and at close;
+- ``plan.json``: the compiled plan the run executes (``Plan.to_json_dict``: the graphs,
+  the objects' kinds, ``--set`` overrides applied), written once at start;
 - ``summary.json``: rewritten atomically at start (``"status": "running"``), after every
   task and at close; ``"interrupted": true`` when the run was stopped early.
 """
@@ -74,6 +76,10 @@ class RunLog:
         np.savez_compressed(buf, **arrays)
         write_atomic(self.dir / "timeseries.npz", buf.getvalue())
         self._last_flush = time.monotonic()
+
+    def write_plan(self, plan: dict[str, Any]) -> None:
+        """Write ``plan.json`` (the compiled plan as a JSON-ready dict)."""
+        write_atomic(self.dir / "plan.json", json.dumps(_jsonable(plan), indent=1) + "\n")
 
     def write_summary(self, summary: dict[str, Any]) -> None:
         self.summary = summary

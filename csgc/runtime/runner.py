@@ -29,7 +29,7 @@ import numpy as np
 from csgc.control.errors import ControllerError
 from csgc.plan import Plan, TaskPlan
 from csgc.runtime.context import PhaseContext
-from csgc.runtime.evaluation import objective_check
+from csgc.runtime.evaluation import EstimateTruth, estimate_errors, objective_check
 from csgc.runtime.executor import ExecutorLimits, TaskExecutor, TaskResult
 from csgc.runtime.fault_schedule import FaultSchedule
 from csgc.runtime.run_log import RunLog
@@ -136,6 +136,9 @@ class Runner:
         self.results: list[TaskResult] = []
         self.objective_checks: dict[str, dict] = {}
         self.task_estimates: dict[str, dict] = {}
+        #: per task: the truth of each published estimate, taken when it was published
+        self.estimate_truths: dict[str, EstimateTruth] = {}
+        self._logged_estimators: set[tuple[str, str]] = set()
         self.task_truth: dict[str, dict] = {}
         """Each finished task's object truth at the task's end (a cart's resistance
         changes once a basket is put on it: task 1's truth is not the run's end)."""
@@ -168,6 +171,7 @@ class Runner:
             signal.signal(s, stop)
         try:
             self._settle()
+            self.log.write_plan(self.plan.to_json_dict())
             self.log.write_summary(self._summary(status="running"))
             for i, task in enumerate(self._selected_tasks()):
                 self.progress.task, self.progress.task_index = task.name, i + 1
@@ -212,6 +216,7 @@ class Runner:
                            beliefs=self.beliefs)
         ctx.t, ctx.frame = self.world.time, self.world.sensors()
         self._ctx = ctx
+        self.estimate_truths[task.name] = EstimateTruth()
         limits = self.opts.limits
         if getattr(objective, "time_limit_s", None):
             limits = dataclasses.replace(limits, task_time_limit_s=float(objective.time_limit_s))
@@ -260,6 +265,22 @@ class Runner:
 
     def _emit(self, t: float, type_: str, **fields: Any) -> None:
         self.log.event(t, type_, **fields)
+        if type_ == "estimate" and fields.get("task") in self.estimate_truths:
+            self._take_estimate_truth(t, fields)
+
+    def _take_estimate_truth(self, t: float, fields: dict[str, Any]) -> None:
+        """The truth of a just-published estimate, read now (evaluation only)."""
+        from csgc.sim.truth import object_truth, robot_frame_truth
+
+        name = fields["task"]
+        obj = self.plan.task(name).object
+        truth = object_truth(self.world, obj)
+        values = {k: v for k, v in fields.items() if k not in ("task", "phase")}
+        model = values.get("resistance_moment_model") or \
+            self.task_estimates.get(name, {}).get("resistance_moment_model")
+        self.estimate_truths[name].published(
+            t, fields.get("phase"), values, truth, robot_frame_truth(self.world, obj, truth),
+            moment_model=model)
 
     def _log_sample(self, ctx: PhaseContext, task: TaskPlan) -> None:
         t = self.world.time
@@ -283,10 +304,34 @@ class Runner:
         for key, value in ctx.estimates.items():
             if isinstance(value, (int, float)) and not isinstance(value, bool):
                 self.log.sample(f"estimate/{task.name}/{key}", t, [value])
+        self._log_estimators(ctx, task, t)
         truth = self.world.truth().get(task.object, {})
         for key in ("pose_xyz_yaw", "hinge_deg", "tilt_deg"):
             if key in truth and truth[key] is not None:
                 self.log.sample(f"truth/{task.object}/{key}", t, truth[key])
+        tracker = self.estimate_truths.get(task.name)
+        if tracker is not None:
+            tracker.observe(t, ctx.phase.name if ctx.phase is not None else None, truth)
+
+    def _log_estimators(self, ctx: PhaseContext, task: TaskPlan, t: float) -> None:
+        """The live output of every estimator the task created, as time series
+        ``estimator/<task>/<estimator>/<key>`` (scalars only), and once per estimator an
+        ``estimator_params`` event with its numeric settings (thresholds...)."""
+        for name, est in ctx.estimators.items():
+            if (task.name, name) not in self._logged_estimators:
+                self._logged_estimators.add((task.name, name))
+                params = {k: v for k, v in vars(est).items() if not k.startswith("_")
+                          and isinstance(v, (int, float)) and not isinstance(v, bool)}
+                self._emit(t, "estimator_params", task=task.name, estimator=name,
+                           params=params)
+            try:
+                values = est.estimate()
+            except Exception:  # noqa: BLE001 - an estimator not ready yet logs nothing
+                continue
+            for key, value in values.items():
+                if isinstance(value, (int, float)) and not isinstance(value, bool) \
+                        and math.isfinite(value):
+                    self.log.sample(f"estimator/{task.name}/{name}/{key}", t, [value])
 
     def _sync_viewer(self) -> None:
         if self.viewer is None:
@@ -309,7 +354,10 @@ class Runner:
         for r in self.results:
             task = self.plan.task(r.name)
             estimates = self.task_estimates.get(r.name, {})
-            truth = self.task_truth.get(r.name, truth_now.get(task.object, {}))
+            truth = dict(self.task_truth.get(r.name, truth_now.get(task.object, {})))
+            tracked = self.estimate_truths.get(r.name)
+            if tracked is not None:  # each estimate's truth as it was when published
+                truth.update(tracked.truth)
             tasks.append({
                 "name": r.name,
                 "object": task.object,
@@ -319,7 +367,8 @@ class Runner:
                             "outcome": p.outcome} for p in r.phases],
                 "estimates": estimates,
                 "truth": {k: truth[k] for k in truth},
-                "errors": _estimate_errors(estimates, truth),
+                "errors": estimate_errors(estimates, truth),
+                "truth_t_s": dict(tracked.truth_t) if tracked is not None else {},
                 "objective_truth": self.objective_checks.get(r.name, {}),
             })
         wall = time.monotonic() - self._wall0
@@ -346,18 +395,3 @@ def _grasping_hands(task: TaskPlan) -> tuple[str, ...]:
     if first["arms"] == "dual":
         return ("left_hand", "right_hand")
     return (f"{first['hand']}_hand",)
-
-
-def _estimate_errors(estimates: dict, truth: dict) -> dict[str, Any]:
-    """Absolute and relative error of every estimate that has a truth under its key."""
-    out = {}
-    for key, est in estimates.items():
-        if key not in truth or truth[key] is None or isinstance(est, (str, bool)) or est is None:
-            continue
-        e, tr = np.asarray(est, dtype=float), np.asarray(truth[key], dtype=float)
-        if e.shape != tr.shape:
-            continue
-        abs_err = float(np.linalg.norm(e - tr))
-        norm = float(np.linalg.norm(tr))
-        out[key] = {"abs": abs_err, "rel": abs_err / norm if norm > 1e-12 else None}
-    return out

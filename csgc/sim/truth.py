@@ -24,6 +24,10 @@ key                       meaning                                               
 ``hinge_resistance_nm``   mean hinge resistance while the leaf opened (N m)       door
 ``leaf_inertia_kgm2``     the leaf's inertia about its hinge axis (kg m^2)        door
 ``tilt_deg``              angle of the object's z axis from vertical now (deg)    shelf
+``env_force_world_n``     force of the static environment on the object (N, world) shelf
+``env_moment_z_nm``       its moment about world z through the object origin (N m) shelf
+``grip_velocity_world_mps``  velocity of the grip sites' midpoint (m/s, world)    shelf
+``yaw_rate_rad_s``        angular velocity about world z (rad/s)                  shelf
 ========================  ======================================================  =====
 """
 
@@ -40,7 +44,9 @@ if TYPE_CHECKING:
 TRUTH_KEYS: dict[str, frozenset[str]] = {
     "cart": frozenset({"mass_kg", "resistance_force_n", "resistance_moment_nm", "pose_xyz_yaw"}),
     "basket": frozenset({"mass_kg", "com_m", "com_world_m", "pose_xyz_yaw"}),
-    "shelf": frozenset({"mass_kg", "com_m", "friction", "pose_xyz_yaw", "tilt_deg"}),
+    "shelf": frozenset({"mass_kg", "com_m", "friction", "pose_xyz_yaw", "tilt_deg",
+                        "env_force_world_n", "env_moment_z_nm", "grip_velocity_world_mps",
+                        "yaw_rate_rad_s"}),
     "door": frozenset({"hinge_deg", "hinge_damping", "hinge_friction_nm",
                        "hinge_stiffness_nm_per_rad", "hinge_resistance_nm",
                        "leaf_inertia_kgm2", "mass_kg", "pose_xyz_yaw"}),
@@ -56,3 +62,23 @@ def object_truth(world: World, name: str) -> dict:
 def world_truth(world: World) -> dict[str, dict]:
     """Ground truth of every object now, by object name."""
     return {name: object_truth(world, name) for name in world.objects}
+
+
+def robot_frame_truth(world: World, name: str, truth: dict | None = None) -> dict:
+    """Truth of object ``name`` expressed in the robot's root-link (trunk) frame now.
+
+    ``com_root_m``: the object's centre of mass in the true root-link frame (m), for kinds
+    that report ``com_world_m`` (the paper's Table I gives the basket's COM so). Empty
+    without a robot or without a COM. ``truth``: the object's truth if already read.
+    """
+    if world.robot is None:
+        return {}
+    truth = object_truth(world, name) if truth is None else truth
+    if "com_world_m" not in truth:
+        return {}
+    import numpy as np
+
+    bid = world.robot.root_body_id
+    R = world.data.xmat[bid].reshape(3, 3)
+    com = R.T @ (np.asarray(truth["com_world_m"], dtype=float) - world.data.xpos[bid])
+    return {"com_root_m": [float(v) for v in com]}

@@ -154,6 +154,16 @@ class Grasp(ManipulationStrategy):
         labels = {h: s["grasp_state"] for h, s in states.items()}
         ctx.publish(grasp_state=labels,
                     grasp_distances={h: s["grasp_distances"] for h, s in states.items()})
+        # for the report (Fig. 9 gamma/delta): what the classifier compared, per hand
+        ctx.emit(ctx.t, "grasp_classified", task=ctx.task.name, phase=ctx.phase.name,
+                 t_close=self.t_stage, hands={
+                     h: {"label": s["grasp_state"], "distances_rad": s["grasp_distances"],
+                         "stable": s["grasp_stable"],
+                         "q_rad": [float(v) for v in ctx.frame.hand_q[h]],
+                         "references_rad": {
+                             lab: [float(v) for v in ref] for lab, ref in
+                             zip(self.classifiers[h].labels, self.classifiers[h].reference_angles)}}
+                     for h, s in states.items()})
         if all(label == "success" for label in labels.values()):
             T_wo = ctx.beliefs[ctx.object_name].T_world_object()
             ctx.memory["grasp"] = {

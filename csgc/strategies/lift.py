@@ -485,9 +485,12 @@ class Carry(_LiftPhase):
         from csgc.strategies import motion
 
         est = self.mass.estimate()
-        ctx.publish(mass_kg=est["mass_kg"], com_m=est["com_m"], mass_std_kg=est["mass_std_kg"],
-                    com_std_m=est["com_std_m"], mass_com_samples=est["n_samples"])
         com_world = np.asarray(est["com_world_m"], dtype=float)
+        T_root = motion.measured_frame(ctx, ctx.robot.frames.trunk)  # the root link (paper's Table I)
+        com_root = T_root[:3, :3].T @ (com_world - T_root[:3, 3])
+        ctx.publish(mass_kg=est["mass_kg"], com_m=est["com_m"], mass_std_kg=est["mass_std_kg"],
+                    com_std_m=est["com_std_m"], mass_com_samples=est["n_samples"],
+                    com_root_m=[float(v) for v in com_root])
         T_h = T_world_hands_frame(motion.measured_hand(ctx, "left_hand"),
                                   motion.measured_hand(ctx, "right_hand"))
         com_hands = T_h[:3, :3].T @ (com_world - T_h[:3, 3])

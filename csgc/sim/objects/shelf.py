@@ -18,6 +18,17 @@ priority above the floor's, so a shelf-floor contact uses exactly this coefficie
 (MuJoCo otherwise takes the larger of the two). A horizontal push F at height h tips it
 about its back bottom edge once F h > m g (depth/2 - com_x), and slides it once
 F > friction m g: pushes above h = (depth/2 - com_x) / friction tip it first.
+
+The resistance the robot feels (instantaneous truth, for the evaluation of the push's
+resistance estimates; :mod:`csgc.runtime.evaluation` averages it over the ticks the
+estimator uses): ``env_force_world_n`` is the total force (N, world) that the static
+environment (every geom welded to the world: floor, walls, door frame) applies on the
+shelf through contacts, ``env_moment_z_nm`` its moment (N m) about the vertical axis
+through the object frame's origin (the footprint centre), ``grip_velocity_world_mps`` the
+velocity (m/s, world) of the midpoint of the two grip sites (where the hands push) and
+``yaw_rate_rad_s`` the shelf's angular velocity about world z. While the robot tips or
+slides the shelf quasi-statically, the hands' horizontal force balances
+``env_force_world_n``: that balance is what the estimator measures.
 """
 
 from __future__ import annotations
@@ -126,10 +137,48 @@ class ShelfKind(ObjectKind):
     def truth(self, model: mujoco.MjModel, data: mujoco.MjData, built: BuiltObject) -> dict:
         bid = model.body(built.root_body).id
         base = model.geom(f"{built.name}/base").id
+        force, moment_z = environment_wrench(model, data, bid)
+        grip = np.zeros(3)
+        vel = np.zeros(6)
+        for side in ("left", "right"):
+            site = model.site(f"{built.name}/grip_{side}").id
+            mujoco.mj_objectVelocity(model, data, mujoco.mjtObj.mjOBJ_SITE, site, vel, 0)
+            grip += 0.5 * vel[3:]
         return {
             "mass_kg": float(model.body_mass[bid]),
             "com_m": [float(v) for v in model.body_ipos[bid]],
             "friction": float(model.geom_friction[base, 0]),
             "pose_xyz_yaw": body_pose_xyz_yaw(data, bid),
             "tilt_deg": body_tilt_deg(data, bid),
+            "env_force_world_n": [float(v) for v in force],
+            "env_moment_z_nm": moment_z,
+            "grip_velocity_world_mps": [float(v) for v in grip],
+            "yaw_rate_rad_s": float(data.cvel[bid][2]),
         }
+
+
+def environment_wrench(model: mujoco.MjModel, data: mujoco.MjData,
+                       body_id: int) -> tuple[np.ndarray, float]:
+    """Force (3, N, world) and moment about world z through the body's frame origin (N m)
+    that the static environment (geoms of bodies welded to the world) applies on
+    ``body_id`` through the active contacts."""
+    force = np.zeros(3)
+    moment_z = 0.0
+    origin = data.xpos[body_id]
+    local = np.zeros(6)
+    for i in range(data.ncon):
+        c = data.contact[i]
+        b1, b2 = model.geom_bodyid[c.geom1], model.geom_bodyid[c.geom2]
+        if b1 == body_id and model.body_weldid[b2] == 0:
+            sign = -1.0  # the contact force acts on geom2's body along +normal: ours is geom1
+        elif b2 == body_id and model.body_weldid[b1] == 0:
+            sign = 1.0
+        else:
+            continue
+        mujoco.mj_contactForce(model, data, i, local)
+        frame = c.frame.reshape(3, 3)  # rows: normal, tangent1, tangent2 (world)
+        f = sign * (frame.T @ local[:3])
+        force += f
+        r = c.pos - origin
+        moment_z += float(r[0] * f[1] - r[1] * f[0])
+    return force, moment_z
