@@ -288,7 +288,8 @@ def test_push_tumbles_releases_upright_and_switches_to_pivot(tmp_path):
     detected = [e for e in events if e["type"] == "estimate" and "inclination_deg" in e]
     assert detected and detected[0]["inclination_deg"] < 3.0  # stopped early
     steps = [e for e in events if e["type"] == "pivot_step"]
-    assert steps and all(abs(e["turn_deg"]) <= 8.0 + 1e-6 for e in steps)
+    max_turn = math.degrees(ShelfBehaviour.max_turn_rad)
+    assert steps and all(abs(e["turn_deg"]) <= max_turn + 1e-6 for e in steps)
     # the released shelf stood: the simulator's tilt between the switch and the re-grasp
     import numpy as np
 
