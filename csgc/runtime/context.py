@@ -43,6 +43,8 @@ class PhaseContext:
         estimates: estimates published so far (summary keys, e.g. ``mass_kg``).
         beliefs: the robot's belief of every object's pose, by name
             (:class:`csgc.strategies.kinds.base.ObjectBelief`), shared by all tasks.
+        room: the task file's ``room:`` (``csgc.spec.models.Room``: the walls' rectangle,
+            world frame) or None (open floor).
     """
 
     task: TaskPlan
@@ -58,6 +60,7 @@ class PhaseContext:
     memory: dict[str, Any] = field(default_factory=dict)
     beliefs: dict[str, Any] = field(default_factory=dict)
     estimates: dict[str, Any] = field(default_factory=dict)
+    room: Any = None
     _estimators: dict[str, Any] = field(default_factory=dict)
 
     @property

@@ -213,7 +213,7 @@ class Runner:
         objective = next(t for t in self.model.tasks if t.name == task.name).objective
         ctx = PhaseContext(task=task, robot=self.robot, controller=self.controller,
                            objects=objects, objective=objective, emit=self._emit,
-                           beliefs=self.beliefs)
+                           beliefs=self.beliefs, room=self.model.room)
         ctx.t, ctx.frame = self.world.time, self.world.sensors()
         self._ctx = ctx
         self.estimate_truths[task.name] = EstimateTruth()

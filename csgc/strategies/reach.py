@@ -1,9 +1,11 @@
 """Reach / approach strategies (``sep1-manip``: the reaching half of the sep phases).
 
 Motion Generator (paper Sec. IV-B): walk with the footstep planner to a stance in front
-of the object (by a via pose when the straight walk would pass too close to another
-known object, :mod:`csgc.strategies.walk_path`), then bring the hands by full-body IK to their pre-grasp poses (the grasp
-frames moved back along the approach axis). Manip. Info: the object's pose, here the
+of the object along a shortest path that keeps clear of the known objects and the room's
+walls (:mod:`csgc.strategies.walk_path`: planned from the beliefs when the walk starts,
+the rest of the path re-checked against the beliefs at every waypoint and replanned
+when it no longer keeps clear), then bring the hands by full-body IK to their pre-grasp
+poses (the grasp frames moved back along the approach axis). Manip. Info: the object's pose, here the
 robot's belief (the task file's pose, then dead reckoning through the hands while it
 held the object; the paper used visual recognition). Transition Condition: ``done``
 when the measured hands are at their pre-grasp poses.
@@ -59,9 +61,10 @@ class Reach(ManipulationStrategy):
     description = "walk to the object and bring the hands to their pre-contact poses"
     serves = (PhasePattern("sep-manip", role="reach"),)
     outcomes = frozenset({"done", "way-blocked"})
-    """``way-blocked``: the walk to the stance would run into another known object and no
-    via pose goes around it (:func:`csgc.strategies.walk_path.blocked_walk`); the robot
-    does not walk (no graph arc takes this outcome: the task ends, with the reason)."""
+    """``way-blocked``: no path to the stance keeps clear of the known objects and the
+    walls (:func:`csgc.strategies.walk_path.plan_walk`), at the start of the walk or on
+    a replan at a waypoint; the robot does not walk on (no graph arc takes this outcome:
+    the task ends with the reason, which names the obstacles closing the way)."""
     estimators = ()
     implemented = True
 
@@ -91,35 +94,72 @@ class Reach(ManipulationStrategy):
         far = math.hypot(stance[0] - here[0], stance[1] - here[1]) > STANCE_TOLERANCE_M
         turned = abs(math.remainder(stance[2] - here[2], math.tau)) > STANCE_TOLERANCE_RAD
         self.stage, self.t_stage = "walk", ctx.t
-        self.then_walk_to = None
+        self.stance = stance
+        self.walk_plan, self.walks_done = None, 0
         self.blocked = False
-        if far or turned:
-            from csgc.strategies.walk_path import blocked_walk, named_obstacles, walk_via
-
-            named = named_obstacles(ctx)
-            obs = list(named.values())
-            via = walk_via(here, stance, obs) if far else None
-            blocked = blocked_walk(here, stance, obs) if (far and via is None) else None
-            if blocked is not None:
-                index, nearest = blocked
-                name = list(named)[index]
-                ctx.emit(ctx.t, "walk_refused", task=ctx.task.name, target=list(stance),
-                         blocked_by=name, nearest_m=round(nearest, 3))
-                self.failure_reason = (
-                    f"the walk to the stance at ({stance[0]:.2f}, {stance[1]:.2f}) m would run "
-                    f"into '{name}' and no via pose goes around it")
-                self.blocked, self.walk_started = True, False
+        if far:
+            # a path among the known objects and the walls, from the beliefs now
+            if not self._plan_walk(ctx, here, replan=False):
                 return
-            if via is not None:
-                # around another known object first (csgc.strategies.walk_path)
-                motion.walk_to(ctx, via)
-                self.then_walk_to = stance
-                ctx.emit(ctx.t, "walk_planned", task=ctx.task.name, target=list(via),
-                         via_for=list(stance))
-            else:
-                motion.walk_to(ctx, stance)
-                ctx.emit(ctx.t, "walk_planned", task=ctx.task.name, target=list(stance))
+            self._start_next_walk(ctx)
+        elif turned:
+            motion.walk_to(ctx, stance)
+            ctx.emit(ctx.t, "walk_planned", task=ctx.task.name, target=list(stance))
         self.walk_started = far or turned
+
+    def _plan_walk(self, ctx, here, replan: bool) -> bool:
+        """Plan the walk from ``here`` to the stance (:mod:`csgc.strategies.walk_path`);
+        False (and the refusal set up) when no path exists."""
+        from csgc.strategies.walk_path import WALLS, plan_walk, world_obstacles
+
+        limits = getattr(getattr(ctx.controller, "cfg", None), "limits", None)
+        plan = plan_walk(here, self.stance, world_obstacles(ctx), limits)
+        if plan.blocked:
+            objects = [f"'{n}'" for n in plan.blocked_by if n != WALLS]
+            if WALLS in plan.blocked_by:
+                objects.append("the walls")
+            names = ", ".join(objects[:-1]) + (" and " if len(objects) > 1 else "") + objects[-1]
+            verb = "close" if len(objects) > 1 or WALLS in plan.blocked_by else "closes"
+            ctx.emit(ctx.t, "walk_refused", task=ctx.task.name, target=list(self.stance),
+                     start=list(here), blocked_by=list(plan.blocked_by), replan=replan)
+            self.failure_reason = (
+                f"no path keeps clear of the known objects and walls from "
+                f"({here[0]:.2f}, {here[1]:.2f}) m to the stance at "
+                f"({self.stance[0]:.2f}, {self.stance[1]:.2f}) m: {names} {verb} the way")
+            self.blocked, self.walk_started = True, False
+            return False
+        self.walk_plan, self.walks_done = plan, 0
+        ctx.emit(ctx.t, "walk_path", task=ctx.task.name, target=list(self.stance),
+                 path=[[round(x, 3), round(y, 3)] for x, y in plan.path],
+                 walks=[[round(v, 3) for v in t] for t in plan.targets],
+                 length_m=round(plan.length_m, 3), replan=replan)
+        return True
+
+    def _start_next_walk(self, ctx) -> None:
+        from csgc.strategies import motion
+
+        target = self.walk_plan.targets[self.walks_done]
+        motion.walk_to(ctx, target)
+        ctx.emit(ctx.t, "walk_planned", task=ctx.task.name, target=list(target),
+                 **({} if self.walks_done == len(self.walk_plan.targets) - 1
+                    else {"via_for": list(self.stance)}))
+        self.walks_done += 1
+        self.t_stage = ctx.t
+
+    def _next_walk(self, ctx) -> str | None:
+        """At a waypoint: re-check the rest of the path against the beliefs now (replan
+        when it no longer keeps clear) and start the next walk; ``way-blocked`` when no
+        path remains; None otherwise."""
+        from csgc.strategies import motion
+        from csgc.strategies.walk_path import legs_clear, world_obstacles
+
+        here = motion.mid_feet_pose(ctx)
+        rest = self.walk_plan.remaining(self.walks_done, here)
+        if not legs_clear(rest, world_obstacles(ctx)):
+            if not self._plan_walk(ctx, here, replan=True):
+                return "way-blocked"
+        self._start_next_walk(ctx)
+        return None
 
     def tick(self, ctx) -> str | None:
         from csgc.strategies import motion
@@ -130,12 +170,8 @@ class Reach(ManipulationStrategy):
             # the controller starts a queued walk at its next step
             if ctx.controller.walking or (self.walk_started and ctx.t - self.t_stage < 0.05):
                 return None
-            if self.then_walk_to is not None:
-                motion.walk_to(ctx, self.then_walk_to)
-                ctx.emit(ctx.t, "walk_planned", task=ctx.task.name,
-                         target=list(self.then_walk_to))
-                self.then_walk_to, self.t_stage = None, ctx.t
-                return None
+            if self.walk_plan is not None and self.walks_done < len(self.walk_plan.targets):
+                return self._next_walk(ctx)
             self.stage, self.t_stage = "settle", ctx.t
             return None
         if self.stage == "settle":

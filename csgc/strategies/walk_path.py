@@ -1,50 +1,113 @@
-"""Walking around known objects: a via pose for a walk whose straight line would take the
-robot too close to another object's footprint.
+"""Walking among known objects: a shortest collision-free path for the mid-feet point,
+turned into the walks the footstep planner executes.
 
-The footstep planner walks straight from the current mid-feet pose to the target, turning
-on the way. Other objects are known only from the task file's model (``size_m``
-footprint about the object frame's origin) at the robot's belief; the simulator is never
-read. Measured in the paper experiment: the straight walk from the pushed cart to the
-basket's stance passed 0.26 m (mid-feet point) from the cart's corner; the left hand,
-forearm and thumb (hanging 0.6-0.72 m up, below the 0.75 m deck) swept into its deck
-edge, leg and handle bar and knocked the 12 kg cart 18 cm and 36 deg, so the basket was
-later put 22 cm from where the cart really was.
+Frames and units: the controller's world (odometry) frame, z up, metres and radians.
+Poses are mid-feet poses ``(x, y, yaw)``. Nothing here reads the simulator: obstacles
+come from the task file's robot-visible models at the robot's beliefs.
 
-Rule: for each other object, the walk's mid-feet point must keep at least the smaller of
-``BODY_CLEARANCE_M`` and its distances at the start and at the target (a walk that starts
-or ends next to an object, e.g. at the stand the basket waits on, may be that close
-there, no closer on the way). A straight walk that breaks the rule gets one via pose,
-the shortest of the candidates (the footprints' corners moved out by
-``BODY_CLEARANCE_M + VIA_MARGIN_M`` along both of the object's axes) whose two legs keep
-the rule; none found: straight on, unless the straight walk would run into an object
-(:func:`blocked_walk`): then the reach refuses to walk (outcome ``way-blocked``). Frames:
-the controller's world (odometry) frame, z up, metres and radians.
+Obstacles (:class:`Obstacle`: a rectangle and the clearance the mid-feet point keeps
+from it):
+
+- every known object with a ``size_m`` other than the task's own: its footprint
+  (``size_m`` x/y about its frame origin at the belief), kept ``BODY_CLEARANCE_M`` away;
+- a door other than the task's own: its leaf (``width_m`` x ``thickness_m`` on the
+  hinge, turned by the believed ``hinge_rad``), kept ``WALL_CLEARANCE_M`` away;
+- the room's walls (``room:``: ``WALL_THICKNESS_M`` thick, centred on the rectangle's
+  edges, ends closing the corners; none when the room is absent or has no height), with
+  a doorway cut where a door stands in a wall (as :mod:`csgc.sim.objects.room` cuts it:
+  the door's centre on the wall's centre line, its plane parallel to the wall), and
+  every door's jambs (the task's own door's too: its frame is part of the wall), all
+  kept ``WALL_CLEARANCE_M`` away.
+
+Rule for a straight leg ``a -> b``: for every obstacle the mid-feet point stays at
+least ``min(clearance, d(a), d(b)) - TOLERANCE_M`` from its rectangle, ``d`` the
+distance at the leg's ends. A walk that starts or ends inside an obstacle's inflated
+zone (a stance next to its own table, a stand) may be that close at that end, no
+closer on the way.
+
+Path (:func:`find_path`): the shortest path over a visibility graph whose nodes are
+the start, the goal and the vertices of an octagon around every inflated rectangle
+(``clearance + VIA_MARGIN_M`` out from each side and corner) that lie outside every
+other inflated zone; an edge is a straight leg that keeps the rule (distance from a
+segment to a rectangle computed exactly). No path: :func:`closing_obstacles` names a
+smallest set of obstacles that closes the way (removing it opens a path).
+
+Walks (:func:`walk_targets`): the path's legs become mid-feet targets, each one
+``walk_to`` of the footstep planner, which goes straight to its target turning at a
+constant rate on the way. Headings are chosen to minimise the footstep count
+(:func:`walk_steps`, the planner's own increments rule, plus ``WALK_OVERHEAD_STEPS`` per
+walk): on a waypoint the heading is the start's, the goal's or a leg's direction of
+travel; the robot turns in place only at points clear of every inflated zone (never at
+a stance next to an object), and a leg shorter than ``SHORT_LEG_M`` keeps its heading
+unless it ends at the goal (the robot does not turn while stepping round an object).
 """
 
 from __future__ import annotations
 
+import heapq
 import math
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 BODY_CLEARANCE_M = 0.45
 """Distance (m) kept between the mid-feet point and another object's footprint: the
-hands hang about 0.3 m beside and ahead of it and sway with the steps."""
+hands hang about 0.3 m beside and ahead of it and sway with the steps (measured, paper
+experiment: a straight walk at 0.26 m from the cart's corner swept the left hand into its
+deck and knocked the 12 kg cart 18 cm and 36 deg)."""
+ROBOT_HALF_WIDTH_M = 0.27
+"""Half the robot's width with its arms hanging (m): 0.54 m across (see
+:mod:`csgc.strategies.kinds.door`)."""
+WALL_CLEARANCE_M = 0.40
+"""Distance (m) kept between the mid-feet point and a wall, a door's jamb or leaf: the
+half-width plus 0.13 m for the sway. Smaller than ``BODY_CLEARANCE_M`` so that a 0.9 m
+door's doorway (0.92 m between the jambs) leaves 6 cm each side."""
 VIA_MARGIN_M = 0.05
-"""Via corners lie this much further out than the clearance (m)."""
-SAMPLE_STEP_M = 0.02
-"""Spacing of the points checked along a leg (m)."""
-BLOCKED_M = 0.15
-"""A straight walk whose mid-feet point comes nearer than this (m) to a footprint it is not
-next to at its start or end, with no via around, runs into the object: the robot's trunk
-and hanging arms reach about 0.25 m beside and ahead of the mid-feet point."""
+"""Path vertices lie this much further out than the clearance (m)."""
 TOLERANCE_M = 0.01
-"""Slack on the start/target distances (m): a leg that leaves an object no closer than it
-started is clear."""
+"""Slack on the distances (m): a leg that comes no closer than its ends is clear."""
+WALL_THICKNESS_M = 0.1
+"""Thickness of the room's walls (m), centred on the room rectangle's edges."""
+DOOR_GAP_M = 0.01
+"""Gap between a door's leaf and its jambs (m)."""
+DOOR_JAMB_M = 0.05
+"""Width of a door's jamb (m) on each side of the leaf's gap."""
+DOOR_FRAME_DEPTH_M = 0.12
+"""Depth of a door's jambs across the wall (m)."""
+SHORT_LEG_M = 0.8
+"""A walk shorter than this (m) keeps its heading unless it ends at the goal."""
+TURN_LEG_M = 1.0
+"""A long leg may stop this far (m) from its ends to turn there (see :func:`walk_targets`)."""
+WALK_OVERHEAD_STEPS = 2
+"""Footsteps one walk costs beyond its increments (m): its start and its last step."""
 
 
+@dataclass(frozen=True)
+class Obstacle:
+    """A rectangle on the floor the mid-feet point keeps ``clearance`` (m) from.
+
+    Attributes:
+        name: the object's name, or the wall's (``wall_south``, ``<door> frame``...).
+        x, y: centre (m, world). yaw: orientation of the rectangle's u axis (rad).
+        half_u, half_v: half extents along its axes (m). clearance: m.
+    """
+
+    name: str
+    x: float
+    y: float
+    yaw: float
+    half_u: float
+    half_v: float
+    clearance: float
+
+    def distance(self, xy: Iterable[float]) -> float:
+        """Horizontal distance (m) from world ``xy`` to the rectangle; 0 inside."""
+        return float(_point_distances(np.asarray(list(xy), float)[None, :], _Arrays([self]))[0, 0])
+
+
+# ----------------------------------------------------------------- obstacles from the ctx
 def footprint_distance(model: Mapping[str, Any], belief: Any, xy: Iterable[float]) -> float:
     """Horizontal distance (m) from world ``xy`` to the object's footprint rectangle
     (``size_m`` x/y about its frame origin at the belief); 0 inside."""
@@ -57,7 +120,8 @@ def footprint_distance(model: Mapping[str, Any], belief: Any, xy: Iterable[float
 
 
 def named_obstacles(ctx: Any) -> dict[str, tuple[Mapping[str, Any], Any]]:
-    """Name -> (model, belief) of every known object with a footprint but the task's own."""
+    """Name -> (model, belief) of every known object with a footprint (``size_m``) but
+    the task's own."""
     out = {}
     for name, model in (ctx.objects or {}).items():
         if name == ctx.object_name or not isinstance(model, Mapping):
@@ -69,81 +133,464 @@ def named_obstacles(ctx: Any) -> dict[str, tuple[Mapping[str, Any], Any]]:
     return out
 
 
-def obstacles(ctx: Any) -> list[tuple[Mapping[str, Any], Any]]:
-    """(model, belief) of every known object with a footprint but the task's own."""
-    return list(named_obstacles(ctx).values())
+def footprint_obstacle(name: str, model: Mapping[str, Any], belief: Any,
+                       clearance: float = BODY_CLEARANCE_M) -> Obstacle:
+    """The obstacle of an object with a ``size_m`` at its belief."""
+    return Obstacle(name, float(belief.x), float(belief.y), float(belief.yaw),
+                    float(model["size_m"][0]) / 2.0, float(model["size_m"][1]) / 2.0, clearance)
 
 
-def _leg_points(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Points (n, 2) along the straight leg ``a`` -> ``b``, ``SAMPLE_STEP_M`` apart or less."""
-    n = max(2, math.ceil(float(np.linalg.norm(b - a)) / SAMPLE_STEP_M) + 1)
-    return a + np.linspace(0.0, 1.0, n)[:, None] * (b - a)
+def _door_local(model: Mapping[str, Any]) -> tuple[float, float, float, float]:
+    w = float(model.get("width_m", 0.8))
+    t = float(model.get("thickness_m", 0.04))
+    side = 1.0 if model.get("hinge_side", "left") == "left" else -1.0
+    sign = side * (1.0 if model.get("opens", "push") == "push" else -1.0)
+    return w, t, side, sign
 
 
-def _leg_clear(a: np.ndarray, b: np.ndarray, obs, limits: list[float]) -> bool:
-    for p in _leg_points(a, b):
-        for (model, belief), limit in zip(obs, limits):
-            if footprint_distance(model, belief, p) < limit:
-                return False
-    return True
-
-
-def _limits(a: np.ndarray, b: np.ndarray, obs) -> list[float]:
-    """Per obstacle, the closest (m) the walk ``a`` -> ``b`` may come (see the rule)."""
-    return [min(BODY_CLEARANCE_M, footprint_distance(m, bel, a),
-                footprint_distance(m, bel, b)) - TOLERANCE_M for m, bel in obs]
-
-
-def _corners(model: Mapping[str, Any], belief: Any) -> list[np.ndarray]:
+def door_leaf(name: str, model: Mapping[str, Any], belief: Any) -> Obstacle:
+    """The leaf of a door (model fields of ``csgc.spec.models.Door``) at the believed
+    hinge angle: ``width_m`` long from the hinge at y = +-width/2 of the door frame
+    (``hinge_side``), ``thickness_m`` thick, turned about the hinge towards ``opens``."""
+    w, t, side, sign = _door_local(model)
+    a = sign * float(getattr(belief, "hinge_rad", 0.0) or 0.0)
+    # in the door frame: hinge at (0, side w/2), the leaf towards -side, turned by a
+    hx, hy = 0.0, side * w / 2.0
+    ux, uy = -math.sin(a) * (-side), math.cos(a) * (-side)  # hinge -> free edge, unit
+    cx, cy = hx + ux * w / 2.0, hy + uy * w / 2.0
     c, s = math.cos(belief.yaw), math.sin(belief.yaw)
-    out_u = float(model["size_m"][0]) / 2.0 + BODY_CLEARANCE_M + VIA_MARGIN_M
-    out_v = float(model["size_m"][1]) / 2.0 + BODY_CLEARANCE_M + VIA_MARGIN_M
-    pts = []
+    yaw_leaf = belief.yaw + a  # the leaf's u axis: across it (its thickness)
+    return Obstacle(name, belief.x + c * cx - s * cy, belief.y + s * cx + c * cy, yaw_leaf,
+                    t / 2.0, w / 2.0 - DOOR_GAP_M, WALL_CLEARANCE_M)
+
+
+def door_jambs(name: str, model: Mapping[str, Any], belief: Any) -> list[Obstacle]:
+    """A door's two jambs (``DOOR_JAMB_M`` wide, ``DOOR_GAP_M`` beside the leaf)."""
+    w, _, _, _ = _door_local(model)
+    c, s = math.cos(belief.yaw), math.sin(belief.yaw)
+    off = w / 2.0 + DOOR_GAP_M + DOOR_JAMB_M / 2.0
+    return [Obstacle(f"{name} frame", belief.x - s * sy * off, belief.y + c * sy * off,
+                     belief.yaw, DOOR_FRAME_DEPTH_M / 2.0, DOOR_JAMB_M / 2.0, WALL_CLEARANCE_M)
+            for sy in (1.0, -1.0)]
+
+
+def room_walls(room: Any, doors: Sequence[tuple[Mapping[str, Any], Any]] = ()) -> list[Obstacle]:
+    """The room's walls (a ``csgc.spec.models.Room``: ``min_xy_m``, ``max_xy_m``,
+    ``wall_height_m``) as obstacles, a doorway cut for every door (model, belief) whose
+    centre lies on a wall's centre line and whose plane is parallel to it; [] without
+    a room or with walls of no height."""
+    if room is None or float(getattr(room, "wall_height_m", 1.0)) <= 0.0:
+        return []
+    (x0, y0), (x1, y1) = room.min_xy_m, room.max_xy_m
+    t = WALL_THICKNESS_M
+    lines = [("wall_south", (x0, y0), (x1, y0)), ("wall_east", (x1, y0), (x1, y1)),
+             ("wall_north", (x1, y1), (x0, y1)), ("wall_west", (x0, y1), (x0, y0))]
+    out = []
+    for name, a, b in lines:
+        a, b = np.array(a, float), np.array(b, float)
+        length = float(np.linalg.norm(b - a))
+        axis = (b - a) / length
+        cuts = []
+        for model, bel in doors:
+            rel = np.array([bel.x, bel.y]) - a
+            off_line = abs(axis[0] * rel[1] - axis[1] * rel[0])
+            plane = np.array([-math.sin(bel.yaw), math.cos(bel.yaw)])
+            if off_line <= t / 2 + 1e-6 and abs(float(axis @ plane)) > math.cos(math.radians(5)):
+                w = _door_local(model)[0] + 2.0 * (DOOR_GAP_M + DOOR_JAMB_M)
+                s = float(rel @ axis)
+                cuts.append((s - w / 2.0, s + w / 2.0))
+        pieces, s = [], 0.0
+        for c0, c1 in sorted(cuts):
+            if max(c0, 0.0) > s:
+                pieces.append((s, max(c0, 0.0)))
+            s = max(s, min(c1, length))
+        if s < length:
+            pieces.append((s, length))
+        yaw = math.atan2(axis[1], axis[0])
+        for s0, s1 in pieces:
+            s0 -= t / 2 if s0 <= 0.0 else 0.0
+            s1 += t / 2 if s1 >= length else 0.0
+            if s1 - s0 <= 1e-6:
+                continue
+            mid = a + axis * (s0 + s1) / 2.0
+            out.append(Obstacle(name, float(mid[0]), float(mid[1]), yaw, (s1 - s0) / 2.0,
+                                t / 2.0, WALL_CLEARANCE_M))
+    return out
+
+
+def world_obstacles(ctx: Any) -> list[Obstacle]:
+    """Every obstacle the reach's walk avoids, from the context's beliefs, robot-visible
+    models and ``room`` (see the module docstring)."""
+    out: list[Obstacle] = []
+    doors = []
+    for name, model in (ctx.objects or {}).items():
+        belief = (ctx.beliefs or {}).get(name)
+        if not isinstance(model, Mapping) or belief is None:
+            continue
+        if model.get("kind") == "door":
+            doors.append((model, belief))
+            out.extend(door_jambs(name, model, belief))
+            out.append(door_leaf(name, model, belief))
+        elif model.get("size_m") is not None:
+            out.append(footprint_obstacle(name, model, belief))
+    return room_walls(getattr(ctx, "room", None), doors) + out
+
+
+# ----------------------------------------------------------------- exact distances
+class _Arrays:
+    """The obstacles as arrays (M,) for the vectorised distances."""
+
+    def __init__(self, obs: Sequence[Obstacle]) -> None:
+        self.cx = np.array([o.x for o in obs], float)
+        self.cy = np.array([o.y for o in obs], float)
+        self.c = np.cos([o.yaw for o in obs])
+        self.s = np.sin([o.yaw for o in obs])
+        self.hu = np.array([o.half_u for o in obs], float)
+        self.hv = np.array([o.half_v for o in obs], float)
+        self.clearance = np.array([o.clearance for o in obs], float)
+
+    def local(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Points (N, 2) in every rectangle's frame: u, v of shape (N, M)."""
+        dx = xy[:, 0:1] - self.cx[None, :]
+        dy = xy[:, 1:2] - self.cy[None, :]
+        return self.c * dx + self.s * dy, -self.s * dx + self.c * dy
+
+
+def _point_distances(xy: np.ndarray, A: _Arrays) -> np.ndarray:
+    """Distances (N, M) from points (N, 2) to the rectangles."""
+    u, v = A.local(xy)
+    return np.hypot(np.maximum(np.abs(u) - A.hu, 0.0), np.maximum(np.abs(v) - A.hv, 0.0))
+
+
+def _segment_distances(p: np.ndarray, q: np.ndarray, A: _Arrays) -> np.ndarray:
+    """Exact distances (N, M) from the segments p[i] -> q[i] (N, 2) to the rectangles:
+    0 when a segment meets a rectangle, else the least of its ends' distances and the
+    rectangle's corners' distances to it."""
+    pu, pv = A.local(p)
+    qu, qv = A.local(q)
+    du, dv = qu - pu, qv - pv
+    t0, t1 = np.zeros_like(pu), np.ones_like(pu)
+    inside = np.ones(pu.shape, bool)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for pc, dc, h in ((pu, du, A.hu), (pv, dv, A.hv)):
+            flat = np.abs(dc) < 1e-12
+            ta, tb = (-h - pc) / dc, (h - pc) / dc
+            lo, hi = np.minimum(ta, tb), np.maximum(ta, tb)
+            t0 = np.where(flat, t0, np.maximum(t0, lo))
+            t1 = np.where(flat, t1, np.minimum(t1, hi))
+            inside &= ~flat | (np.abs(pc) <= h)
+    meets = inside & (t0 <= t1)
+    best = np.minimum(
+        np.hypot(np.maximum(np.abs(pu) - A.hu, 0.0), np.maximum(np.abs(pv) - A.hv, 0.0)),
+        np.hypot(np.maximum(np.abs(qu) - A.hu, 0.0), np.maximum(np.abs(qv) - A.hv, 0.0)))
+    dd = du * du + dv * dv
     for su in (-1.0, 1.0):
         for sv in (-1.0, 1.0):
-            u, v = su * out_u, sv * out_v
-            pts.append(np.array([belief.x + c * u - s * v, belief.y + s * u + c * v]))
-    return pts
+            cu, cv = su * A.hu - pu, sv * A.hv - pv
+            with np.errstate(divide="ignore", invalid="ignore"):
+                s = np.where(dd > 1e-18, np.clip((cu * du + cv * dv) / dd, 0.0, 1.0), 0.0)
+            best = np.minimum(best, np.hypot(cu - s * du, cv - s * dv))
+    return np.where(meets, 0.0, best)
 
 
-def blocked_walk(start: tuple[float, float, float], target: tuple[float, float, float],
-                 obs: list[tuple[Mapping[str, Any], Any]]) -> tuple[int, float] | None:
-    """Whether the straight walk ``start`` -> ``target`` runs into a known object: the
-    index in ``obs`` of the first object whose footprint the mid-feet point comes nearer
-    than ``BLOCKED_M`` on the way, nearer than at both ends, and that nearest distance
-    (m); None when no object is in the way. (A walk that starts or ends that close to an
-    object, at a stand or a wall, is not blocked by it.)"""
-    a = np.array(start[:2], dtype=float)
-    b = np.array(target[:2], dtype=float)
-    points = _leg_points(a, b)
-    for i, (model, belief) in enumerate(obs):
-        ends = min(footprint_distance(model, belief, a), footprint_distance(model, belief, b))
-        nearest = min(footprint_distance(model, belief, p) for p in points)
-        if nearest < BLOCKED_M and nearest < ends - TOLERANCE_M:
-            return i, nearest
-    return None
+def _leg_limits(da: np.ndarray, db: np.ndarray, A: _Arrays) -> np.ndarray:
+    """Per leg and obstacle the closest (m) the leg may come: the rule."""
+    return np.minimum(A.clearance, np.minimum(da, db)) - TOLERANCE_M
 
 
-def walk_via(start: tuple[float, float, float], target: tuple[float, float, float],
-             obs: list[tuple[Mapping[str, Any], Any]]) -> tuple[float, float, float] | None:
-    """A via mid-feet pose (x, y, yaw; world) for the walk ``start`` -> ``target``, or None
-    when the straight walk keeps the rule (or no single via does). The via keeps the
-    start's heading: the robot does not turn next to the object it walks around."""
-    a = np.array(start[:2], dtype=float)
-    b = np.array(target[:2], dtype=float)
-    if not obs:
+def legs_clear(points: Sequence[Sequence[float]], obstacles: Sequence[Obstacle]) -> bool:
+    """Whether the polyline ``points`` (xy, world) keeps the rule on every straight leg."""
+    pts = np.array([list(p)[:2] for p in points], float)
+    if len(pts) < 2 or not obstacles:
+        return True
+    keep = np.r_[True, np.linalg.norm(np.diff(pts, axis=0), axis=1) > 1e-9]
+    pts = pts[keep]
+    if len(pts) < 2:
+        return True
+    A = _Arrays(obstacles)
+    d = _point_distances(pts, A)
+    seg = _segment_distances(pts[:-1], pts[1:], A)
+    return bool(np.all(seg >= _leg_limits(d[:-1], d[1:], A)))
+
+
+# ----------------------------------------------------------------- the path
+def _octagon(o: Obstacle) -> np.ndarray:
+    """Vertices (8, 2) of the octagon ``clearance + VIA_MARGIN_M`` out around ``o``."""
+    r = o.clearance + VIA_MARGIN_M
+    k = r * math.tan(math.pi / 8.0)
+    loc = []
+    for su in (-1.0, 1.0):
+        for sv in (-1.0, 1.0):
+            loc.append((su * (o.half_u + r), sv * (o.half_v + k)))
+            loc.append((su * (o.half_u + k), sv * (o.half_v + r)))
+    loc = np.array(loc)
+    c, s = math.cos(o.yaw), math.sin(o.yaw)
+    return np.c_[o.x + c * loc[:, 0] - s * loc[:, 1], o.y + s * loc[:, 0] + c * loc[:, 1]]
+
+
+def find_path(start: Sequence[float], goal: Sequence[float],
+              obstacles: Sequence[Obstacle]) -> list[tuple[float, float]] | None:
+    """The shortest polyline (xy points, start first, goal last; world, m) from ``start``
+    to ``goal`` whose every leg keeps the rule, or None when there is none."""
+    a = np.array(start[:2], float)
+    b = np.array(goal[:2], float)
+    if not obstacles:
+        return [tuple(a), tuple(b)]
+    A = _Arrays(obstacles)
+    if legs_clear([a, b], obstacles):
+        return [(float(a[0]), float(a[1])), (float(b[0]), float(b[1]))]
+    verts = np.concatenate([_octagon(o) for o in obstacles])
+    dv = _point_distances(verts, A)
+    verts = verts[np.all(dv >= A.clearance - 1e-9, axis=1)]
+    nodes = np.concatenate([a[None], b[None], verts])
+    d = _point_distances(nodes, A)
+    n = len(nodes)
+    # lazy A* over the visibility graph: an edge is checked when its node is expanded
+    dist = np.full(n, np.inf)
+    prev = np.full(n, -1)
+    done = np.zeros(n, bool)
+    dist[0] = 0.0
+    heap = [(float(np.linalg.norm(b - a)), 0)]
+    while heap:
+        _, i = heapq.heappop(heap)
+        if done[i]:
+            continue
+        done[i] = True
+        if i == 1:
+            break
+        js = np.flatnonzero(~done)
+        if len(js) == 0:
+            continue
+        p = np.repeat(nodes[i][None], len(js), axis=0)
+        seg = _segment_distances(p, nodes[js], A)
+        ok = np.all(seg >= _leg_limits(d[i][None, :], d[js], A), axis=1)
+        for j in js[ok]:
+            nd = dist[i] + float(np.linalg.norm(nodes[j] - nodes[i]))
+            if nd < dist[j] - 1e-12:
+                dist[j], prev[j] = nd, i
+                heapq.heappush(heap, (nd + float(np.linalg.norm(b - nodes[j])), int(j)))
+    if not done[1]:
         return None
-    limits = _limits(a, b, obs)  # the via's legs keep the straight walk's limits
-    if _leg_clear(a, b, obs, limits):
-        return None
-    best, best_len = None, math.inf
-    for model, belief in obs:
-        for v in _corners(model, belief):
-            if not (_leg_clear(a, v, obs, limits) and _leg_clear(v, b, obs, limits)):
-                continue
-            length = float(np.linalg.norm(v - a) + np.linalg.norm(b - v))
-            if length < best_len:
-                best, best_len = v, length
-    if best is None:
-        return None
-    return (float(best[0]), float(best[1]), float(start[2]))
+    path, k = [], 1
+    while k != -1:
+        path.append((float(nodes[k][0]), float(nodes[k][1])))
+        k = int(prev[k])
+    return path[::-1]
+
+
+WALLS = "walls"
+"""The name :func:`closing_obstacles` gives the room's walls and the door frames."""
+
+
+def _is_wall(o: Obstacle) -> bool:
+    return o.name.startswith("wall_") or o.name.endswith(" frame")
+
+
+def closing_obstacles(start: Sequence[float], goal: Sequence[float],
+                      obstacles: Sequence[Obstacle]) -> list[str]:
+    """Names of the obstacles that close the way ``start`` -> ``goal``, [] when a path
+    exists: the objects (door leaves included) of a barrier that, with the walls and door
+    frames, leaves no path and of which none can be left out (e.g. a shelf and a cart
+    whose inflated zones overlap each other and the walls), found by leaving out one
+    object after the other, the farthest from the straight line first; then ``WALLS``
+    when the barrier needs the walls too (alone, the objects leave a way round them)."""
+    if find_path(start, goal, obstacles) is not None:
+        return []
+    walls = [o for o in obstacles if _is_wall(o)]
+    objects = [o for o in obstacles if not _is_wall(o)]
+    a, b = np.array(start[:2], float), np.array(goal[:2], float)
+    far = _segment_distances(a[None], b[None], _Arrays(objects))[0] if objects else []
+    keep = list(range(len(objects)))
+    for i in sorted(keep, key=lambda i: -far[i]):
+        trial = [k for k in keep if k != i]
+        if find_path(start, goal, walls + [objects[k] for k in trial]) is None:
+            keep = trial  # the way stays shut without it: it is not part of the barrier
+    names: list[str] = []
+    for i in keep:
+        if objects[i].name not in names:
+            names.append(objects[i].name)
+    if walls and (not keep or find_path(start, goal, [objects[k] for k in keep]) is not None):
+        names.append(WALLS)
+    return names
+
+
+# ----------------------------------------------------------------- headings and walks
+def _wrap(a: float) -> float:
+    return math.remainder(float(a), math.tau)
+
+
+def walk_steps(start: Sequence[float], target: Sequence[float], limits: Any = None) -> int:
+    """Footsteps the footstep planner (:func:`csgc.control.footsteps.plan_to_pose`) takes
+    from mid-feet pose ``start`` to ``target`` (x, y, yaw): the least count ``n`` of equal
+    increments within ``limits`` (a ``StepLimits``; default its defaults), plus the
+    last step bringing the feet together; 0 when already there."""
+    if limits is None:
+        from csgc.control.footsteps import StepLimits
+
+        limits = StepLimits()
+    dx, dy = float(target[0]) - float(start[0]), float(target[1]) - float(start[1])
+    dyaw = _wrap(float(target[2]) - float(start[2]))
+    if math.hypot(dx, dy) < 1e-3 and abs(dyaw) < 1e-3:
+        return 0
+    n = max(1, math.ceil(abs(dyaw) / limits.yaw_rad - 1e-9),
+            math.ceil(math.hypot(dx, dy) / max(limits.forward_m, limits.lateral_m,
+                                               limits.backward_m) - 1e-9))
+    while n < 400:
+        yaw = float(start[2]) + dyaw * np.arange(n) / n
+        c, s = np.cos(yaw), np.sin(yaw)
+        fx, fy = (c * dx + s * dy) / n, (-s * dx + c * dy) / n
+        if (np.all(fx <= limits.forward_m + 1e-9) and np.all(-fx <= limits.backward_m + 1e-9)
+                and np.all(np.abs(fy) <= limits.lateral_m + 1e-9)
+                and abs(dyaw / n) <= limits.yaw_rad + 1e-9):
+            return n + 1
+        n += 1
+    return 401
+
+
+def walk_targets(start: Sequence[float], goal: Sequence[float],
+                 path: Sequence[Sequence[float]], obstacles: Sequence[Obstacle] = (),
+                 limits: Any = None) -> list[tuple[float, float, float, int]]:
+    """The walks that follow ``path`` (xy, from ``start``'s to ``goal``'s position) from
+    pose ``start`` to pose ``goal``: mid-feet targets ``(x, y, yaw, leg_end)`` (world;
+    ``leg_end`` the index in ``path`` of the point that ends the leg the target lies on),
+    headings chosen as the module docstring says (fewest footsteps). A target at the
+    previous one's position is a turn in place; the last target is ``goal``.
+
+    A leg of at least ``2 * TURN_LEG_M`` may stop ``TURN_LEG_M`` after its start and
+    before its end (where the two parts keep the rule): there the robot can turn to face
+    its way and back to the stance's heading, where the stance itself is too near an
+    object to turn on."""
+    path_pts = [np.array(p[:2], float) for p in path]
+    h0, hg = _wrap(float(start[2])), _wrap(float(goal[2]))
+    if len(path_pts) < 2:
+        return [(float(goal[0]), float(goal[1]), hg, len(path_pts) - 1)]
+    # the stops: the path's points and the optional stops on its long legs
+    pts, leg_end, optional = [path_pts[0]], [0], [False]
+    for k in range(len(path_pts) - 1):
+        a, b = path_pts[k], path_pts[k + 1]
+        length = float(np.linalg.norm(b - a))
+        if length >= 2.0 * TURN_LEG_M:
+            for s in (TURN_LEG_M / length, 1.0 - TURN_LEG_M / length):
+                m = a + s * (b - a)
+                if legs_clear([a, m, b], obstacles):
+                    pts.append(m), leg_end.append(k + 1), optional.append(True)
+        pts.append(b), leg_end.append(k + 1), optional.append(False)
+    n = len(pts) - 1
+    dirs = [math.atan2(*(path_pts[k + 1] - path_pts[k])[::-1]) for k in range(len(path_pts) - 1)]
+    cands: list[float] = []
+    for h in [h0, hg, *dirs]:
+        if all(abs(_wrap(h - c)) > 1e-3 for c in cands):
+            cands.append(_wrap(h))
+    if obstacles:
+        A = _Arrays(obstacles)
+        clear = np.all(_point_distances(np.array(pts), A) >= A.clearance - TOLERANCE_M, axis=1)
+    else:
+        clear = np.ones(n + 1, bool)
+
+    def reachable(i: int) -> list[int]:
+        """Stops a straight walk from stop ``i`` may end at (past optional stops only)."""
+        out = []
+        for j in range(i + 1, n + 1):
+            out.append(j)
+            if not optional[j]:
+                break
+        return out
+
+    # Dijkstra over (stop, heading, leaving): arriving, then (turning in place and) leaving
+    def key(k: int, h: float, leaving: bool) -> tuple:
+        return (k, round(h, 6), leaving)
+
+    best = {key(0, h0, False): 0.0}
+    back: dict = {}
+    heap = [(0.0, 0, key(0, h0, False), h0)]
+    tie, end = 1, None
+    while heap:
+        cost, _, node, h = heapq.heappop(heap)
+        if cost > best.get(node, math.inf) + 1e-12:
+            continue
+        k, _, leaving = node
+        if k == n and leaving:
+            end = node
+            break
+        p = pts[k]
+        moves = []
+        if not leaving:
+            outs = [hg] if k == n else cands
+            for h2 in outs:
+                if abs(_wrap(h2 - h)) <= 1e-3:
+                    moves.append((key(k, h2, True), h2, 0.0, None))
+                elif clear[k]:
+                    c = walk_steps((p[0], p[1], h), (p[0], p[1], h2), limits) + WALK_OVERHEAD_STEPS
+                    moves.append((key(k, h2, True), h2, c, (p[0], p[1], h2, leg_end[k])))
+        else:
+            for j in reachable(k):
+                q = pts[j]
+                short = float(np.linalg.norm(q - p)) < SHORT_LEG_M
+                for h2 in cands:
+                    if short and j < n and abs(_wrap(h2 - h)) > 1e-3:
+                        continue  # no turning on a short leg round an object
+                    c = walk_steps((p[0], p[1], h), (q[0], q[1], h2), limits) + WALK_OVERHEAD_STEPS
+                    moves.append((key(j, h2, False), h2, c, (q[0], q[1], h2, leg_end[j])))
+        for nxt, h2, c, target in moves:
+            nc = cost + c
+            if nc < best.get(nxt, math.inf) - 1e-12:
+                best[nxt] = nc
+                back[nxt] = (node, target)
+                heapq.heappush(heap, (nc, tie, nxt, h2))
+                tie += 1
+    targets = []
+    node = end
+    while node in back:
+        node, target = back[node]
+        if target is not None:
+            targets.append(target)
+    targets = [(float(x), float(y), float(h), int(e)) for x, y, h, e in targets[::-1]]
+    # the goal exactly (its heading unwrapped as given)
+    gx, gy = float(goal[0]), float(goal[1])
+    if not targets:
+        return [(gx, gy, float(goal[2]), len(path_pts) - 1)]
+    targets[-1] = (gx, gy, float(goal[2]), len(path_pts) - 1)
+    return targets
+
+
+@dataclass
+class WalkPlan:
+    """A planned walk from a mid-feet pose: ``path`` (xy, world, m; the start first, the
+    goal last), the walks' mid-feet ``targets`` (x, y, yaw; world) with, per target, the
+    index in ``path`` of the point ending the leg it lies on (``leg_ends``); or, when no
+    path exists, ``blocked_by``: the names of the obstacles closing the way."""
+
+    path: list[tuple[float, float]]
+    targets: list[tuple[float, float, float]]
+    leg_ends: list[int]
+    blocked_by: list[str]
+
+    @property
+    def blocked(self) -> bool:
+        return bool(self.blocked_by)
+
+    @property
+    def length_m(self) -> float:
+        return float(sum(math.dist(p, q) for p, q in zip(self.path, self.path[1:])))
+
+    def remaining(self, done: int, here: Sequence[float]) -> list[tuple[float, float]]:
+        """The path still to walk (xy) once the first ``done`` targets are reached, from
+        the mid-feet position ``here``: ``here``, then the path points still ahead."""
+        end = self.leg_ends[done - 1] if done > 0 else 0
+        ahead = list(self.path[end:])
+        if done > 0 and math.dist(self.targets[done - 1][:2], self.path[end]) < 1e-6:
+            ahead = ahead[1:]  # the target was that point: the robot stands on it
+        return [(float(here[0]), float(here[1]))] + ahead
+
+
+def plan_walk(start: Sequence[float], goal: Sequence[float], obstacles: Sequence[Obstacle],
+              limits: Any = None) -> WalkPlan:
+    """The walk from mid-feet pose ``start`` to ``goal`` (x, y, yaw; world): the shortest
+    path keeping the rule and its walks, or the obstacles closing the way. ``limits``:
+    the footstep planner's ``StepLimits`` (default its defaults)."""
+    path = find_path(start, goal, obstacles)
+    if path is None:
+        names = closing_obstacles(start, goal, obstacles) or [o.name for o in obstacles]
+        return WalkPlan([], [], [], names)
+    walks = walk_targets(start, goal, path, obstacles, limits)
+    return WalkPlan(path, [w[:3] for w in walks], [w[3] for w in walks], [])
