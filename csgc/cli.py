@@ -406,6 +406,28 @@ def plot(run_dir: Path = typer.Argument(..., help="A run directory written by cs
     _guarded(body)
 
 
+@app.command()
+def report(
+    run_dir: Path = typer.Argument(..., help="A run directory written by csgc run."),
+    out_dir: Optional[Path] = typer.Option(
+        None, "-o", "--out", help="Output directory (default: RUN_DIR/report)."),
+) -> None:
+    """Report of a run: Table I (estimates, truth, error, paper), Fig. 9-style plots, the
+    graphs with the phases visited, as report.md, report.json and report.html."""
+
+    def body() -> None:
+        from csgc.report import RunDirError, build_report
+
+        try:
+            paths = build_report(run_dir, out_dir)
+        except RunDirError as exc:
+            _usage_error(str(exc), "give the --out folder of a csgc run")
+        for path in paths:
+            err.print(f"wrote {path}", markup=False)
+
+    _guarded(body)
+
+
 def main() -> None:  # pragma: no cover - console entry point
     app()
 

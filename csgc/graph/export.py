@@ -110,7 +110,8 @@ def to_dot(g: nx.MultiDiGraph, *, visited: Any = None,
 
     ``visited`` (optional): phase names drawn as the paper's red ellipses (red outline,
     light fill); ``taken``: ``{(source, target, outcome): [step numbers]}`` arcs drawn
-    bold red with their step numbers in run order prefixed to the outcome label.
+    bold red with their step numbers in run order prefixed to the outcome label, the
+    other arcs grey (their dash style kept).
     """
     visited = set(visited or ())
     taken = taken or {}
@@ -152,6 +153,8 @@ def to_dot(g: nx.MultiDiGraph, *, visited: Any = None,
         if steps:
             label = f"[{','.join(str(k) for k in steps)}] {label}"
             style += ', color="red", fontcolor="red", penwidth=2.5'
+        elif taken:  # a path is drawn: the arcs not taken step back
+            style += ', color="gray65", fontcolor="gray45"'
         lines.append(f"  {_dot_quote(u)} -> {_dot_quote(v)} [label={_dot_quote(label)}{style}];")
     lines.append("}")
     return "\n".join(lines) + "\n"
