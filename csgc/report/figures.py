@@ -31,7 +31,7 @@ from csgc.report.rundir import RunData
 #: Colours of the grasp references (also used for unknown labels in order).
 LABEL_COLOURS = {"success": "#2a9d3f", "fail1": "#d62728", "fail2": "#ff7f0e"}
 _PHASE_PALETTE = ("#4e79a7", "#f28e2b", "#59a14f", "#e15759", "#76b7b2", "#edc948",
-                  "#b07aa1", "#ff9da7", "#9c755f", "#bab0ac", "#86bcb6", "#d4a6c8")
+                  "#b07aa1", "#ff9da7", "#9c755f", "#bab0ac", "#2f4b7c", "#d4a6c8")
 
 
 @dataclass
@@ -131,10 +131,9 @@ def phase_timeline(run: RunData, path: Path) -> Figure:
     ax.set_xlabel("sim time (s)")
     ax.set_ylim(-0.6, len(tasks) - 0.4)
     handles = [plt.Rectangle((0, 0), 1, 1, color=colour[n]) for n in names]
-    ax.legend(handles, names, ncol=min(6, len(names)), fontsize=7, loc="upper center",
-              bbox_to_anchor=(0.5, -0.35 if len(tasks) < 3 else -0.18), frameon=False)
+    ax.legend(handles, names, ncol=min(7, len(names)), fontsize=7, loc="lower center",
+              bbox_to_anchor=(0.5, 1.01), frameon=False)
     ax.grid(axis="x", alpha=0.3)
-    ax.set_title("Phases in run order", fontsize=10)
     fig_info.path = _save(fig, path)
     return fig_info
 
