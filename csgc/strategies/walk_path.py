@@ -8,16 +8,18 @@ come from the task file's robot-visible models at the robot's beliefs.
 Obstacles (:class:`Obstacle`: a rectangle and the clearance the mid-feet point keeps
 from it):
 
-- every known object with a ``size_m`` other than the task's own: its footprint
-  (``size_m`` x/y about its frame origin at the belief), kept ``BODY_CLEARANCE_M`` away;
-- a door other than the task's own: its leaf (``width_m`` x ``thickness_m`` on the
-  hinge, turned by the believed ``hinge_rad``), kept ``WALL_CLEARANCE_M`` away;
+- every known object with a ``size_m``: its footprint (``size_m`` x/y about its frame
+  origin at the belief), kept ``BODY_CLEARANCE_M`` away. The task's own object too: the
+  stance next to it lies inside its zone, which the rule below allows at the walk's end,
+  and the way there keeps clear of it (paper task 5, door to the stance behind the
+  cart: without the cart the path passed 0.27 m from its corner);
+- every door: its leaf (``width_m`` x ``thickness_m`` on the hinge, turned by the
+  believed ``hinge_rad`` towards ``opens``), kept ``WALL_CLEARANCE_M`` away;
 - the room's walls (``room:``: ``WALL_THICKNESS_M`` thick, centred on the rectangle's
   edges, ends closing the corners; none when the room is absent or has no height), with
   a doorway cut where a door stands in a wall (as :mod:`csgc.sim.objects.room` cuts it:
   the door's centre on the wall's centre line, its plane parallel to the wall), and
-  every door's jambs (the task's own door's too: its frame is part of the wall), all
-  kept ``WALL_CLEARANCE_M`` away.
+  every door's jambs, all kept ``WALL_CLEARANCE_M`` away.
 
 Rule for a straight leg ``a -> b``: for every obstacle the mid-feet point stays at
 least ``min(clearance, d(a), d(b)) - TOLERANCE_M`` from its rectangle, ``d`` the
@@ -81,7 +83,7 @@ SHORT_LEG_M = 0.8
 TURN_LEG_M = 1.0
 """A long leg may stop this far (m) from its ends to turn there (see :func:`walk_targets`)."""
 WALK_OVERHEAD_STEPS = 2
-"""Footsteps one walk costs beyond its increments (m): its start and its last step."""
+"""Footsteps one walk costs beyond its own (a stop and a start) when headings are chosen."""
 
 
 @dataclass(frozen=True)
@@ -220,7 +222,8 @@ def room_walls(room: Any, doors: Sequence[tuple[Mapping[str, Any], Any]] = ()) -
 
 def world_obstacles(ctx: Any) -> list[Obstacle]:
     """Every obstacle the reach's walk avoids, from the context's beliefs, robot-visible
-    models and ``room`` (see the module docstring)."""
+    models and ``room`` (see the module docstring): the walls, every door's jambs and
+    leaf, every object's footprint (the task's own included)."""
     out: list[Obstacle] = []
     doors = []
     for name, model in (ctx.objects or {}).items():
