@@ -210,3 +210,57 @@ def estimate_errors(estimates: dict, truth: dict) -> dict[str, Any]:
         norm = float(np.linalg.norm(tr))
         out[key] = {"abs": abs_err, "rel": abs_err / norm if norm > 1e-12 else None}
     return out
+
+
+def _footprint_corners(pose_xyz_yaw, size_m) -> np.ndarray:
+    """(4, 2) world corners of a ``size_m`` footprint about a pose ``[x, y, z, yaw_deg]``."""
+    x, y, _, yaw_deg = pose_xyz_yaw
+    c, s = math.cos(math.radians(yaw_deg)), math.sin(math.radians(yaw_deg))
+    hx, hy = float(size_m[0]) / 2.0, float(size_m[1]) / 2.0
+    local = np.array([[hx, hy], [hx, -hy], [-hx, -hy], [-hx, hy]])
+    return np.array([x, y]) + local @ np.array([[c, s], [-s, c]])
+
+
+def _inside_footprint(xy, pose_xyz_yaw, size_m) -> bool:
+    x, y, _, yaw_deg = pose_xyz_yaw
+    c, s = math.cos(math.radians(yaw_deg)), math.sin(math.radians(yaw_deg))
+    dx, dy = float(xy[0]) - x, float(xy[1]) - y
+    u, v = c * dx + s * dy, -s * dx + c * dy
+    return abs(u) <= float(size_m[0]) / 2.0 and abs(v) <= float(size_m[1]) / 2.0
+
+
+def loads_and_room_check(name: str, size_m, truth_start: dict[str, dict],
+                         truth_end: dict[str, dict], room=None,
+                         wall_thickness_m: float = 0.1) -> dict[str, Any]:
+    """What the task's object carried and where it ended, from the simulator's truth.
+
+    Args:
+        name: the task's object; ``size_m`` its footprint (x, y) (m).
+        truth_start / truth_end: every object's truth at the task's start and end.
+        room: the task file's room (``min_xy_m``, ``max_xy_m``) or None.
+    Returns ``{"loads": {other: kept}}`` for every object that rested on it at the start
+    (above the floor, over its footprint) and whether it still does at the end, and with
+    a room ``"outside_room"``: the footprint wholly beyond a wall's outer face.
+    """
+    out: dict[str, Any] = {}
+    p0, p1 = truth_start.get(name, {}).get("pose_xyz_yaw"), truth_end.get(name, {}).get("pose_xyz_yaw")
+    if p0 is None or p1 is None or size_m is None:
+        return out
+    loads = {}
+    for other, tr in truth_start.items():
+        q0 = tr.get("pose_xyz_yaw")
+        if other == name or q0 is None or float(q0[2]) <= 0.05:
+            continue
+        if _inside_footprint(q0[:2], p0, size_m):
+            q1 = truth_end.get(other, {}).get("pose_xyz_yaw")
+            loads[other] = bool(q1 is not None and float(q1[2]) > 0.05
+                                and _inside_footprint(q1[:2], p1, size_m))
+    if loads:
+        out["loads"] = loads
+    if room is not None:
+        (x0, y0), (x1, y1) = room.min_xy_m, room.max_xy_m
+        h = wall_thickness_m / 2.0
+        corners = _footprint_corners(p1, size_m)
+        out["outside_room"] = bool(np.all(corners[:, 0] > x1 + h) or np.all(corners[:, 0] < x0 - h)
+                                   or np.all(corners[:, 1] > y1 + h) or np.all(corners[:, 1] < y0 - h))
+    return out

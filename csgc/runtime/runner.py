@@ -29,7 +29,8 @@ import numpy as np
 from csgc.control.errors import ControllerError
 from csgc.plan import Plan, TaskPlan
 from csgc.runtime.context import PhaseContext
-from csgc.runtime.evaluation import EstimateTruth, estimate_errors, objective_check
+from csgc.runtime.evaluation import (EstimateTruth, estimate_errors, loads_and_room_check,
+                                     objective_check)
 from csgc.runtime.executor import ExecutorLimits, TaskExecutor, TaskResult
 from csgc.runtime.fault_schedule import FaultSchedule
 from csgc.runtime.run_log import RunLog
@@ -222,7 +223,8 @@ class Runner:
             limits = dataclasses.replace(limits, task_time_limit_s=float(objective.time_limit_s))
         executor = TaskExecutor(task, self._make_strategy, ctx, self._emit, limits,
                                 fell=lambda: self._check_fall(ctx.frame))
-        truth_start = self.world.truth().get(task.object, {})
+        truth_start_all = self.world.truth()
+        truth_start = truth_start_all.get(task.object, {})
         executor.start(ctx.t)
         result = None
         while result is None:
@@ -251,6 +253,13 @@ class Runner:
         self.task_truth[task.name] = truth_end.get(task.object, {})
         self.objective_checks[task.name] = objective_check(
             objective, truth_start, truth_end.get(task.object, {}), truth_end)
+        carried = loads_and_room_check(task.object, objects[task.object].get("size_m"),
+                                       truth_start_all, truth_end, self.model.room)
+        if carried:
+            check = self.objective_checks[task.name]
+            check.update(carried)
+            if "met" in check and not all(carried.get("loads", {}).values()):
+                check["met"] = False  # what it carried fell off on the way
         self._emit(self.world.time, "objective_check", task=task.name,
                    **self.objective_checks[task.name])
         return result

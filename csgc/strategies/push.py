@@ -71,6 +71,9 @@ FORCE_VANISH_PERSIST_S = 1.0
 FORCE_REF_CUTOFF_HZ = 0.5
 """Low-pass of the estimated push force before it becomes the hands' reference (Hz)."""
 DEFAULT_TUMBLING_THRESHOLD_DEG = 5.0
+CONTACT_WATCH_AFTER_S = 1.5
+"""The unexpected-contact watch starts this long into the cruise (s): the hands' force
+settles after the speed ramp (measured: up to 7.6 N above the estimate just after it)."""
 
 
 def _hinge_opening():
@@ -266,6 +269,8 @@ class PushPull(ManipulationStrategy):
 
         self.contact_watch = UnexpectedContactDetector()
         self._contact_started_t: float | None = None
+        self._cruise_since: float | None = None
+        self._expected_push_n = 0.0
 
     # ------------------------------------------------------------------ tick
     def tick(self, ctx) -> str | None:
@@ -332,16 +337,26 @@ class PushPull(ManipulationStrategy):
 
     def _watch_contact(self, ctx) -> None:
         """Feed the unexpected-contact detector (:mod:`csgc.strategies.unexpected_contact`)
-        at cruise speed, once the resistance is known; log the changes as events."""
+        at cruise speed, from ``CONTACT_WATCH_AFTER_S`` after the cruise began with the
+        resistance known, against the resistance estimate; log the changes as events."""
         cruising = self.resistance.force_ready and self.path.speed_scale_at(ctx.t) >= 0.95
         watch = self.contact_watch
         if not cruising and not watch.in_contact:
             watch.reset_filter()
+            self._cruise_since = None
             return
+        if self._cruise_since is None:
+            self._cruise_since = ctx.t
+        if ctx.t - self._cruise_since < CONTACT_WATCH_AFTER_S and not watch.in_contact:
+            return
+        if not watch.in_contact:
+            F = self.resistance.estimate()["resistance_force_n"]
+            if F is not None and math.isfinite(F):
+                self._expected_push_n = max(float(F), 0.0)
         d = self.path.direction_at(ctx.t)
         forces = ctx.controller.status.hand_forces_world
         push = -sum(float(np.dot(forces[h][:2], d)) for h in self.hands if h in forces)
-        change = watch.update(ctx.t, push, self.push_force_n)
+        change = watch.update(ctx.t, push, self._expected_push_n)
         if change is None:
             return
         belief = ctx.beliefs[ctx.object_name]
@@ -349,9 +364,9 @@ class PushPull(ManipulationStrategy):
             self._contact_started_t = ctx.t
             ctx.memory["unexpected_contacts"] = ctx.memory.get("unexpected_contacts", 0) + 1
             ctx.emit(ctx.t, "unexpected_contact", task=ctx.task.name,
-                     push_force_n=watch.filtered_n, expected_n=self.push_force_n,
-                     excess_n=watch.excess_n(self.push_force_n),
-                     bound_n=watch.bound_n(self.push_force_n), belief=belief.as_list(),
+                     push_force_n=watch.filtered_n, expected_n=self._expected_push_n,
+                     excess_n=watch.excess_n(self._expected_push_n),
+                     bound_n=watch.bound_n(self._expected_push_n), belief=belief.as_list(),
                      objective_changed=False)
         else:
             ctx.emit(ctx.t, "unexpected_contact_ended", task=ctx.task.name,

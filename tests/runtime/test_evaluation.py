@@ -45,3 +45,26 @@ def test_place_on_needs_the_object_off_the_floor_near_the_target():
     off = objective_check(_obj(place_on={"object": "cart", "offset_xyz": [0.0, 0.2, 0.0]}),
                           {}, {"pose_xyz_yaw": [0.8, -0.95, 0.8, 90.0]}, {"cart": cart})
     assert off["position_error_m"] == pytest.approx(0.05) and not off["met"]
+
+
+def test_loads_and_room_check_follows_what_rode_on_the_object_and_where_it_ended():
+    from types import SimpleNamespace
+
+    from csgc.runtime.evaluation import loads_and_room_check
+
+    room = SimpleNamespace(min_xy_m=(-1.0, -3.0), max_xy_m=(7.0, 3.0))
+    start = {"cart": {"pose_xyz_yaw": [2.5, 0.0, 0.0, 0.0]},
+             "basket": {"pose_xyz_yaw": [2.5, -0.05, 0.75, 90.0]},
+             "shelf": {"pose_xyz_yaw": [5.0, 0.8, 0.0, 90.0]}}
+    end = {"cart": {"pose_xyz_yaw": [7.5, 0.0, 0.0, 0.0]},
+           "basket": {"pose_xyz_yaw": [7.5, -0.04, 0.75, 90.0]},
+           "shelf": {"pose_xyz_yaw": [5.0, 0.8, 0.0, 90.0]}}
+    out = loads_and_room_check("cart", (0.8, 0.5, 0.75), start, end, room)
+    assert out == {"loads": {"basket": True}, "outside_room": True}
+    # 5 cm short: the back of the footprint is still in the wall
+    end["cart"]["pose_xyz_yaw"][0] = 7.4
+    end["basket"]["pose_xyz_yaw"][0] = 7.4
+    assert loads_and_room_check("cart", (0.8, 0.5, 0.75), start, end, room)["outside_room"] is False
+    # the basket fell off on the way
+    end["basket"]["pose_xyz_yaw"] = [6.0, 0.4, 0.12, 30.0]
+    assert loads_and_room_check("cart", (0.8, 0.5, 0.75), start, end, room)["loads"] == {"basket": False}
