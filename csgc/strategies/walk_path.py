@@ -22,15 +22,15 @@ from it):
   every door's jambs, all kept ``WALL_CLEARANCE_M`` away.
 
 Rule for a straight leg ``a -> b``: for every obstacle the mid-feet point stays at
-least ``min(clearance, d(a), d(b)) - TOLERANCE_M`` from its rectangle, ``d`` the
-distance at the leg's ends. A walk that starts or ends inside an obstacle's inflated
-zone (a stance next to its own table, a stand) may be that close at that end, no
-closer on the way.
+least its clearance from its rectangle, except within ``APPROACH_M`` of an end, where it
+may come as close as it is at that end (``d(a)`` or ``d(b)``); ``TOLERANCE_M`` of slack.
+A walk that starts or ends inside an obstacle's inflated zone (a stance next to its own
+table, a stand) may be that close there, no closer, and only while leaving or arriving.
 
 Path (:func:`find_path`): the shortest path over a visibility graph whose nodes are
-the start, the goal and the vertices of an octagon around every inflated rectangle
-(``clearance + VIA_MARGIN_M`` out from each side and corner) that lie outside every
-other inflated zone; an edge is a straight leg that keeps the rule (distance from a
+the start, the goal, the vertices of an octagon around every inflated rectangle
+(``clearance + VIA_MARGIN_M`` out from each side and corner) and the points straight out
+of the zones the start and the goal lie in, those outside every inflated zone; an edge is a straight leg that keeps the rule (distance from a
 segment to a rectangle computed exactly). No path: :func:`closing_obstacles` names a
 smallest set of obstacles that closes the way (removing it opens a path).
 
@@ -70,6 +70,10 @@ VIA_MARGIN_M = 0.05
 """Path vertices lie this much further out than the clearance (m)."""
 TOLERANCE_M = 0.01
 """Slack on the distances (m): a leg that comes no closer than its ends is clear."""
+APPROACH_M = 0.6
+"""How far from a start or goal inside an inflated zone a leg may stay as close as it is
+there (m); farther on it keeps the full clearance (no walk along an object at a stance's
+distance: a straight walk 0.26 m beside the cart's deck knocked it)."""
 WALL_THICKNESS_M = 0.1
 """Thickness of the room's walls (m), centred on the room rectangle's edges."""
 DOOR_GAP_M = 0.01
@@ -296,9 +300,31 @@ def _segment_distances(p: np.ndarray, q: np.ndarray, A: _Arrays) -> np.ndarray:
     return np.where(meets, 0.0, best)
 
 
-def _leg_limits(da: np.ndarray, db: np.ndarray, A: _Arrays) -> np.ndarray:
-    """Per leg and obstacle the closest (m) the leg may come: the rule."""
-    return np.minimum(A.clearance, np.minimum(da, db)) - TOLERANCE_M
+def _legs_ok(p: np.ndarray, q: np.ndarray, dp: np.ndarray, dq: np.ndarray,
+             A: _Arrays) -> np.ndarray:
+    """Whether each leg p[i] -> q[i] (N, 2) keeps the rule against every obstacle (N,):
+    within ``APPROACH_M`` of an end the leg may come as close as that end (``dp``, ``dq``:
+    the ends' distances, (N, M)), elsewhere no closer than the clearance."""
+    L = np.linalg.norm(q - p, axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = np.where(L > 1e-12, 1.0, 0.0)[:, None] * (q - p) / np.maximum(L, 1e-12)[:, None]
+    ok = np.ones(len(p), bool)
+    s_a = np.minimum(APPROACH_M, L)            # [0, s_a]: near the start
+    s_b = np.maximum(L - APPROACH_M, 0.0)      # [s_b, L]: near the goal
+    pieces = [(np.zeros_like(L), np.minimum(s_a, s_b)), (np.minimum(s_a, s_b), np.maximum(s_a, s_b)),
+              (np.maximum(s_a, s_b), L)]
+    R = A.clearance[None, :]
+    for s0, s1 in pieces:
+        use = s1 - s0 > 1e-9
+        if not np.any(use):
+            continue
+        near_a = (s1 <= s_a + 1e-9)[:, None]
+        near_b = (s0 >= s_b - 1e-9)[:, None]
+        limit = np.minimum(R, np.minimum(np.where(near_a, dp, np.inf), np.where(near_b, dq, np.inf)))
+        limit = np.where((dp <= 0.0) | (dq <= 0.0), 0.0, limit)  # an end inside: any way out
+        seg = _segment_distances(p + s0[:, None] * u, p + s1[:, None] * u, A)
+        ok &= ~use | np.all(seg >= limit - TOLERANCE_M, axis=1)
+    return ok
 
 
 def legs_clear(points: Sequence[Sequence[float]], obstacles: Sequence[Obstacle]) -> bool:
@@ -312,8 +338,7 @@ def legs_clear(points: Sequence[Sequence[float]], obstacles: Sequence[Obstacle])
         return True
     A = _Arrays(obstacles)
     d = _point_distances(pts, A)
-    seg = _segment_distances(pts[:-1], pts[1:], A)
-    return bool(np.all(seg >= _leg_limits(d[:-1], d[1:], A)))
+    return bool(np.all(_legs_ok(pts[:-1], pts[1:], d[:-1], d[1:], A)))
 
 
 # ----------------------------------------------------------------- the path
@@ -331,6 +356,29 @@ def _octagon(o: Obstacle) -> np.ndarray:
     return np.c_[o.x + c * loc[:, 0] - s * loc[:, 1], o.y + s * loc[:, 0] + c * loc[:, 1]]
 
 
+def _exits(xy: np.ndarray, A: _Arrays) -> np.ndarray:
+    """Points (K, 2) straight out of every inflated zone ``xy`` lies in: moved away from
+    the footprint's nearest point to ``clearance + VIA_MARGIN_M`` from it, or from inside
+    a footprint out through its nearer side (a start or a goal inside a zone reaches
+    free space within ``APPROACH_M``; one inside a footprint may leave it any way)."""
+    u, v = A.local(xy[None, :])
+    u, v = u[0], v[0]
+    nu = np.sign(u) * np.maximum(np.abs(u) - A.hu, 0.0)
+    nv = np.sign(v) * np.maximum(np.abs(v) - A.hv, 0.0)
+    d = np.hypot(nu, nv)
+    out = []
+    for k in np.flatnonzero(d < A.clearance + VIA_MARGIN_M):
+        r = A.clearance[k] + VIA_MARGIN_M
+        if d[k] > 1e-9:
+            du, dv = nu[k] * (r - d[k]) / d[k], nv[k] * (r - d[k]) / d[k]
+        elif A.hu[k] - abs(u[k]) < A.hv[k] - abs(v[k]):  # inside: out through the nearer side
+            du, dv = np.copysign(A.hu[k] - abs(u[k]) + r, u[k]), 0.0
+        else:
+            du, dv = 0.0, np.copysign(A.hv[k] - abs(v[k]) + r, v[k])
+        out.append((xy[0] + A.c[k] * du - A.s[k] * dv, xy[1] + A.s[k] * du + A.c[k] * dv))
+    return np.array(out, float).reshape(-1, 2)
+
+
 def find_path(start: Sequence[float], goal: Sequence[float],
               obstacles: Sequence[Obstacle]) -> list[tuple[float, float]] | None:
     """The shortest polyline (xy points, start first, goal last; world, m) from ``start``
@@ -342,7 +390,7 @@ def find_path(start: Sequence[float], goal: Sequence[float],
     A = _Arrays(obstacles)
     if legs_clear([a, b], obstacles):
         return [(float(a[0]), float(a[1])), (float(b[0]), float(b[1]))]
-    verts = np.concatenate([_octagon(o) for o in obstacles])
+    verts = np.concatenate([_octagon(o) for o in obstacles] + [_exits(e, A) for e in (a, b)])
     dv = _point_distances(verts, A)
     verts = verts[np.all(dv >= A.clearance - 1e-9, axis=1)]
     nodes = np.concatenate([a[None], b[None], verts])
@@ -365,8 +413,7 @@ def find_path(start: Sequence[float], goal: Sequence[float],
         if len(js) == 0:
             continue
         p = np.repeat(nodes[i][None], len(js), axis=0)
-        seg = _segment_distances(p, nodes[js], A)
-        ok = np.all(seg >= _leg_limits(d[i][None, :], d[js], A), axis=1)
+        ok = _legs_ok(p, nodes[js], np.repeat(d[i][None, :], len(js), axis=0), d[js], A)
         for j in js[ok]:
             nd = dist[i] + float(np.linalg.norm(nodes[j] - nodes[i]))
             if nd < dist[j] - 1e-12:

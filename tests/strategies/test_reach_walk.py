@@ -73,13 +73,29 @@ def test_a_belief_that_changes_on_the_way_replans_the_rest(walked):
     r._start_next_walk(ctx)
     walked["here"] = walked["walks"][-1]
     first = list(r.walk_plan.path)
-    # the cart is now believed 0.35 m nearer the way (a relocalisation, say)
-    ctx.beliefs["cart"] = ObjectBelief(2.5, -0.35, 0.0)
+    # the cart is now believed 0.2 m nearer the way (a relocalisation, say)
+    ctx.beliefs["cart"] = ObjectBelief(2.5, -0.2, 0.0)
     assert not legs_clear(r.walk_plan.remaining(1, walked["here"]), world_obstacles(ctx))
     assert r._next_walk(ctx) is None
     replans = [f for e, f in events if e == "walk_path" and f["replan"]]
     assert len(replans) == 1 and r.walk_plan.path != first
     assert legs_clear(r.walk_plan.path, world_obstacles(ctx))
+
+
+def test_a_belief_that_shuts_the_way_on_the_way_ends_the_walk(walked):
+    ctx, events = _ctx()
+    r = _reach((2.5, -1.26, -math.pi / 2))
+    r._plan_walk(ctx, walked["here"], replan=False)
+    r._start_next_walk(ctx)
+    walked["here"] = walked["walks"][-1]
+    n_walks = len(walked["walks"])
+    # 0.35 m: 0.88 m left between the cart and the stand, the stance between them
+    ctx.beliefs["cart"] = ObjectBelief(2.5, -0.35, 0.0)
+    assert r._next_walk(ctx) == "way-blocked"
+    assert len(walked["walks"]) == n_walks  # no further walk
+    refused = [f for e, f in events if e == "walk_refused"]
+    assert refused and refused[0]["replan"] and "cart" in refused[0]["blocked_by"]
+    assert "stand" in refused[0]["blocked_by"]
 
 
 def test_no_path_refuses_with_the_objects_that_close_the_way(walked):

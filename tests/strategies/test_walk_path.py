@@ -300,3 +300,18 @@ def test_the_remaining_path_is_rechecked_from_the_current_beliefs():
     # the cart believed moved 0.4 m towards the way: the rest no longer keeps clear
     moved = [footprint_obstacle("cart", CART, ObjectBelief(2.5, -0.4, 0.0)), obs[1]]
     assert not legs_clear(rest, moved)
+
+
+def test_near_a_stance_the_leg_may_be_as_close_only_while_arriving():
+    # a stance 0.25 m beside a long shelf's side: arriving head-on is allowed, walking
+    # along the side at 0.25 m to it is not (the hands sweep the object, as measured)
+    shelf = Obstacle("shelf", 0.0, 0.0, 0.0, 1.5, 0.2, BODY_CLEARANCE_M)  # y -0.2..0.2
+    goal = (0.0, -0.45)
+    assert legs_clear([(0.0, -1.5), goal], [shelf])  # head-on from 1.05 m out
+    assert not legs_clear([(-2.0, -0.45), goal], [shelf])  # 2 m along the side
+    assert legs_clear([(-1.2, -0.45), goal], [shelf])  # 1.2 m: near one end or the other
+    assert legs_clear([(-0.5, -0.45), goal], [shelf])  # the last 0.5 m along it
+    path = find_path((-2.5, -0.45), goal, [shelf])
+    far = [p for p in path if math.dist(p, goal) > 0.6 + 1e-6]
+    assert all(shelf.distance(p) >= BODY_CLEARANCE_M - TOLERANCE_M for p in far)
+    assert _sampled_min(path, shelf) >= 0.25 - TOLERANCE_M - 1e-6
