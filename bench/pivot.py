@@ -2,7 +2,7 @@
 
 Usage:
   python bench/pivot.py [--mass KG] [--goal X,Y,YAW_DEG] [--friction MU] [--seed S]
-                        [--file tasks/shelf-move.yaml] [--set PATH=VALUE ...]
+                        [--file tasks/shelf-move.yaml] [--pivot-only] [--set PATH=VALUE ...]
                         [--out DIR] [--json]
 
 Runs the shelf task (default ``tasks/shelf-move.yaml``: dual-arm push-pull until
@@ -216,13 +216,18 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--friction", type=float, default=None)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--file", default="tasks/shelf-move.yaml")
+    ap.add_argument("--pivot-only", action="store_true",
+                    help="the task's primitives replaced by the dual-arm pivot alone (no push)")
     ap.add_argument("--set", dest="sets", action="append", default=[])
     ap.add_argument("--out", type=Path, default=None)
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
     goal = tuple(float(v) for v in args.goal.split(","))
     tol = tuple(float(v) for v in args.tol.split(","))
-    r = run(args.mass, goal, args.seed, args.friction, args.file, args.sets, tol, args.out)
+    sets = list(args.sets)
+    if args.pivot_only:
+        sets.append("tasks.0.primitives=[{type: pivot, arms: dual, priority: 1}]")
+    r = run(args.mass, goal, args.seed, args.friction, args.file, sets, tol, args.out)
     if args.json:
         print(json.dumps(r))
     else:

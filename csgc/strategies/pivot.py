@@ -53,12 +53,12 @@ TURN_RAD_PER_S = math.radians(12.0)
 """Mean turning rate about the corner (rad/s)."""
 SETTLE_S = 0.2
 """Hold after each motion before the phase reports (s)."""
-REACH_SLACK_M = 0.13
+REACH_SLACK_M = 0.11
 """Between steps the robot re-grips (walks to a new stance, ~12 s) only when the next
 step would take a held bar further than this (m, horizontally) from where the hands hold
 the bars at the shelf's own stance (``kind.stance``: the bars ``reach_m`` ahead), seen
 from where the feet stand, at the step's start or end pose."""
-REACH_SLACK_RAD = math.radians(16.0)
+REACH_SLACK_RAD = math.radians(8.0)
 """...or turn the shelf further than this (rad) from the feet's heading."""
 MIN_STEP_WITHOUT_REGRIP = 0.75
 """A step planned within reach of where the feet stand is taken without a re-grip when it
