@@ -15,8 +15,11 @@ motions about the pivot corner (tilt about a horizontal axis through it, turn ab
 vertical through it, tilt back) with minimum-jerk timing, the hands under stiff
 impedance, their commanded heights corrected by the measured hands' height errors
 (:func:`_lift_corrected`: the arms yield under the weight; faded out as the object is put
-down). Between steps (``dbl-f-manip``) the robot re-grips to re-place its feet in
-front of the object (:meth:`PivotCheck._regrip`: open, hands off and down, walk, hands
+down). Between steps (``dbl-f-manip``) the next step is planned among those that keep
+the bars within the arms' reach of where the feet stand (:func:`_within_reach`); only when
+that step is much smaller than an unconstrained one does the robot re-grip to re-place
+its feet (to the stance midway through the coming steps, :meth:`PivotCheck._regrip_stance`;
+:meth:`PivotCheck._regrip`: open, hands off and down, walk, hands
 back on the bars, close, grasp checked by the finger encoders; the shelf's belief is
 turned with the IMU's heading drift while the hands are off, :meth:`PivotCheck._follow_heading`). After every grasp and
 step the belief is re-located from where the closed hands hold the bars
@@ -44,20 +47,30 @@ _PUT_DOWN_TRANSITIONS = ("dbl-l->dbl-f", "dbl-p->dbl-f")
 
 TILT_DEG = 3.5
 """Tilt of a pivoting step (deg): small, the shelf must never be near falling over."""
-TILT_S = 1.2
+TILT_S = 1.0
 """Duration of the tilt and of the put-down (s)."""
-TURN_RAD_PER_S = math.radians(8.0)
+TURN_RAD_PER_S = math.radians(12.0)
 """Mean turning rate about the corner (rad/s)."""
-SETTLE_S = 0.3
+SETTLE_S = 0.2
 """Hold after each motion before the phase reports (s)."""
-STANCE_TOLERANCE_M = 0.04
-STANCE_TOLERANCE_RAD = math.radians(5.0)
-"""Between steps the robot re-grips to a new stance only when the shelf's stance is this
-far from where it stands (a re-grip costs ~15 s; the hands reach the bars from 2-4 cm
-off, measured)."""
+REACH_SLACK_M = 0.11
+"""Between steps the robot re-grips (walks to a new stance, ~12 s) only when the next
+step would take a held bar further than this (m, horizontally) from where the hands hold
+the bars at the shelf's own stance (``kind.stance``: the bars ``reach_m`` ahead), seen
+from where the feet stand, at the step's start or end pose."""
+REACH_SLACK_RAD = math.radians(8.0)
+"""...or turn the shelf further than this (rad) from the feet's heading."""
+MIN_STEP_WITHOUT_REGRIP = 0.75
+"""A step planned within reach of where the feet stand is taken without a re-grip when it
+turns at least this fraction of the step the planner would take with no reach limit (and
+always the first step after the grasp); a smaller one re-grips first."""
+REGRIP_LOOKAHEAD_STEPS = 2
+"""A re-grip walks to the stance of the pose midway (position and yaw averaged) between
+the shelf now and after this many planned steps, when from there every pose of those
+steps is within the reach slack; else to the stance midway through the next step."""
 MIN_IMPROVEMENT = 0.3
-"""Inside the tolerances, another step is taken only if it is planned to cut the error
-(position + turn_weight * yaw) by this fraction: the steps are coarse (3-8 deg) and the
+"""Inside the tolerances, another step is taken only if the next one or two planned steps cut the error
+(position + turn_weight * yaw) by this fraction: the steps are coarse (3-14 deg) and the
 belief lives in the odometry, which is a couple of centimetres off."""
 HAND_STIFFNESS_N_PER_M = 4000.0
 """Hand impedance while the hands carry the object's pose (N/m per axis)."""
@@ -75,6 +88,9 @@ its odometry saw a few cm forward (measured with the stiff hold, 4000 N/m, and w
 compliant hands, 300 N/m, alike)."""
 REGRIP_MOVE_S = 0.6
 """Shortest hand motion of the re-grip (s)."""
+REGRIP_ARM_SPEED_MPS = 0.55
+"""Mean speed (m/s) of the open hands' moves between the backed-off poses and the standing
+posture, down for the walk and up again after it (0.35 and 0.30 took 3.3 s each way)."""
 REGRIP_BACK_M = 0.06
 """How far the open hands draw back off the bars along their approach (m)."""
 REGRIP_SERVO_GAIN = 4.0
@@ -111,6 +127,10 @@ OBJECT_SERVO_TOLERANCE_M = 0.004
 OBJECT_SERVO_WAIT_S = 1.0
 """After the motion (and ``SETTLE_S``) the phase waits until every measured hand is this
 near its target (m), or this much longer (s)."""
+PUT_DOWN_SERVO_WAIT_S = 0.2
+"""The put-down's wait (s): its correction fades out with the motion, so the measured
+hands, yielding as the floor takes the weight, do not come within the tolerance; the check
+after it re-locates the shelf from the bars in the jaws and holds the measured hands."""
 MIN_GRIP_FORCE_N = 1.0
 """Below this total measured hand force while the object is tilted, the grasp is lost (N)."""
 
@@ -301,6 +321,9 @@ class _ObjectMotion:
 class _RigidObjectPhase(ManipulationStrategy):
     """Common behaviour: move the held object along one :class:`_ObjectMotion`."""
 
+    servo_wait_s = OBJECT_SERVO_WAIT_S
+    """Longest wait (s) after the motion for the measured hands to reach their targets."""
+
     def make_motion(self, ctx: Any, mem: dict[str, Any]) -> _ObjectMotion:
         raise NotImplementedError
 
@@ -335,7 +358,7 @@ class _RigidObjectPhase(ManipulationStrategy):
         if not self.motion.done(ctx.t):
             return None
         if max(errors.values()) > OBJECT_SERVO_TOLERANCE_M and \
-                not self.motion.done(ctx.t - OBJECT_SERVO_WAIT_S):
+                not self.motion.done(ctx.t - self.servo_wait_s):
             return None
         self.mem["T_object"] = self.motion.T_end
         return self.finish(ctx)
@@ -387,13 +410,16 @@ class PivotCheck(ManipulationStrategy):
             return
         belief = ctx.beliefs[ctx.object_name]
         hands_now = tuple(ctx.memory["grasp"])
-        stance = self.kind.stance(ctx.object, belief, motion.hands_of(ctx))
-        here = motion.mid_feet_pose(ctx)
-        far = math.hypot(stance[0] - here[0], stance[1] - here[1]) > STANCE_TOLERANCE_M
-        turned = abs(math.remainder(stance[2] - here[2], math.tau)) > STANCE_TOLERANCE_RAD
-        if far or turned:
+        pose = (belief.x, belief.y, belief.yaw)
+        step = self._plan_step(ctx, pose)
+        # a re-grip only when the arms cannot take a big enough step from here (the
+        # first step, just grasped, takes what the reach allows)
+        free = self.kind.plan_pivot_step(ctx.object, pose, self.mem["path"],
+                                         self.mem["last_corner"])
+        small = step is None or abs(step.turn_rad) < MIN_STEP_WITHOUT_REGRIP * abs(free.turn_rad)
+        if not self.first and small:
             # the feet re-place with the grip loosened (see REGRIP_OPEN_S)
-            self.stance = stance
+            self.stance = self._regrip_stance(ctx, belief)
             # where the closed hands hold the bars now: they come back there to re-close
             # (the shelf stands still meanwhile), not onto the grasp frames of the belief,
             # which misplaces the bars in the jaws by the grasp's own offset (a jaw then
@@ -412,6 +438,40 @@ class PivotCheck(ManipulationStrategy):
 
     def _relocalise(self, ctx) -> None:
         relocalise_from_bars(ctx, self.kind)
+
+    def _plan_step(self, ctx, pose) -> Any:
+        """The next step (``kind.plan_pivot_step``) among those whose end pose keeps the
+        bars within reach of where the feet stand (:func:`_within_reach`); None when no
+        step is."""
+        from csgc.strategies import motion
+
+        hands = tuple(ctx.memory["grasp"])
+        here = motion.mid_feet_pose(ctx)
+
+        def allowed(p1):
+            return _within_reach(self.kind, ctx.object, hands, here, (pose, p1))
+
+        return self.kind.plan_pivot_step(ctx.object, pose, self.mem["path"],
+                                         self.mem["last_corner"], allowed=allowed)
+
+    def _regrip_stance(self, ctx, belief) -> tuple[float, float, float]:
+        """The mid-feet pose (x, y, yaw; odometry frame) a re-grip walks to: the shelf's
+        stance (``kind.stance``) for its pose midway through the next
+        ``REGRIP_LOOKAHEAD_STEPS`` planned steps, so that the following steps need no
+        re-grip while the bars stay within the reach slack (:func:`_within_reach`);
+        midway through the next step when the look-ahead would not keep them there."""
+        hands = tuple(ctx.memory["grasp"])
+        poses = [(belief.x, belief.y, belief.yaw)]
+        last = self.mem["last_corner"]
+        for _ in range(max(1, REGRIP_LOOKAHEAD_STEPS)):
+            step = self.kind.plan_pivot_step(ctx.object, poses[-1], self.mem["path"], last)
+            poses.append(step.pose_after)
+            last = step.corner
+        for n in (len(poses) - 1, 1):
+            stance = _stance_between(self.kind, ctx.object, hands, poses[0], poses[n])
+            if _within_reach(self.kind, ctx.object, hands, stance, poses[:n + 1]):
+                return stance
+        return stance
 
     def _follow_heading(self, ctx) -> bool:
         """While the hands are off the bars: re-express the shelf's belief in the odometry
@@ -478,11 +538,16 @@ class PivotCheck(ManipulationStrategy):
         if err_m <= CONVERGED_FRACTION * tol_m and err_rad <= CONVERGED_FRACTION * tol_rad:
             self.converged = True
         elif err_m <= tol_m and err_rad <= tol_rad:
+            # the best of the next one or two planned steps (a straight move alternates
+            # corners: one step alone turns the shelf away, the pair brings it back)
             step = self.kind.plan_pivot_step(ctx.object, pose, self.mem["path"],
                                              self.mem["last_corner"])
+            step2 = self.kind.plan_pivot_step(ctx.object, step.pose_after, self.mem["path"],
+                                              step.corner)
             w = float(getattr(self.kind, "turn_weight_m", 0.45))
-            d1, a1 = pose_error(step.pose_after, goal)
-            self.converged = d1 + w * a1 >= (1.0 - MIN_IMPROVEMENT) * (err_m + w * err_rad)
+            best = min(d + w * a for d, a in (pose_error(step.pose_after, goal),
+                                              pose_error(step2.pose_after, goal)))
+            self.converged = best >= (1.0 - MIN_IMPROVEMENT) * (err_m + w * err_rad)
         return self.converged and not self.first
 
     def tick(self, ctx) -> str | None:
@@ -504,8 +569,9 @@ class PivotCheck(ManipulationStrategy):
             T = belief.T_world_object()
             T[2, 3] = 0.0
             self.mem["T_object"] = T
-        step = self.kind.plan_pivot_step(ctx.object, (belief.x, belief.y, belief.yaw),
-                                         self.mem["path"], self.mem["last_corner"])
+        pose = (belief.x, belief.y, belief.yaw)
+        step = self._plan_step(ctx, pose) or self.kind.plan_pivot_step(
+            ctx.object, pose, self.mem["path"], self.mem["last_corner"])
         self.mem["step"] = step
         ctx.emit(ctx.t, "pivot_step", task=ctx.task.name, corner=step.corner,
                  turn_deg=round(math.degrees(step.turn_rad), 2),
@@ -535,7 +601,7 @@ class PivotCheck(ManipulationStrategy):
             # odometry missed 11 cm and the shelf turned 4 deg, measured)
             self.hand_motion = motion.HandMotion()
             self.back_poses = _backed_off(self.hold_poses)
-            self.hand_motion.move(ctx, self.back_poses, speed_mps=0.15, min_s=REGRIP_MOVE_S)
+            self.hand_motion.move(ctx, self.back_poses, speed_mps=0.25, min_s=REGRIP_MOVE_S)
             # free hands: the default impedance, the hand-force ZMP term back (as a reach)
             motion.free_hands(ctx, hands)
             self._to(ctx, "withdraw")
@@ -548,7 +614,7 @@ class PivotCheck(ManipulationStrategy):
             # out at the bars' poses (world-fixed) the soles slid, 10 cm of odometry error
             # in one 20 cm walk (measured); the walks of the reach carry them this way
             self.hand_motion.move(ctx, {h: motion.standing_hand(ctx, h) for h in hands},
-                                  speed_mps=0.35, min_s=REGRIP_MOVE_S)
+                                  speed_mps=REGRIP_ARM_SPEED_MPS, min_s=REGRIP_MOVE_S)
             self._to(ctx, "lower")
             return None
         if self.stage == "lower":
@@ -559,8 +625,7 @@ class PivotCheck(ManipulationStrategy):
             # the robot twisted on its soles as the arms' pre-load let go (the IMU saw it,
             # the odometry did not): the shelf is re-expressed first, the stance with it
             if self._follow_heading(ctx):
-                belief = ctx.beliefs[ctx.object_name]
-                self.stance = self.kind.stance(ctx.object, belief, hands)
+                self.stance = self._regrip_stance(ctx, ctx.beliefs[ctx.object_name])
             motion.walk_to(ctx, self.stance)
             ctx.emit(ctx.t, "walk_planned", task=ctx.task.name, target=list(self.stance))
             self._to(ctx, "walk")
@@ -576,14 +641,14 @@ class PivotCheck(ManipulationStrategy):
             # and again after the walk (the feet twist as they step)
             self._follow_heading(ctx)
             self.hand_motion = motion.HandMotion()
-            self.hand_motion.move(ctx, self.back_poses, speed_mps=0.3)
+            self.hand_motion.move(ctx, self.back_poses, speed_mps=REGRIP_ARM_SPEED_MPS)
             self._to(ctx, "reach")
             return None
         if self.stage == "reach":
             self.hand_motion.tick(ctx)
             if not self.hand_motion.done(ctx):
                 return None
-            self.hand_motion.move(ctx, self.hold_poses, speed_mps=0.08, min_s=REGRIP_MOVE_S)
+            self.hand_motion.move(ctx, self.hold_poses, speed_mps=0.1, min_s=REGRIP_MOVE_S)
             self._to(ctx, "approach")
             return None
         if self.stage == "reopen":
@@ -669,6 +734,48 @@ class PivotCheck(ManipulationStrategy):
         return None
 
 
+def _bars_from_stance(kind: Any, model: Any, hands: tuple[str, ...], pose: Any,
+                      feet: Any) -> dict[str, np.ndarray]:
+    """The grasp frames' horizontal positions of the shelf at planar ``pose`` seen from the
+    mid-feet pose ``feet`` (feet frame: x forward, y left; (2,) per hand, m)."""
+    from csgc.strategies.kinds import ObjectBelief
+    from csgc.strategies.kinds.shelf import rot_z
+
+    frames = kind.grasp_frames(model, ObjectBelief(*pose), hands)
+    R = rot_z(-float(feet[2]))
+    return {h: R @ (T[:2, 3] - np.asarray(feet[:2], float)) for h, T in frames.items()}
+
+
+def _within_reach(kind: Any, model: Any, hands: tuple[str, ...], feet: Any,
+                  poses: Any) -> bool:
+    """Whether every shelf pose of ``poses`` (planar, odometry frame) keeps each grasp frame
+    within ``REACH_SLACK_M`` of where it is at that pose's own stance, seen from the
+    mid-feet pose ``feet``, and the shelf's stance heading within ``REACH_SLACK_RAD`` of
+    the feet's."""
+    from csgc.strategies.kinds import ObjectBelief
+
+    for pose in poses:
+        own = kind.stance(model, ObjectBelief(*pose), hands)
+        if abs(math.remainder(own[2] - float(feet[2]), math.tau)) > REACH_SLACK_RAD:
+            return False
+        nominal = _bars_from_stance(kind, model, hands, pose, own)
+        seen = _bars_from_stance(kind, model, hands, pose, feet)
+        if any(float(np.linalg.norm(seen[h] - nominal[h])) > REACH_SLACK_M for h in hands):
+            return False
+    return True
+
+
+def _stance_between(kind: Any, model: Any, hands: tuple[str, ...], a: Any,
+                    b: Any) -> tuple[float, float, float]:
+    """The stance (``kind.stance``) of the planar pose midway between ``a`` and ``b``
+    (positions and yaws averaged)."""
+    from csgc.strategies.kinds import ObjectBelief
+
+    yaw = a[2] + 0.5 * math.remainder(b[2] - a[2], math.tau)
+    mid = ObjectBelief(0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), yaw)
+    return kind.stance(model, mid, hands)
+
+
 def relocalise_from_bars(ctx: Any, kind: Any) -> None:
     """After a grasp: the shelf is where the closed hands hold its bars (hand poses from
     the encoders and odometry, the bars in the jaws from the jaw encoders), not where the
@@ -752,6 +859,8 @@ class PutDown(_RigidObjectPhase):
     outcomes = frozenset({"done", "contact-lost"})
     estimators = ("inclination",)
     implemented = True
+
+    servo_wait_s = PUT_DOWN_SERVO_WAIT_S
 
     def lift_correction_scale(self, ctx) -> float:
         """The lift correction fades out with the put-down (min-jerk, as the motion): kept,

@@ -213,7 +213,7 @@ class ShelfBehaviour(ObjectBehaviour):
     (fail2); 1 cm further in it closed (measured at re-grips)."""
     grip_inward_rad: float = math.radians(35.0)
     pivot_corners: tuple[int, ...] = (0, 1)
-    max_turn_rad: float = math.radians(8.0)
+    max_turn_rad: float = math.radians(14.0)
     min_turn_rad: float = math.radians(3.0)
     backward_weight: float = 1.0
     turn_weight_m: float = 0.45
@@ -308,7 +308,8 @@ class ShelfBehaviour(ObjectBehaviour):
 
     def plan_pivot_step(self, model: Mapping[str, Any], pose: Sequence[float],
                         path: "PivotPath", last_corner: int | None = None,
-                        n_turns: int = 12, lookahead_m: float = 0.2) -> PivotStep:
+                        n_turns: int = 12, lookahead_m: float = 0.2,
+                        allowed: Any = None) -> PivotStep | None:
         """The step (corner, turn) that follows ``path`` best (pure pursuit).
 
         The target is the path point ``lookahead_m`` beyond the point nearest to the
@@ -317,6 +318,10 @@ class ShelfBehaviour(ObjectBehaviour):
         target plus ``turn_weight_m`` times its yaw error to the path tangent there; the
         first step of the best pair is returned (alternating corners only move the shelf
         straight together). At equal cost the corner not used last time wins.
+
+        ``allowed``: optional predicate on the first step's end pose (planar, as ``pose``);
+        only steps it accepts are candidates (the second step of a pair is free). None
+        when it accepts none.
         """
         corners = bottom_corners(model)
         turns = np.linspace(-self.max_turn_rad, self.max_turn_rad, n_turns)
@@ -340,6 +345,8 @@ class ShelfBehaviour(ObjectBehaviour):
         for c in self.pivot_corners:
             for t in candidates(c):
                 p1 = pose_after_turn(pose, corners[c], t)
+                if allowed is not None and not allowed(p1):
+                    continue
                 second = min(cost(pose_after_turn(p1, corners[c2], t2))
                              + self.backward_weight * backward_m(p1, c2, t2)
                              for c2 in self.pivot_corners for t2 in candidates(c2) if c2 != c)
@@ -347,6 +354,8 @@ class ShelfBehaviour(ObjectBehaviour):
                          + (1e-3 if c == last_corner else 0.0))
                 if best is None or score < best[0]:
                     best = (score, c, t, p1)
+        if best is None:
+            return None
         _, c, t, p = best
         toward = 1 - c if c in (0, 1) else 5 - c
         u = tilt_axis(model, c, toward)
