@@ -15,17 +15,21 @@ motions about the pivot corner (tilt about a horizontal axis through it, turn ab
 vertical through it, tilt back) with minimum-jerk timing, the hands under stiff
 impedance, their commanded heights corrected by the measured hands' height errors
 (:func:`_lift_corrected`: the arms yield under the weight; faded out as the object is put
-down). Between steps (``dbl-f-manip``) the next step is planned among those that keep
-the bars within the arms' reach of where the feet stand (:func:`_within_reach`); only when
-that step is much smaller than an unconstrained one does the robot re-grip to re-place
-its feet (to the stance midway through the coming steps, :meth:`PivotCheck._regrip_stance`;
+down). Between steps (``dbl-f-manip``) the next step is planned (the kind's planner: a
+zig-zag of alternating corners for a move along the shelf's x); when it would take the
+bars beyond the arms' reach of where the feet stand (:func:`_within_reach`; the first
+step after the grasp takes what the reach allows) the robot re-grips to re-place its
+feet first, to the stance amid the shelf now and after the next two planned steps
+(:meth:`PivotCheck._regrip_stance`: one re-grip serves two steps;
 :meth:`PivotCheck._regrip`: open, hands off and down, walk, hands
 back on the bars, close, grasp checked by the finger encoders; the shelf's belief is
 turned with the IMU's heading drift while the hands are off, :meth:`PivotCheck._follow_heading`). After every grasp and
 step the belief is re-located from where the closed hands hold the bars
 (:func:`relocalise_from_bars`), and the world objective is followed in the odometry
-frame through the IMU's heading drift (:func:`track_objective`). The step (which corner, how far to turn) comes from the object kind's planner
-(:meth:`csgc.strategies.kinds.shelf.ShelfBehaviour.plan_pivot_step`).
+frame through the IMU's heading drift (:func:`track_objective`); the pose published
+(``object_pose``) is the belief mapped back to the world the same way
+(:func:`_odometry_to_world`). The step (which corner, how far to turn) comes from the
+object kind's planner (:meth:`csgc.strategies.kinds.shelf.ShelfBehaviour.plan_pivot_steps`).
 
 Frames: the controller's world (odometry) frame, z up; metres, radians, seconds.
 """
@@ -58,16 +62,18 @@ REACH_SLACK_M = 0.11
 step would take a held bar further than this (m, horizontally) from where the hands hold
 the bars at the shelf's own stance (``kind.stance``: the bars ``reach_m`` ahead), seen
 from where the feet stand, at the step's start or end pose."""
+REACH_NEAR_SLACK_M = 0.16
+"""...or nearer to the feet than this (m) along the feet's x (the arms bend, they do not
+stretch; :func:`_reach_excess`)."""
 REACH_SLACK_RAD = math.radians(8.0)
 """...or turn the shelf further than this (rad) from the feet's heading."""
-MIN_STEP_WITHOUT_REGRIP = 0.75
-"""A step planned within reach of where the feet stand is taken without a re-grip when it
-turns at least this fraction of the step the planner would take with no reach limit (and
-always the first step after the grasp); a smaller one re-grips first."""
 REGRIP_LOOKAHEAD_STEPS = 2
 """A re-grip walks to the stance of the pose midway (position and yaw averaged) between
 the shelf now and after this many planned steps, when from there every pose of those
 steps is within the reach slack; else to the stance midway through the next step."""
+REGRIP_STANCE_AHEAD_M = (0.0, 0.01, 0.02, 0.03, 0.04, -0.01, -0.02)
+"""Offsets (m, along its heading) of the re-grip's stance from the one amid the covered
+poses, tried in this order until one has them all within reach."""
 MIN_IMPROVEMENT = 0.3
 """Inside the tolerances, another step is taken only if the next one or two planned steps cut the error
 (position + turn_weight * yaw) by this fraction: the steps are coarse (3-14 deg) and the
@@ -109,7 +115,7 @@ REGRIP_INWARD_STEP_M = 0.01
 """Each re-closing comes in this much further inwards (m)."""
 """Re-closings after a failed one (each backs off and comes in again, the force that stops
 the correction raised by REGRIP_STOP_FORCE_N each time) before ``contact-lost``."""
-CONVERGED_FRACTION = 0.6
+CONVERGED_FRACTION = 0.3
 """The pose counts as reached inside this fraction of the objective's tolerances (the
 odometry the belief lives in drifts a little), or inside the tolerances when no step
 would bring it nearer."""
@@ -243,6 +249,21 @@ def track_objective(ctx: Any) -> Any:
     if getattr(ctx.controller, "estimated", None) is not None:
         motion.relocalise_by_heading(ctx, goal)
     return goal
+
+
+def _odometry_to_world(ctx: Any, pose: Any) -> tuple[float, float, float]:
+    """A planar pose (x, y, yaw) of the odometry frame in the world frame, by the planar
+    rigid map that took the objective's world pose to its odometry pose
+    (:func:`track_objective`: the IMU's heading drift): the robot's estimate of where
+    the pose is in the world (the odometry's position drift, unobserved, stays in it)."""
+    from csgc.strategies.kinds.shelf import rot_z
+
+    goal = track_objective(ctx)
+    w = ctx.objective.pose
+    gw = (float(w.xyz[0]), float(w.xyz[1]), math.radians(float(w.yaw_deg)))
+    d = math.remainder(gw[2] - goal.yaw, math.tau)
+    xy = np.array(gw[:2]) + rot_z(d) @ (np.array(pose[:2], float) - np.array([goal.x, goal.y]))
+    return float(xy[0]), float(xy[1]), math.remainder(float(pose[2]) + d, math.tau)
 
 
 def _objective_pose(ctx: Any) -> tuple[float, float, float]:
@@ -411,19 +432,15 @@ class PivotCheck(ManipulationStrategy):
         belief = ctx.beliefs[ctx.object_name]
         hands_now = tuple(ctx.memory["grasp"])
         pose = (belief.x, belief.y, belief.yaw)
-        step = self._plan_step(ctx, pose)
-        # a re-grip only when the arms cannot take a big enough step from here (the
-        # first step, just grasped, takes what the reach allows)
+        # a re-grip only when the planned step leaves the arms' reach of where the feet
+        # stand (the first step, just grasped, takes what the reach allows)
         free = self.kind.plan_pivot_step(ctx.object, pose, self.mem["path"],
                                          self.mem["last_corner"])
-        small = step is None or abs(step.turn_rad) < MIN_STEP_WITHOUT_REGRIP * abs(free.turn_rad)
-        if not self.first and small:
+        here = motion.mid_feet_pose(ctx)
+        if not self.first and not _within_reach(self.kind, ctx.object, hands_now, here,
+                                                (pose, free.pose_after)):
             # the feet re-place with the grip loosened (see REGRIP_OPEN_S)
             self.stance = self._regrip_stance(ctx, belief)
-            # where the closed hands hold the bars now: they come back there to re-close
-            # (the shelf stands still meanwhile), not onto the grasp frames of the belief,
-            # which misplaces the bars in the jaws by the grasp's own offset (a jaw then
-            # met the side panel: fail2, measured)
             # the grasp frames of the shelf just re-located from the bars in the jaws:
             # the bars at the jaws' centre, the approach that keeps the outer jaw clear
             # of the side panel (the measured hands, turned a little on the bars, came
@@ -455,23 +472,28 @@ class PivotCheck(ManipulationStrategy):
                                          self.mem["last_corner"], allowed=allowed)
 
     def _regrip_stance(self, ctx, belief) -> tuple[float, float, float]:
-        """The mid-feet pose (x, y, yaw; odometry frame) a re-grip walks to: the shelf's
-        stance (``kind.stance``) for its pose midway through the next
-        ``REGRIP_LOOKAHEAD_STEPS`` planned steps, so that the following steps need no
-        re-grip while the bars stay within the reach slack (:func:`_within_reach`);
-        midway through the next step when the look-ahead would not keep them there."""
+        """The mid-feet pose (x, y, yaw; odometry frame) a re-grip walks to: the stance
+        (:func:`_stance_covering`) of the shelf now and after the next
+        ``REGRIP_LOOKAHEAD_STEPS`` planned steps when from there every one of those poses
+        is within the reach slack (:func:`_within_reach`); else of the shelf now and after
+        the next step."""
         hands = tuple(ctx.memory["grasp"])
-        poses = [(belief.x, belief.y, belief.yaw)]
-        last = self.mem["last_corner"]
-        for _ in range(max(1, REGRIP_LOOKAHEAD_STEPS)):
-            step = self.kind.plan_pivot_step(ctx.object, poses[-1], self.mem["path"], last)
-            poses.append(step.pose_after)
-            last = step.corner
-        for n in (len(poses) - 1, 1):
-            stance = _stance_between(self.kind, ctx.object, hands, poses[0], poses[n])
-            if _within_reach(self.kind, ctx.object, hands, stance, poses[:n + 1]):
-                return stance
-        return stance
+        pose = (belief.x, belief.y, belief.yaw)
+        steps = self.kind.plan_pivot_steps(ctx.object, pose, self.mem["path"],
+                                           self.mem["last_corner"])
+        poses = [pose] + [s.pose_after for s in steps]
+        while len(poses) < REGRIP_LOOKAHEAD_STEPS + 1:
+            nxt = self.kind.plan_pivot_step(ctx.object, poses[-1], self.mem["path"],
+                                            (steps[-1].corner if steps else None))
+            poses.append(nxt.pose_after)
+        for n in range(REGRIP_LOOKAHEAD_STEPS, 0, -1):
+            mid = _stance_covering(self.kind, ctx.object, hands, poses[:n + 1])
+            for ahead in REGRIP_STANCE_AHEAD_M:
+                stance = (mid[0] + ahead * math.cos(mid[2]), mid[1] + ahead * math.sin(mid[2]),
+                          mid[2])
+                if _within_reach(self.kind, ctx.object, hands, stance, poses[:n + 1]):
+                    return stance
+        return mid
 
     def _follow_heading(self, ctx) -> bool:
         """While the hands are off the bars: re-express the shelf's belief in the odometry
@@ -528,8 +550,9 @@ class PivotCheck(ManipulationStrategy):
             self.mem["path"] = self.kind.pivot_path(pose, goal)
             self.mem["path_goal"] = goal
         err_m, err_rad = pose_error(pose, goal)
-        ctx.publish(object_pose=[round(pose[0], 4), round(pose[1], 4),
-                                 round(math.degrees(pose[2]), 2)],
+        world = _odometry_to_world(ctx, pose)
+        ctx.publish(object_pose=[round(world[0], 4), round(world[1], 4),
+                                 round(math.degrees(world[2]), 2)],
                     pose_error_m=round(err_m, 4), pose_error_deg=round(math.degrees(err_rad), 2),
                     pivot_steps=self.mem["steps"])
         tol_m = float(ctx.objective.tolerance_m)
@@ -760,19 +783,31 @@ def _within_reach(kind: Any, model: Any, hands: tuple[str, ...], feet: Any,
             return False
         nominal = _bars_from_stance(kind, model, hands, pose, own)
         seen = _bars_from_stance(kind, model, hands, pose, feet)
-        if any(float(np.linalg.norm(seen[h] - nominal[h])) > REACH_SLACK_M for h in hands):
+        if any(_reach_excess(seen[h] - nominal[h]) > 1.0 for h in hands):
             return False
     return True
 
 
-def _stance_between(kind: Any, model: Any, hands: tuple[str, ...], a: Any,
-                    b: Any) -> tuple[float, float, float]:
-    """The stance (``kind.stance``) of the planar pose midway between ``a`` and ``b``
-    (positions and yaws averaged)."""
+def _reach_excess(d: np.ndarray) -> float:
+    """How far a bar's offset ``d`` (feet frame, (2,), m: x forward, y left) from where it
+    is at the shelf's own stance uses the reach slack: 1 on the boundary, an ellipse of
+    half-axes ``REACH_SLACK_M`` forward and sideways, ``REACH_NEAR_SLACK_M`` back toward
+    the feet."""
+    ax = REACH_SLACK_M if float(d[0]) >= 0.0 else REACH_NEAR_SLACK_M
+    return math.hypot(float(d[0]) / ax, float(d[1]) / REACH_SLACK_M)
+
+
+def _stance_covering(kind: Any, model: Any, hands: tuple[str, ...],
+                     poses: Any) -> tuple[float, float, float]:
+    """The stance (``kind.stance``) of the planar pose amid ``poses``: the position
+    midway between the first and the last, the yaw midway between the smallest and the
+    largest (a zig-zag's poses swing both ways about its heading)."""
     from csgc.strategies.kinds import ObjectBelief
 
-    yaw = a[2] + 0.5 * math.remainder(b[2] - a[2], math.tau)
-    mid = ObjectBelief(0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), yaw)
+    a, b = poses[0], poses[-1]
+    yaws = [a[2] + math.remainder(p[2] - a[2], math.tau) for p in poses]
+    mid = ObjectBelief(0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]),
+                       0.5 * (min(yaws) + max(yaws)))
     return kind.stance(model, mid, hands)
 
 

@@ -41,21 +41,34 @@ def test_own_stance_is_within_reach_and_a_far_stance_is_not():
     assert not pivot._within_reach(kind, MODEL, HANDS, turned, [pose])
 
 
-def test_straight_push_away_takes_big_steps_within_reach():
-    """The paper's move (0.45 m straight away from the robot): while far from the goal each
-    step moves the shelf at least 0.09 m and turns it 12 deg or more; from the stance
-    midway through a step that step is within reach, from the stance before it it is not
-    (the reach, not the planner, is what makes the robot re-grip)."""
+def test_straight_push_away_zig_zags_in_big_steps_within_reach():
+    """The paper's move (0.45 m straight away from the robot) is a zig-zag: the corners
+    alternate, the yaw swings within the planner's swing of the heading (never the same
+    way twice), every step but the first half step and the last moves the shelf at
+    least 0.09 m and turns it 12 deg or more, the last lands on the goal (not on the
+    tolerance's edge); the stance amid a step's start and the two poses after it has all
+    three within reach, the stance of its start pose does not (the reach, not the planner,
+    is what makes the robot re-grip, once every two steps)."""
     from csgc.strategies.kinds import ObjectBelief
 
     kind = ShelfBehaviour()
     start, goal = (1.0, 0.0, 0.0), (1.45, 0.0, 0.0)
-    poses = _plan(kind, start, goal, 3)
-    for a, b in zip(poses[:2], poses[1:3]):
+    poses = _plan(kind, start, goal, 6)
+    path = kind.pivot_path(start, goal)
+    corners, last = [], None
+    for p in poses[:-1]:
+        step = kind.plan_pivot_step(MODEL, p, path, last)
+        corners.append(step.corner)
+        last = step.corner
+    assert all(a != b for a, b in zip(corners, corners[1:])), corners
+    assert all(abs(p[2]) <= kind.swing_rad + 1e-9 for p in poses), poses
+    for a, b in zip(poses[1:4], poses[2:5]):
         d, turn = pose_error(a, b)
         assert d >= 0.09 and math.degrees(turn) >= 12.0, (a, b)
-    mid = pivot._stance_between(kind, MODEL, HANDS, poses[1], poses[2])
-    assert pivot._within_reach(kind, MODEL, HANDS, mid, poses[1:3])
+    d, turn = pose_error(poses[-1], goal)
+    assert d < 0.015 and math.degrees(turn) < 1.0, poses[-1]
+    mid = pivot._stance_covering(kind, MODEL, HANDS, poses[1:4])
+    assert pivot._within_reach(kind, MODEL, HANDS, mid, poses[1:4])
     before = kind.stance(MODEL, ObjectBelief(*poses[1]), HANDS)
     assert not pivot._within_reach(kind, MODEL, HANDS, before, poses[1:3])
 
