@@ -71,12 +71,15 @@ REGRIP_LOOKAHEAD_STEPS = 2
 """A re-grip walks to the stance of the pose midway (position and yaw averaged) between
 the shelf now and after this many planned steps, when from there every pose of those
 steps is within the reach slack; else to the stance midway through the next step."""
+MIN_FIRST_STEP = 0.6
+"""The first step after the grasp is the one within reach of where the feet stand; when it
+turns less than this fraction of the planned step the robot re-grips first."""
 REGRIP_STANCE_AHEAD_M = (0.0, 0.01, 0.02, 0.03, 0.04, -0.01, -0.02)
 """Offsets (m, along its heading) of the re-grip's stance from the one amid the covered
 poses, tried in this order until one has them all within reach."""
 MIN_IMPROVEMENT = 0.3
-"""Inside the tolerances, another step is taken only if the next one or two planned steps cut the error
-(position + turn_weight * yaw) by this fraction: the steps are coarse (3-14 deg) and the
+"""Inside the tolerances, another step is taken only if the planned steps cut the error
+(position + turn_weight * yaw) by this fraction: the steps are coarse (2-12 deg) and the
 belief lives in the odometry, which is a couple of centimetres off."""
 HAND_STIFFNESS_N_PER_M = 4000.0
 """Hand impedance while the hands carry the object's pose (N/m per axis)."""
@@ -433,12 +436,17 @@ class PivotCheck(ManipulationStrategy):
         hands_now = tuple(ctx.memory["grasp"])
         pose = (belief.x, belief.y, belief.yaw)
         # a re-grip only when the planned step leaves the arms' reach of where the feet
-        # stand (the first step, just grasped, takes what the reach allows)
+        # stand (the first step, just grasped, takes what the reach allows unless that is
+        # less than MIN_FIRST_STEP of the planned one)
         free = self.kind.plan_pivot_step(ctx.object, pose, self.mem["path"],
                                          self.mem["last_corner"])
         here = motion.mid_feet_pose(ctx)
-        if not self.first and not _within_reach(self.kind, ctx.object, hands_now, here,
-                                                (pose, free.pose_after)):
+        regrip = not _within_reach(self.kind, ctx.object, hands_now, here,
+                                   (pose, free.pose_after))
+        if regrip and self.first:
+            step = self._plan_step(ctx, pose)
+            regrip = step is None or abs(step.turn_rad) < MIN_FIRST_STEP * abs(free.turn_rad)
+        if regrip:
             # the feet re-place with the grip loosened (see REGRIP_OPEN_S)
             self.stance = self._regrip_stance(ctx, belief)
             # the grasp frames of the shelf just re-located from the bars in the jaws:
@@ -561,15 +569,12 @@ class PivotCheck(ManipulationStrategy):
         if err_m <= CONVERGED_FRACTION * tol_m and err_rad <= CONVERGED_FRACTION * tol_rad:
             self.converged = True
         elif err_m <= tol_m and err_rad <= tol_rad:
-            # the best of the next one or two planned steps (a straight move alternates
-            # corners: one step alone turns the shelf away, the pair brings it back)
-            step = self.kind.plan_pivot_step(ctx.object, pose, self.mem["path"],
-                                             self.mem["last_corner"])
-            step2 = self.kind.plan_pivot_step(ctx.object, step.pose_after, self.mem["path"],
-                                              step.corner)
+            # the best pose along the planned sequence (a straight move alternates
+            # corners: one step alone turns the shelf away, the next brings it back)
+            steps = self.kind.plan_pivot_steps(ctx.object, pose, self.mem["path"],
+                                               self.mem["last_corner"])
             w = float(getattr(self.kind, "turn_weight_m", 0.45))
-            best = min(d + w * a for d, a in (pose_error(step.pose_after, goal),
-                                              pose_error(step2.pose_after, goal)))
+            best = min(d + w * a for d, a in (pose_error(s.pose_after, goal) for s in steps))
             self.converged = best >= (1.0 - MIN_IMPROVEMENT) * (err_m + w * err_rad)
         return self.converged and not self.first
 

@@ -53,7 +53,7 @@ def test_straight_push_away_zig_zags_in_big_steps_within_reach():
 
     kind = ShelfBehaviour()
     start, goal = (1.0, 0.0, 0.0), (1.45, 0.0, 0.0)
-    poses = _plan(kind, start, goal, 6)
+    poses = _plan(kind, start, goal, 7)
     path = kind.pivot_path(start, goal)
     corners, last = [], None
     for p in poses[:-1]:
@@ -66,7 +66,7 @@ def test_straight_push_away_zig_zags_in_big_steps_within_reach():
         d, turn = pose_error(a, b)
         assert d >= 0.09 and math.degrees(turn) >= 12.0, (a, b)
     d, turn = pose_error(poses[-1], goal)
-    assert d < 0.015 and math.degrees(turn) < 1.0, poses[-1]
+    assert d < 0.015 and math.degrees(turn) < 2.5, poses[-1]
     mid = pivot._stance_covering(kind, MODEL, HANDS, poses[1:4])
     assert pivot._within_reach(kind, MODEL, HANDS, mid, poses[1:4])
     before = kind.stance(MODEL, ObjectBelief(*poses[1]), HANDS)

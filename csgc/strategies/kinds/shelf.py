@@ -223,6 +223,8 @@ class ShelfBehaviour(ObjectBehaviour):
     turn_weight_m: float = 0.45
     plan_depth: int = 3
     """Steps looked ahead by the step planner (:meth:`plan_pivot_steps`)."""
+    lookahead_steps: float = 3.0
+    """How far ahead on the path the planner's target lies, in full steps' travel."""
     step_cost_m: float = 0.01
     """Planner cost of one step (m): of two sequences about as good, the shorter."""
     same_corner_cost_m: float = 0.05
@@ -234,12 +236,14 @@ class ShelfBehaviour(ObjectBehaviour):
     """Planner cost per radian of yaw beyond ``swing_rad`` (m/rad)."""
     track_weight: float = 0.0
     """Planner cost per metre each step's end lies off the path (m/m; 0: off)."""
-    endgame_radius_m: float = 0.08
+    endgame_radius_m: float = 0.12
+    endgame_swing_rad: float = math.radians(13.0)
     endgame_depth: int = 4
     endgame_turns: int = 9
-    """The planner's deeper, coarser search (steps, turns in [-max, max], no swing /
-    same-corner / backward costs) when its ordinary one finds nothing better than the pose
-    now, or the goal is within ``endgame_radius_m`` (m)."""
+    """The planner's deeper, coarser search (steps, turns in [-max, max], a swing of
+    ``endgame_swing_rad`` for free, no same-corner or backward costs) when its ordinary one
+    finds nothing better than the pose now, or the goal is within ``endgame_radius_m``
+    (m)."""
     """Planner cost per radian of yaw beyond ``swing_rad`` (m/rad)."""
 
     def grasp_frames(self, model: Mapping[str, Any], belief: Any,
@@ -363,13 +367,14 @@ class ShelfBehaviour(ObjectBehaviour):
         the yaw within +-``swing_rad`` of the path's heading), and near the goal the
         sequence lands on the goal itself, not on the tolerance's edge. The target is the
         goal when the path left beyond the point nearest to the shelf is shorter than
-        ``lookahead_m`` (default: ``plan_depth`` times the largest step's travel), else
-        the path's point that far ahead, with the path's heading there.
+        ``lookahead_m`` (default: ``lookahead_steps`` times the largest step's travel),
+        else the path's point that far ahead, with the path's heading there.
 
         When no such sequence ends better than the pose now (a sideways offset, which
         pivoting on the back corners undoes only over several steps) or the goal is
-        within ``endgame_radius_m``, the search is repeated ``endgame_depth`` steps deep over ``endgame_turns`` turns, with no swing,
-        same-corner or backward costs (the manoeuvre may swing and back up).
+        within ``endgame_radius_m``, the search is repeated ``endgame_depth`` steps deep
+        over ``endgame_turns`` turns, the yaw free within ``endgame_swing_rad``, with no
+        same-corner or backward costs (the manoeuvre may back up).
 
         Returns the steps, their ``pose_after`` chained from ``pose``; [] when ``allowed``
         (a predicate on the first step's end pose) accepts no first step."""
@@ -380,8 +385,8 @@ class ShelfBehaviour(ObjectBehaviour):
         ts = np.array([t for _ in self.pivot_corners for t in turns], dtype=float)
         depth = max(1, int(depth or self.plan_depth))
         if lookahead_m is None:
-            lookahead_m = depth * 2.0 * float(np.linalg.norm(corners[0])) * math.sin(
-                0.5 * self.max_turn_rad)
+            lookahead_m = self.lookahead_steps * 2.0 * float(np.linalg.norm(corners[0])) * \
+                math.sin(0.5 * self.max_turn_rad)
         s = path.nearest(pose[:2])
         left = path.length - path.length_at(s)
         target = tuple(float(v) for v in (path.goal if left <= lookahead_m else
@@ -455,8 +460,12 @@ class ShelfBehaviour(ObjectBehaviour):
             same = (prev_c[..., None] == cs).astype(float)
             xt = np.min(np.hypot(x1[..., None] - ahead[:, 0], y1[..., None] - ahead[:, 1]),
                         axis=-1) if self.track_weight else 0.0
+            if penalties == 0.0:  # the endgame: a wider swing, costed all the same
+                excess = np.maximum(0.0, off(yaw1) - self.endgame_swing_rad - allow
+                                    + self.swing_rad)
             running = (running[..., None] + self.step_cost_m + self.track_weight * xt
-                       + penalties * (self.backward_weight * back + self.swing_weight * excess
+                       + self.swing_weight * excess
+                       + penalties * (self.backward_weight * back
                                       + self.same_corner_cost_m * same))
             if level == 0 and mask is not None:
                 running = np.where(mask, running, np.inf)
