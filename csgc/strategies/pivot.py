@@ -480,28 +480,21 @@ class PivotCheck(ManipulationStrategy):
                                          self.mem["last_corner"], allowed=allowed)
 
     def _regrip_stance(self, ctx, belief) -> tuple[float, float, float]:
-        """The mid-feet pose (x, y, yaw; odometry frame) a re-grip walks to: the stance
-        (:func:`_stance_covering`) of the shelf now and after the next
-        ``REGRIP_LOOKAHEAD_STEPS`` planned steps when from there every one of those poses
-        is within the reach slack (:func:`_within_reach`); else of the shelf now and after
-        the next step."""
+        """The mid-feet pose (x, y, yaw; odometry frame) a re-grip walks to
+        (:func:`_regrip_stance_for` of the shelf now and after each of the next planned
+        steps): amid the next ``REGRIP_LOOKAHEAD_STEPS`` steps when they fit the reach
+        slack (:func:`_within_reach`), else amid the next one."""
         hands = tuple(ctx.memory["grasp"])
         pose = (belief.x, belief.y, belief.yaw)
         steps = self.kind.plan_pivot_steps(ctx.object, pose, self.mem["path"],
                                            self.mem["last_corner"])
         poses = [pose] + [s.pose_after for s in steps]
+        last = steps[-1].corner if steps else self.mem["last_corner"]
         while len(poses) < REGRIP_LOOKAHEAD_STEPS + 1:
-            nxt = self.kind.plan_pivot_step(ctx.object, poses[-1], self.mem["path"],
-                                            (steps[-1].corner if steps else None))
+            nxt = self.kind.plan_pivot_step(ctx.object, poses[-1], self.mem["path"], last)
             poses.append(nxt.pose_after)
-        for n in range(REGRIP_LOOKAHEAD_STEPS, 0, -1):
-            mid = _stance_covering(self.kind, ctx.object, hands, poses[:n + 1])
-            for ahead in REGRIP_STANCE_AHEAD_M:
-                stance = (mid[0] + ahead * math.cos(mid[2]), mid[1] + ahead * math.sin(mid[2]),
-                          mid[2])
-                if _within_reach(self.kind, ctx.object, hands, stance, poses[:n + 1]):
-                    return stance
-        return mid
+            last = nxt.corner
+        return _regrip_stance_for(self.kind, ctx.object, hands, poses)
 
     def _follow_heading(self, ctx) -> bool:
         """While the hands are off the bars: re-express the shelf's belief in the odometry
@@ -800,6 +793,23 @@ def _reach_excess(d: np.ndarray) -> float:
     the feet."""
     ax = REACH_SLACK_M if float(d[0]) >= 0.0 else REACH_NEAR_SLACK_M
     return math.hypot(float(d[0]) / ax, float(d[1]) / REACH_SLACK_M)
+
+
+def _regrip_stance_for(kind: Any, model: Any, hands: tuple[str, ...],
+                       poses: Any) -> tuple[float, float, float]:
+    """Where a re-grip walks to (mid-feet pose, odometry frame) for the shelf poses
+    ``poses`` (now, then after each planned step): the stance amid as many of the first
+    ``REGRIP_LOOKAHEAD_STEPS + 1`` poses as one can keep within reach
+    (:func:`_stance_covering` moved ahead by one of ``REGRIP_STANCE_AHEAD_M``); amid the
+    first two when none does."""
+    for n in range(min(REGRIP_LOOKAHEAD_STEPS, len(poses) - 1), 0, -1):
+        mid = _stance_covering(kind, model, hands, poses[:n + 1])
+        for ahead in REGRIP_STANCE_AHEAD_M:
+            stance = (mid[0] + ahead * math.cos(mid[2]), mid[1] + ahead * math.sin(mid[2]),
+                      mid[2])
+            if _within_reach(kind, model, hands, stance, poses[:n + 1]):
+                return stance
+    return mid
 
 
 def _stance_covering(kind: Any, model: Any, hands: tuple[str, ...],

@@ -67,7 +67,7 @@ def test_straight_push_away_zig_zags_in_big_steps_within_reach():
         assert d >= 0.09 and math.degrees(turn) >= 12.0, (a, b)
     d, turn = pose_error(poses[-1], goal)
     assert d < 0.015 and math.degrees(turn) < 2.5, poses[-1]
-    mid = pivot._stance_covering(kind, MODEL, HANDS, poses[1:4])
+    mid = pivot._regrip_stance_for(kind, MODEL, HANDS, poses[1:4])
     assert pivot._within_reach(kind, MODEL, HANDS, mid, poses[1:4])
     before = kind.stance(MODEL, ObjectBelief(*poses[1]), HANDS)
     assert not pivot._within_reach(kind, MODEL, HANDS, before, poses[1:3])
