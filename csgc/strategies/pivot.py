@@ -71,10 +71,7 @@ REGRIP_LOOKAHEAD_STEPS = 2
 """A re-grip walks to the stance of the pose midway (position and yaw averaged) between
 the shelf now and after this many planned steps, when from there every pose of those
 steps is within the reach slack; else to the stance midway through the next step."""
-MIN_FIRST_STEP = 0.6
-"""The first step after the grasp is the one within reach of where the feet stand; when it
-turns less than this fraction of the planned step the robot re-grips first."""
-REGRIP_STANCE_AHEAD_M = (0.0, 0.01, 0.02, 0.03, 0.04, -0.01, -0.02)
+REGRIP_STANCE_AHEAD_M = (0.0, 0.01, 0.02, -0.01)
 """Offsets (m, along its heading) of the re-grip's stance from the one amid the covered
 poses, tried in this order until one has them all within reach."""
 MIN_IMPROVEMENT = 0.3
@@ -114,6 +111,8 @@ REGRIP_STOP_FORCE_N = 6.0
 the shelf (~30 N at 1 m for 15 kg)."""
 REGRIP_CLOSE_TIMEOUT_S = 2.0
 REGRIP_RETRIES = 2
+REGRIP_MAX_SHIFT_M = 0.04
+"""Largest move of the shelf's belief from the bars felt in the jaws of a failed re-closing (m)."""
 REGRIP_INWARD_STEP_M = 0.01
 """Each re-closing comes in this much further inwards (m)."""
 """Re-closings after a failed one (each backs off and comes in again, the force that stops
@@ -436,17 +435,12 @@ class PivotCheck(ManipulationStrategy):
         hands_now = tuple(ctx.memory["grasp"])
         pose = (belief.x, belief.y, belief.yaw)
         # a re-grip only when the planned step leaves the arms' reach of where the feet
-        # stand (the first step, just grasped, takes what the reach allows unless that is
-        # less than MIN_FIRST_STEP of the planned one)
+        # stand (the first step, just grasped, takes what the reach allows)
         free = self.kind.plan_pivot_step(ctx.object, pose, self.mem["path"],
                                          self.mem["last_corner"])
         here = motion.mid_feet_pose(ctx)
-        regrip = not _within_reach(self.kind, ctx.object, hands_now, here,
-                                   (pose, free.pose_after))
-        if regrip and self.first:
-            step = self._plan_step(ctx, pose)
-            regrip = step is None or abs(step.turn_rad) < MIN_FIRST_STEP * abs(free.turn_rad)
-        if regrip:
+        if not self.first and not _within_reach(self.kind, ctx.object, hands_now, here,
+                                                (pose, free.pose_after)):
             # the feet re-place with the grip loosened (see REGRIP_OPEN_S)
             self.stance = self._regrip_stance(ctx, belief)
             # the grasp frames of the shelf just re-located from the bars in the jaws:
@@ -605,6 +599,41 @@ class PivotCheck(ManipulationStrategy):
                  after_s=round(ctx.t - self.t_stage, 3))
         self.stage, self.t_stage = stage, ctx.t
 
+    def _shift_to_bars_in_jaws(self, ctx, labels: dict[str, str]) -> None:
+        """After a failed re-closing: where the closed jaws felt the bars (the bar's centre
+        from the measured hand and its jaw encoders, :func:`_bar_offset`, for every hand
+        whose angles fit a two-jaw contact), the shelf's belief and the re-grip's hold and
+        back-off frames are moved by the mean horizontal offset of those bars from the
+        hold frames (position only; at most ``REGRIP_MAX_SHIFT_M``). The walk's odometry
+        error (soles slipping) misplaces every bar alike."""
+        from csgc.strategies import motion
+
+        hands = tuple(self.hold_poses)
+        believed = self.kind.bar_frames(ctx.object, ctx.beliefs[ctx.object_name], hands)
+        shifts = {}
+        for h in hands:
+            off = _bar_offset(ctx, h)
+            if not off.any():
+                continue
+            T = motion.measured_hand(ctx, h)
+            bar = T[:3, 3] + T[:3, :3] @ off
+            shifts[h] = bar[:2] - believed[h][:2, 3]
+        if not shifts:
+            return
+        shift = np.mean(list(shifts.values()), axis=0)
+        n = float(np.linalg.norm(shift))
+        if n > REGRIP_MAX_SHIFT_M:
+            shift *= REGRIP_MAX_SHIFT_M / n
+        belief = ctx.beliefs[ctx.object_name]
+        belief.x += float(shift[0])
+        belief.y += float(shift[1])
+        for poses in (self.hold_poses, self.back_poses, self.hold_nominal):
+            for T in poses.values():
+                T[:2, 3] += shift
+        ctx.emit(ctx.t, "belief_relocalised", task=ctx.task.name, by="regrip-jaws",
+                 labels=labels, shift_m=[round(float(v), 4) for v in shift],
+                 hands=sorted(shifts), belief=[round(v, 4) for v in belief.as_list()])
+
     def _regrip(self, ctx) -> str | None:
         """Re-place the feet between steps: the jaws open around the bars (the hands stay
         there, compliant), the robot walks to the new stance, the hands go back onto the
@@ -743,6 +772,7 @@ class PivotCheck(ManipulationStrategy):
             # open again, back off and come in once more (a jaw that met the side panel
             # reads fail2; the release after it dragged the shelf, measured)
             self.regrip_tries += 1
+            self._shift_to_bars_in_jaws(ctx, labels)
             motion.set_fingers(ctx, hands, closed=False)
             motion.free_hands(ctx, hands)
             self._to(ctx, "reopen")
