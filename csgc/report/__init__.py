@@ -23,7 +23,7 @@ def build_report(run_dir: str | Path, out_dir: str | Path | None = None) -> list
 
     Raises :class:`RunDirError` when ``run_dir`` is not a readable run directory.
     """
-    from csgc.report import figures, graphs, table
+    from csgc.report import figures, graphs, outcomes, table
     from csgc.report.writers import Report, write_report
 
     run = load_run(run_dir)
@@ -38,5 +38,6 @@ def build_report(run_dir: str | Path, out_dir: str | Path | None = None) -> list
     rep = Report(run_dir=run.path, summary=run.summary, table=rows,
                  others=table.other_rows(run, rows), untested=table.untested_estimates(run),
                  grasps=table.grasp_rows(run), figures=figs, graphs=drawings,
-                 notes=list(run.notes))
+                 notes=list(run.notes), tasks=outcomes.task_rows(run),
+                 recoveries=outcomes.recovery_rows(run))
     return write_report(rep, out)

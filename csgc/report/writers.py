@@ -38,6 +38,22 @@ class Report:
     figures: list[Figure]
     graphs: list[GraphDrawing]
     notes: list[str] = field(default_factory=list)
+    tasks: list[dict[str, Any]] = field(default_factory=list)
+    """Per task: the robot's verdict and the objective in truth (csgc.report.outcomes)."""
+    recoveries: list[dict[str, Any]] = field(default_factory=list)
+    """Recovery events in run order (csgc.report.outcomes.recovery_rows)."""
+
+
+def _task_lines(rep: "Report") -> list[str]:
+    lines = ["| task | object | robot | objective in truth | s |", "|---|---|---|---|---:|"]
+    for r in rep.tasks:
+        verdict = "success" if r["success"] else f"**failed**: {r['reason']}"
+        dur = "–" if r["duration_s"] is None else f"{r['duration_s']:.0f}"
+        lines.append(f"| {r['task']} | {r['object']} | {verdict} | {r['objective']} | {dur} |")
+    if rep.recoveries:
+        lines += ["", "Recoveries and unexpected contacts:", ""]
+        lines += [f"- {r['t']:.1f} s, {r['task']}: {r['text']}" for r in rep.recoveries]
+    return lines
 
 
 def fmt_value(value: Any, unit: str = "") -> str:
@@ -132,6 +148,8 @@ def to_markdown(rep: Report, out_dir: Path) -> str:
             return str(p)
 
     lines = [f"# csgc run report: {rep.run_dir}", "", _run_line(rep.summary), ""]
+    if rep.tasks:
+        lines += ["## Tasks", ""] + _task_lines(rep) + [""]
     lines += ["## Table I: estimates against the simulator's truth and the paper", ""]
     if rep.table:
         lines += _md_table(rep.table, with_paper=True)
@@ -187,6 +205,8 @@ def to_json(rep: Report, out_dir: Path) -> dict[str, Any]:
         "format": JSON_FORMAT, "version": JSON_VERSION, "run_dir": str(rep.run_dir),
         "run": {k: rep.summary.get(k) for k in ("file", "robot", "seed", "status", "sim_time_s",
                                                  "fell", "interrupted", "skipped_tasks")},
+        "tasks": rep.tasks,
+        "recoveries": rep.recoveries,
         "table_1": [r.as_dict() for r in rep.table],
         "other_estimates": [r.as_dict() for r in rep.others],
         "estimates_without_truth": rep.untested,
@@ -237,8 +257,21 @@ def to_html(rep: Report) -> str:
     parts = ["<!DOCTYPE html><html><head><meta charset='utf-8'>",
              f"<title>csgc report: {e(str(rep.run_dir))}</title><style>{_CSS}</style></head><body>",
              f"<h1>csgc run report</h1><p><code>{e(str(rep.run_dir))}</code></p>",
-             f"<p>{e(_run_line(rep.summary)).replace('**', '')}</p>",
-             "<h2>Table I: estimates against the simulator's truth and the paper</h2>"]
+             f"<p>{e(_run_line(rep.summary)).replace('**', '')}</p>"]
+    if rep.tasks:
+        parts.append("<h2>Tasks</h2><table><tr><th>task</th><th>object</th><th>robot</th>"
+                     "<th>objective in truth</th><th>s</th></tr>")
+        for r in rep.tasks:
+            verdict = "success" if r["success"] else f"<span class=bad>failed</span>: {e(str(r['reason']))}"
+            dur = "–" if r["duration_s"] is None else f"{r['duration_s']:.0f}"
+            parts.append(f"<tr><td>{e(str(r['task']))}</td><td>{e(str(r['object']))}</td>"
+                         f"<td>{verdict}</td><td>{e(r['objective'])}</td><td class=n>{dur}</td></tr>")
+        parts.append("</table>")
+        if rep.recoveries:
+            parts.append("<p>Recoveries and unexpected contacts:</p><ul>" + "".join(
+                f"<li>{r['t']:.1f} s, {e(str(r['task']))}: {e(r['text'])}</li>"
+                for r in rep.recoveries) + "</ul>")
+    parts.append("<h2>Table I: estimates against the simulator's truth and the paper</h2>")
     if rep.table:
         parts.append(_html_table(rep.table, with_paper=True))
         parts.append("<p>Truth: the simulator's value when the estimate was published. "

@@ -191,3 +191,30 @@ def test_cli_report_exit_codes(paper_run, tmp_path):
     (tmp_path / "bad" / "summary.json").write_text("[1, 2")
     bad = runner.invoke(app, ["report", str(tmp_path / "bad")])
     assert bad.exit_code == 2 and "cannot be read" in bad.output
+
+
+def test_tasks_objectives_and_recoveries_are_reported_in_run_order(tmp_path):
+    from csgc.report.outcomes import objective_text, recovery_rows, task_rows
+
+    cart = _task("push-cart-out", "cart", {}, {})
+    cart["objective_truth"] = {"kind": "velocity", "met": True, "position_error_m": 0.014,
+                               "distance_m": 4.986, "outside_room": True,
+                               "loads": {"basket": True}}
+    events = [{"t": 17.6, "type": "phase_left", "task": "open-door", "phase": "sep1->dbl-f",
+               "outcome": "grasp-failed", "next": "dbl-f->sep2"},
+              {"t": 20.0, "type": "phase_left", "task": "open-door", "phase": "dbl-f->sep2",
+               "outcome": "released", "next": "sep2-manip"},
+              {"t": 194.9, "type": "unexpected_contact", "task": "push-cart-out",
+               "push_force_n": 16.4, "expected_n": 12.3}]
+    _write_run(tmp_path / "run", [cart], [_cart_task_plan()], {"cart": {"kind": "cart"}},
+               events=events)
+    run = load_run(tmp_path / "run")
+    assert [r["kind"] for r in recovery_rows(run)] == ["grasp-failed", "unexpected-contact"]
+    assert "16.4 N" in recovery_rows(run)[1]["text"]
+    row = task_rows(run)[0]
+    assert row["success"] and row["objective"] == (
+        "met (1.4 cm, moved 4.986 m, outside the room, basket still on board)")
+    assert objective_text({"met": False, "loads": {"basket": False}}) == \
+        "NOT met (basket FELL OFF)"
+    text = (Path(build_report(tmp_path / "run", tmp_path / "rep")[0])).read_text()
+    assert "## Tasks" in text and "unexpected contact" in text
