@@ -1,4 +1,4 @@
-"""csgc.estimators: on-line estimators of the Manip. Info (numpy only; see DESIGN.md).
+"""csgc.estimators: on-line estimators of the Manip. Info (numpy only; see docs/architecture.md).
 
 Each estimator reads sensor-derived quantities (hand wrenches, hand poses from the
 controller's kinematics, hand joint angles, time), never the simulator's truth, and is

@@ -1,6 +1,6 @@
 """csgc.graph: contact states, phases, the primitive library and CSG generation.
 
-See DESIGN.md, "The contact-state graph, precisely", and Sec. III of the paper.
+See docs/concepts.md and Sec. III of the paper.
 Modules: :mod:`~csgc.graph.contact_states` (Fig. 2), :mod:`~csgc.graph.phases`,
 :mod:`~csgc.graph.outcomes`, :mod:`~csgc.graph.primitives` (``primitives/*.yaml``),
 :mod:`~csgc.graph.generate` (Fig. 3 heuristics), :mod:`~csgc.graph.export`

@@ -1,4 +1,4 @@
-"""Reading a run directory (DESIGN.md "Run outputs") for the report.
+"""Reading a run directory (docs/architecture.md, "The run directory") for the report.
 
 :func:`load_run` reads ``summary.json`` (required), ``events.jsonl``, ``timeseries.npz``
 and the plan the run executed: ``plan.json`` when the run wrote it, else the task file

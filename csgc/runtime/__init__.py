@@ -1,1 +1,1 @@
-"""csgc.runtime layer (see DESIGN.md)."""
+"""csgc.runtime layer (see docs/architecture.md)."""

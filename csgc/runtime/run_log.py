@@ -1,4 +1,4 @@
-"""The run directory (DESIGN.md "Run outputs"): events, time series, summary.
+"""The run directory (docs/architecture.md, "The run directory"): events, time series, summary.
 
 Everything is flushed as it goes so an interrupted run keeps what happened up to the
 interruption:

@@ -1,1 +1,1 @@
-"""csgc.sim layer (see DESIGN.md)."""
+"""csgc.sim layer (see docs/architecture.md and docs/sim-model.md)."""

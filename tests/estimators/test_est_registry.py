@@ -96,7 +96,7 @@ def test_estimates_are_strict_json_before_and_after_updates():
 
 
 def test_layering_estimators_import_numpy_and_stdlib_only():
-    """DESIGN.md: csgc/estimators may import numpy only (no csgc layer, no mujoco, no placo)."""
+    """docs/architecture.md: csgc/estimators may import numpy only (no csgc layer, no mujoco, no placo)."""
     import ast
     import pathlib
     import sys

@@ -1,4 +1,4 @@
-"""`csgc run` writes the run directory of DESIGN.md, keeps it valid when interrupted."""
+"""`csgc run` writes the run directory of docs/architecture.md, keeps it valid when interrupted."""
 
 from __future__ import annotations
 
