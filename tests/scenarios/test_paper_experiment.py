@@ -20,7 +20,8 @@ ROOT = Path(__file__).resolve().parents[2]
 FILE = ROOT / "tasks" / "paper-experiment.yaml"
 CORRIDOR_HALF_WIDTH_M = 0.35  # the cart's 0.5 m + 0.2 m, about y = 0 (see the task file)
 
-pytestmark = pytest.mark.physics
+# one run shared by every test here: they go to one xdist worker (--dist loadgroup)
+pytestmark = [pytest.mark.physics, pytest.mark.xdist_group("paper-experiment")]
 
 
 @pytest.fixture(scope="module")
