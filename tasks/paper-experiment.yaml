@@ -117,7 +117,7 @@ tasks:
     objective:
       hinge_deg: 70
       tolerance_deg: 5
-      time_limit_s: 90
+      time_limit_s: 150   # with the walk from the shelf (~25 s); the door alone ~80 s
 
   - name: push-cart-out
     object: cart
