@@ -327,7 +327,10 @@ def strategies(
 def run(
     file: Path = typer.Argument(..., help="Task file."),
     out_dir: Optional[Path] = typer.Option(
-        None, "--out", help="Run directory (default: runs/<file>-<time>)."),
+        None, "--out", help="Run directory (default: a new runs/<file>-<time>[-N])."),
+    overwrite: bool = typer.Option(
+        False, "--overwrite",
+        help="Replace the run already in --out DIR (default: refuse such a folder)."),
     seed: Optional[int] = typer.Option(None, "--seed", help="Seed (default: the file's run.seed)."),
     sets: Optional[List[str]] = SetOption,
     task: Optional[List[str]] = typer.Option(None, "--task", help="Run only this task; repeatable."),
@@ -347,7 +350,6 @@ def run(
 
     def body() -> int:
         import os
-        import time as _time
 
         from csgc.compiler import CompileContext, compile_loaded, load_checked
 
@@ -366,7 +368,13 @@ def run(
         from csgc.runtime.runner import Runner, RunOptions
 
         run_seed = seed if seed is not None else int(plan.settings.get("seed", 0))
-        target = out_dir or Path("runs") / f"{file.stem}-{_time.strftime('%Y%m%d-%H%M%S')}"
+        from csgc.runtime.run_log import RunDirError, claim_default_run_dir, prepare_run_dir
+
+        try:  # before the world is built: refuse a folder with a run, prove it writable
+            target = (prepare_run_dir(out_dir, overwrite=overwrite) if out_dir is not None
+                      else claim_default_run_dir(file.stem))
+        except RunDirError as exc:
+            _usage_error(exc.message, exc.hint)
         display = make_progress(as_json=as_json, console=err)
         options = RunOptions(out_dir=target, seed=run_seed, tasks=task or None,
                              sensor_noise=noise, keep_going=keep_going)

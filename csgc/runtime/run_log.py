@@ -12,6 +12,11 @@ interruption:
   the objects' kinds, ``--set`` overrides applied), written once at start;
 - ``summary.json``: rewritten atomically at start (``"status": "running"``), after every
   task and at close; ``"interrupted": true`` when the run was stopped early.
+
+Before anything is built, :func:`prepare_run_dir` claims the folder: it refuses one that
+already holds a run (unless told to overwrite), creates a new one atomically (so
+:func:`claim_default_run_dir` gives two runs started in the same second two folders),
+and proves the folder writable; problems are :class:`RunDirError` (the CLI's exit 2).
 """
 
 from __future__ import annotations
@@ -19,6 +24,8 @@ from __future__ import annotations
 import io
 import json
 import math
+import os
+import tempfile
 import time
 from pathlib import Path
 from typing import Any
@@ -26,6 +33,109 @@ from typing import Any
 import numpy as np
 
 from csgc.atomic_write import write_atomic
+
+
+RUN_FILES = ("events.jsonl", "summary.json", "timeseries.npz", "plan.json")
+"""The files a run writes into its folder (``plots/`` comes after the run)."""
+
+PLOT_FILES = ("plots/phases.png", "plots/forces.png", "plots/estimates.png")
+"""The plots ``csgc run`` writes (``csgc.runtime.plots.plot_run``)."""
+
+
+class RunDirError(Exception):
+    """The run directory cannot be used; ``hint`` says what to do instead."""
+
+    def __init__(self, message: str, hint: str) -> None:
+        super().__init__(message)
+        self.message = message
+        self.hint = hint
+
+
+def holds_run(path: str | Path) -> bool:
+    """Whether ``path`` is a folder with a run in it (``summary.json`` or ``events.jsonl``)."""
+    p = Path(path)
+    return p.is_dir() and any((p / name).exists() for name in ("summary.json", "events.jsonl"))
+
+
+def _check_writable(p: Path) -> None:
+    """Create ``p`` if needed and write (then remove) a probe file in it."""
+    if p.exists() and not p.is_dir():
+        raise RunDirError(f"{p} exists and is not a folder", "give --out a folder path")
+    try:
+        p.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(prefix=".csgc-write-probe-", dir=p)
+        try:
+            os.write(fd, b"0" * 4096)
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+            os.unlink(probe)
+    except OSError as exc:
+        raise RunDirError(f"cannot write the run directory {p}: {exc.strerror or exc}",
+                          "give --out a folder you can write to (and with free space)"
+                          ) from None
+
+
+def prepare_run_dir(path: str | Path, *, overwrite: bool = False) -> Path:
+    """Make ``path`` ready for a run before the world is built; return it.
+
+    A folder that already holds a run (:func:`holds_run`) is refused unless ``overwrite``;
+    with ``overwrite`` the old run's files (:data:`RUN_FILES`, :data:`PLOT_FILES`) are
+    removed first so nothing of it mixes with the new one (other files, e.g. an old
+    ``report/``, stay). The folder is created when missing and proven writable by a
+    4 KiB probe file.
+
+    Raises:
+        RunDirError: the folder holds a run, is not a folder, or cannot be written.
+    """
+    p = Path(path)
+    if holds_run(p):
+        if not overwrite:
+            raise RunDirError(
+                f"{p} already holds a run (summary.json / events.jsonl); refusing to "
+                "overwrite it",
+                "give another --out folder, leave --out out for a new folder under runs/, "
+                "or pass --overwrite to replace that run")
+        for name in RUN_FILES + PLOT_FILES:
+            try:
+                (p / name).unlink(missing_ok=True)
+            except OSError as exc:
+                raise RunDirError(f"cannot remove {p / name}: {exc.strerror or exc}",
+                                  "give another --out folder") from None
+    _check_writable(p)
+    return p
+
+
+def claim_default_run_dir(stem: str, root: str | Path = "runs",
+                          now: time.struct_time | None = None) -> Path:
+    """A new folder ``root/<stem>-<YYYYmmdd-HHMMSS>`` (local time), created atomically.
+
+    When it exists already (another run started in the same second), ``-2``, ``-3``, ...
+    is appended: ``mkdir`` without ``exist_ok`` lets exactly one process claim each name,
+    so concurrent runs never share a folder.
+
+    Raises:
+        RunDirError: ``root`` cannot be created or written.
+    """
+    base = f"{stem}-{time.strftime('%Y%m%d-%H%M%S', now or time.localtime())}"
+    r = Path(root)
+    try:
+        r.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise RunDirError(f"cannot create {r}: {exc.strerror or exc}",
+                          "give --out a folder you can write to") from None
+    for k in range(1, 10_000):
+        candidate = r / (base if k == 1 else f"{base}-{k}")
+        try:
+            candidate.mkdir()
+        except FileExistsError:
+            continue
+        except OSError as exc:
+            raise RunDirError(f"cannot create {candidate}: {exc.strerror or exc}",
+                              "give --out a folder you can write to") from None
+        _check_writable(candidate)
+        return candidate
+    raise RunDirError(f"no free run folder name for {r / base}", "give --out DIR")
 
 
 def _jsonable(value: Any) -> Any:
