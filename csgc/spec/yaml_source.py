@@ -8,7 +8,11 @@ types; ``!!python/...`` tags are refused), and more:
 * the data is built from the parser's event stream with an explicit stack, never by
   recursion, so deep nesting cannot blow the Python stack; nesting is capped anyway;
 * aliases are copied (so later ``--set`` edits never alias two places) and the copies
-  are counted: a "billion laughs" document stops at :data:`MAX_ALIAS_EXPANSION` nodes;
+  are counted against the document's own size: a document may expand to at most
+  :data:`ALIAS_EXPANSION_PER_NODE` copied nodes per node written plus
+  :data:`MAX_ALIAS_EXPANSION`, so an honest file whose hundreds of tasks share parts
+  through anchors loads, while a "billion laughs" document (a few lines that would
+  expand a thousandfold) stops after about that many copies, in milliseconds;
 * duplicate mapping keys are an error (reported at the second key), as are merge keys
   (``<<``), complex keys, unknown tags and multi-document streams;
 * the file is size-capped, must be UTF-8 text without NUL bytes or control characters,
@@ -42,7 +46,13 @@ MAX_DEPTH = 64
 """Deepest nesting of mappings/sequences accepted."""
 
 MAX_ALIAS_EXPANSION = 10_000
-"""Most YAML nodes that aliases may copy in one document (alias-bomb guard)."""
+"""YAML nodes that aliases may always copy in one document, whatever its size (the
+constant of the alias-bomb guard)."""
+
+ALIAS_EXPANSION_PER_NODE = 20
+"""Further nodes aliases may copy per node written in the document (the factor of the
+alias-bomb guard): a task that takes its ``primitives:`` and ``objective:`` from anchors
+writes about 8 nodes and copies about 10; a bomb copies thousands per node written."""
 
 MAX_ANCHORS = 1_000
 """Most anchors in one document."""
@@ -60,7 +70,13 @@ class YamlLimits:
     max_bytes: int = MAX_FILE_BYTES
     max_depth: int = MAX_DEPTH
     max_alias_expansion: int = MAX_ALIAS_EXPANSION
+    alias_expansion_per_node: int = ALIAS_EXPANSION_PER_NODE
     max_nodes: int = MAX_NODES
+
+    def alias_budget(self, written: int) -> int:
+        """Most nodes aliases may copy once ``written`` nodes of the document were read:
+        ``alias_expansion_per_node * written + max_alias_expansion``."""
+        return self.alias_expansion_per_node * written + self.max_alias_expansion
 
 
 DEFAULT_LIMITS = YamlLimits()
@@ -265,7 +281,7 @@ class _Builder:
     def __init__(self, file: str, limits: YamlLimits):
         self.file = file
         self.max_depth = limits.max_depth
-        self.max_alias_expansion = limits.max_alias_expansion
+        self.limits = limits
         self.max_nodes = limits.max_nodes
         self.resolver = yaml.resolver.Resolver()
         self.constructor = yaml.constructor.SafeConstructor()
@@ -273,7 +289,8 @@ class _Builder:
         # Entries in document order: (path, location, is_key); subtrees are contiguous.
         self.entries: list[tuple[YamlPath, Location, bool]] = []
         self.anchors: dict[str, tuple[Any, YamlPath, int, int]] = {}
-        self.expanded = 0
+        self.expanded = 0  # nodes copied by aliases
+        self.written = 0  # nodes as written (scalars, keys, collections, aliases)
         self.root: Any = None
         self.root_set = False
         self.documents = 0
@@ -361,9 +378,11 @@ class _Builder:
             top.seen_keys[value] = loc
             top.pending_key = (value, loc)
             self.entries.append((key_path, loc, True))
+            self.written += 1
             return
         path = self._child_path(loc)
         self.entries.append((path, loc, False))
+        self.written += 1
         start = len(self.entries) - 1
         self._place(value, path, loc)
         self._register_anchor(event.anchor, value, path, start, loc)
@@ -379,6 +398,7 @@ class _Builder:
             raise self.fail(loc, f"nesting is deeper than {self.max_depth} levels",
                             "task files need only a few levels; is this file generated?")
         self.entries.append((path, loc, False))
+        self.written += 1
         container: Any = {} if kind == "map" else []
         self.stack.append(_Frame(kind, container, path, event.anchor, len(self.entries) - 1))
 
@@ -400,10 +420,15 @@ class _Builder:
                             "allowed)")
         value, anchor_path, start, end = anchored
         size = end - start
+        self.written += 1  # the alias itself
         self.expanded += size
-        if self.expanded > self.max_alias_expansion:
-            raise self.fail(loc, f"aliases expand to more than {self.max_alias_expansion} "
-                            "nodes (alias bomb?)", "write the data out or use fewer aliases")
+        budget = self.limits.alias_budget(self.written)
+        if self.expanded > budget:  # checked before copying: a bomb never gets built
+            raise self.fail(
+                loc, f"aliases expand to more than {budget} nodes "
+                f"({self.limits.alias_expansion_per_node} per node of the {self.written} "
+                f"written + {self.limits.max_alias_expansion}; alias bomb?)",
+                "write the data out or use fewer aliases")
         path = self._child_path(loc)
         n = len(anchor_path)
         self.entries.append((path, loc, False))  # the alias itself, then the copied nodes

@@ -90,6 +90,66 @@ def test_billion_laughs_stops_fast():
     assert "alias bomb" in message and line <= 6
 
 
+def _shared_task_file(n_tasks: int) -> str:
+    """A task file of ``n_tasks`` tasks that share primitives and objective by anchors."""
+    head = (
+        "csgc: 1\nrobot: hrp2box\nobjects:\n"
+        "  cart: {kind: cart, pose: {xyz: [1.0, 0.0, 0.0]}}\n"
+        "tasks:\n"
+        "  - name: t0\n    object: cart\n    primitives: &prims\n"
+        "      - {type: push-pull, arms: dual, priority: 1}\n"
+        "      - {type: pivot, arms: dual, priority: 2}\n"
+        "    objective: &obj\n"
+        "      move_by: {xyz: [0.1, 0.0, 0.0], frame: world}\n"
+        "      speed_mps: 0.1\n      tolerance_m: 0.05\n      time_limit_s: 60\n"
+    )
+    return head + "".join(f"  - name: t{i}\n    object: cart\n    primitives: *prims\n"
+                          f"    objective: *obj\n" for i in range(1, n_tasks))
+
+
+@pytest.mark.parametrize("n_tasks", [500, 1200])
+def test_honest_large_file_with_shared_anchors_loads(n_tasks: int):
+    """Hundreds of tasks sharing primitives/objective copy > 10,000 nodes: accepted,
+    because the copies stay within 20 per node written + 10,000."""
+    text = _shared_task_file(n_tasks)
+    doc = parse_yaml_text(text, "big.yaml")
+    tasks = doc.data["tasks"]
+    assert len(tasks) == n_tasks
+    assert tasks[-1]["primitives"] == tasks[0]["primitives"]
+    assert tasks[-1]["primitives"] is not tasks[0]["primitives"]  # copied, not shared
+    # copied nodes are located at their anchor
+    assert doc.source_map.values[("tasks", n_tasks - 1, "objective", "speed_mps")].line == 13
+    # the fixed cap this replaces (10,000 copies whatever the size) refused the same file
+    old = YamlLimits(alias_expansion_per_node=0)
+    _, _, message = one_error(text, limits=old)
+    assert "alias bomb" in message
+    loaded = load_task_bytes(text.encode(), "big.yaml")
+    assert len(loaded.model.tasks) == n_tasks
+
+
+def test_alias_budget_is_relative_to_the_written_document():
+    limits = YamlLimits()
+    assert limits.alias_budget(0) == 10_000
+    assert limits.alias_budget(1_000) == 30_000
+    # a document that copies a 100-node anchor 200 times writes ~300 nodes: 20,000
+    # copies are over its budget of 20 x 300 + 10,000 = 16,000
+    text = "a: &a [" + ", ".join(["1"] * 99) + "]\nb: [" + ", ".join(["*a"] * 200) + "]\n"
+    _, _, message = one_error(text)
+    assert "alias bomb" in message and "per node of the" in message
+
+
+@pytest.mark.parametrize("width, levels", [(9, 12), (2, 60), (50, 4), (1000, 2)])
+def test_alias_bombs_of_every_shape_stop_fast(width: int, levels: int):
+    """Billion laughs, deep doubling, wide fan-outs: refused in well under 1 s."""
+    text = "l0: &l0 [" + ", ".join(["lol"] * width) + "]\n"
+    for i in range(1, levels):
+        text += f"l{i}: &l{i} [" + ", ".join([f"*l{i - 1}"] * width) + "]\n"
+    start = time.perf_counter()
+    _, _, message = one_error(text)
+    assert time.perf_counter() - start < 1.0
+    assert "alias bomb" in message or "more than 50000 nodes" in message
+
+
 @pytest.mark.parametrize("depth", [MAX_DEPTH + 1, 10_000, 500_000])
 def test_deep_nesting_is_refused_without_recursion(depth: int):
     start = time.process_time()
