@@ -32,6 +32,7 @@ from csgc.plan import ArcPlan, PhasePlan, Plan, SimulationSetup, TaskPlan
 from csgc.spec.diagnostics import Diagnostic, SpecError
 from csgc.spec.loader import LoadedTaskFile, load_task_file
 from csgc.spec.yaml_source import YamlLimits
+from csgc.spec.placement import StartFootprint, check_placement
 from csgc.spec.references import check_references
 from csgc.strategies import REGISTRY, StrategyRegistry, StrategyRegistryError
 
@@ -46,6 +47,26 @@ class CompileContext:
     registry: StrategyRegistry
     known_robots: Sequence[str]
     yaml_limits: YamlLimits = YamlLimits()
+    _footprints: dict = dataclasses.field(default_factory=dict, repr=False)
+
+    def start_footprint(self, robot: str) -> StartFootprint | None:
+        """The robot's start footprint (robot.yaml ``start_footprint``), cached per name;
+        None for an unknown robot, an unreadable robot.yaml or one without it."""
+        if robot not in self._footprints:
+            from csgc.robots import RobotDescriptionError, load_robot
+
+            found = None
+            if robot in self.known_robots:
+                try:
+                    desc = load_robot(robot)
+                except RobotDescriptionError:
+                    desc = None
+                fp = desc.start_footprint if desc is not None else None
+                if fp is not None:
+                    found = StartFootprint(tuple(fp.x_m), tuple(fp.y_m), fp.height_m,
+                                           f"robots/{robot}/robot.yaml start_footprint")
+            self._footprints[robot] = found
+        return self._footprints[robot]
 
     @classmethod
     def default(cls) -> "CompileContext":
@@ -57,10 +78,13 @@ class CompileContext:
 
 def load_checked(path: str | Path, overrides: Sequence[str] = (),
                  ctx: CompileContext | None = None) -> LoadedTaskFile:
-    """Load a task file and check its references (robot, primitives, arms)."""
+    """Load a task file and check its references (robot, primitives, arms) and where its
+    objects start (no overlaps with each other, the robot's start pose or a wall)."""
     ctx = ctx or CompileContext.default()
     loaded = load_task_file(path, overrides, limits=ctx.yaml_limits)
     diags = check_references(loaded, ctx.library.allowed_arms(), ctx.known_robots)
+    diags += check_placement(loaded.model, loaded.source_map,
+                             ctx.start_footprint(loaded.model.robot))
     if any(d.level == "error" for d in diags):
         raise SpecError(diags)
     return loaded

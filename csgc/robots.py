@@ -17,7 +17,9 @@ free-flyer and ``csgc.sim.robot`` adds a MuJoCo free joint) and a ``robot.yaml``
   the nearest reference posture (paper Fig. 9);
 - ``sensors``: force/torque sensor mount bodies and frames, IMU body;
 - ``gains``: joint servo gains by joint group;
-- ``standing``: the standing posture (knees pre-bent) and the resulting trunk height.
+- ``standing``: the standing posture (knees pre-bent) and the resulting trunk height;
+- ``start_footprint`` (optional): the box the standing robot fills at its start pose,
+  from above, which ``csgc validate`` keeps objects out of.
 
 All angles in radians, lengths in metres, gains in N m/rad and N m s/rad.
 """
@@ -155,6 +157,23 @@ class FootSize(_Strict):
     width_m: float = Field(gt=0)
 
 
+class StartFootprint(_Strict):
+    """The robot standing at its start pose (trunk over the world origin, facing +x, the
+    standing posture), seen from above: the box that holds every solid of it (feet, legs,
+    trunk, arms, open hands), in the world frame (m). Validation refuses objects inside it.
+    """
+
+    x_m: tuple[float, float] = Field(description="(min, max) along x, forward (m)")
+    y_m: tuple[float, float] = Field(description="(min, max) along y, left (m)")
+    height_m: float = Field(gt=0, description="top of the standing robot above the floor (m)")
+
+    @model_validator(mode="after")
+    def _ordered(self) -> "StartFootprint":
+        if not (self.x_m[0] < self.x_m[1] and self.y_m[0] < self.y_m[1]):
+            raise ValueError("start_footprint: min must be below max in x_m and y_m")
+        return self
+
+
 class _RobotYaml(_Strict):
     name: str
     urdf: str
@@ -171,6 +190,7 @@ class _RobotYaml(_Strict):
     gains: Gains
     standing: Standing
     foot: FootSize
+    start_footprint: StartFootprint | None = None
 
 
 class RobotDescription(_Strict):
@@ -194,6 +214,7 @@ class RobotDescription(_Strict):
     gains: Gains
     standing: Standing
     foot: FootSize
+    start_footprint: StartFootprint | None = None
 
     @property
     def hand_joint_names(self) -> tuple[str, ...]:

@@ -136,3 +136,13 @@ standing:
 foot:
   length_m: 0.24
   width_m: 0.14
+
+# The standing robot at its start pose (trunk over the world origin, facing +x, the
+# standing posture above, hands open), seen from above: the box around every solid of
+# the URDF: the chest's back at x -0.110, the open thumbs' tips at x 0.182, the open
+# fingers at y +-0.333 (the feet alone: x [-0.10, 0.14], y +-0.16); the head at 1.479.
+# csgc validate refuses objects inside it. A test recomputes it from the URDF.
+start_footprint:
+  x_m: [-0.110, 0.182]
+  y_m: [-0.334, 0.334]
+  height_m: 1.479
