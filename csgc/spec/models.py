@@ -20,6 +20,7 @@ number, ``yes`` is not a number); lists of three numbers become tuples.
 
 from __future__ import annotations
 
+import math
 from typing import Annotated, Any, Literal, Union
 
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, model_validator
@@ -430,8 +431,9 @@ class RunSettings(SpecModel):
 
     @model_validator(mode="after")
     def _control_period_fits(self) -> RunSettings:
-        steps = 1.0 / (self.control_hz * self.physics_dt_s)
-        if steps < 1 - 1e-9 or abs(steps - round(steps)) > 1e-6:
+        product = self.control_hz * self.physics_dt_s  # may underflow to 0 (1e-320 Hz)
+        steps = 1.0 / product if product > 0 else math.inf
+        if not math.isfinite(steps) or steps < 1 - 1e-9 or abs(steps - round(steps)) > 1e-6:
             raise PydanticCustomError(
                 "control_period",
                 "the control period 1/control_hz = {period} s must be a whole multiple of "

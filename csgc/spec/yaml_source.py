@@ -362,6 +362,10 @@ class _Builder:
                             f"{getattr(exc, 'problem', None) or exc}")
         except (ValueError, OverflowError, TypeError) as exc:
             raise self.fail(loc, f"invalid value {event.value[:40]!r}: {exc}")
+        except Exception:  # noqa: BLE001 - PyYAML's constructors fail in odd ways
+            # e.g. '!!timestamp x' (AttributeError inside PyYAML): a value its tag refuses
+            raise self.fail(loc, f"invalid {_short_tag(tag)} value {event.value[:40]!r}",
+                            "remove the tag, or write a value of that type")
         if is_key:
             assert top is not None
             try:

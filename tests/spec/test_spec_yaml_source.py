@@ -74,6 +74,10 @@ def test_duplicate_keys_are_reported_at_the_second_key():
     ("a: [1, 2\n", "YAML syntax error"),
     ("a: 1\n b: 2\n", "YAML syntax error"),
     ("a: 2021-02-30\n", "invalid value"),
+    ("a: !!timestamp x\n", "invalid !!timestamp value 'x'"),  # AttributeError in PyYAML
+    ("a: !!timestamp 2021-13-45\n", "invalid value"),
+    ("a: !!int 12x\n", "invalid"),
+    ("a: !!float abc\n", "invalid"),
 ])
 def test_unsafe_or_broken_yaml_is_a_clean_error(text: str, message: str):
     line, col, msg = one_error(text)
