@@ -223,8 +223,12 @@ def mutate_data(data: Any, rng: random.Random) -> Any:
     else:  # kind / type / arms / hand swapped for another valid or junk one
         for p in paths:
             if p and p[-1] in ("kind", "type", "arms", "hand") and rng.random() < 0.3:
-                _get(data, p[:-1])[p[-1]] = rng.choice(
-                    KINDS + PRIMITIVE_TYPES + ["single", "dual", "left", "right"] + JUNK_WORDS)
+                try:  # an earlier swap may have replaced a container on the way
+                    _get(data, p[:-1])[p[-1]] = rng.choice(
+                        KINDS + PRIMITIVE_TYPES + ["single", "dual", "left", "right"]
+                        + JUNK_WORDS)
+                except (TypeError, KeyError, IndexError):
+                    continue
     return data
 
 
