@@ -57,7 +57,8 @@ def drawn_sets(draws: list[str], seed: int) -> list[str]:
 
 def run_one(file: str, sets: list[str], seed: int, out: Path, noise: bool = False) -> dict:
     cmd = [sys.executable, "-m", "csgc.cli", "run", file, "--json", "--no-plots",
-           "--seed", str(seed), "--out", str(out)] + (["--noise"] if noise else [])
+           "--seed", str(seed), "--out", str(out), "--overwrite"] + (
+               ["--noise"] if noise else [])  # the bench owns its run folders: reruns replace
     for s in sets:
         cmd += ["--set", s]
     proc = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
