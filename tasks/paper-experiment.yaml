@@ -104,11 +104,13 @@ tasks:
     # y = 0.60 m; anywhere within the tolerances (0.1 m, 10 deg) it stays at or above
     # y = 0.43 m, clear of the corridor's edge at 0.35 m. The robot's way to the door
     # runs south of the corridor's centre line and never came near it.
+    # 360 s: the task's time includes the ~50 s walk from the cart and any failed first
+    # grasp (~20 s each); the pivot's 8 deg steps take ~22 s each, about 9 of them.
     objective:
       pose: {xyz: [5.0, 0.80, 0.0], yaw_deg: 90}
       tolerance_m: 0.1
       tolerance_deg: 10
-      time_limit_s: 300
+      time_limit_s: 360
 
   - name: open-door
     object: door
