@@ -181,3 +181,12 @@ def test_prepare_leaves_a_plain_folder_alone(tmp_path):
     (tmp_path / "other.txt").write_text("x")
     assert prepare_run_dir(tmp_path) == tmp_path
     assert [p.name for p in tmp_path.iterdir()] == ["other.txt"]
+
+
+def test_an_object_on_the_robot_is_refused_before_the_world(tmp_path, never_built):
+    """Placement errors (csgc/spec/placement.py) stop ``csgc run`` at exit 2 as well."""
+    result = _run("--out", tmp_path / "run", "--set", "objects.cart.pose.xyz=[0.2, 0, 0]")
+    assert result.exit_code == 2, result.output
+    assert "'cart' overlaps the robot's start pose" in result.output
+    assert "<--set objects.cart.pose.xyz=[0.2, 0, 0]>:1:" in result.output
+    assert not (tmp_path / "run").exists()  # nothing written
