@@ -409,8 +409,6 @@ def check_placement(model, source_map: SourceMap,
         body = robot.solid()
         (x0, x1), (y0, y1) = robot.x_m, robot.y_m
         for n in names:
-            if n in supporters:
-                continue
             lap = solids_overlap(body, solids[n])
             if lap.depth > OVERLAP_EPS_M:
                 add(n, f"'{n}' overlaps the robot's start pose by {lap.describe()} (the robot "

@@ -242,3 +242,11 @@ def test_solids_overlap_needs_heights_to_overlap():
     a = object_solid("a", loaded.model.objects["a"])
     b = object_solid("b", loaded.model.objects["b"])
     assert solids_overlap(a, b).depth < 0
+
+
+def test_a_resting_object_overhanging_the_robot_is_still_reported():
+    stand = ("  stand: {kind: cart, pose: {xyz: [0.6, 0.0, 0.0], yaw_deg: 90}, "
+             "deck_height_m: 0.8}\n")
+    assert _findings(stand + "  basket: {kind: basket, pose: {xyz: [0.45, 0, 0.8]}}\n") == []
+    (d,) = _findings(stand + "  basket: {kind: basket, pose: {xyz: [0.36, 0, 0.8]}}\n")
+    assert d.message.startswith("'basket' overlaps the robot's start pose by 2.2 cm")
