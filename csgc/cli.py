@@ -234,7 +234,13 @@ def graph_export(
         if task is not None:
             _require_tasks(plan, [task], file)
             tasks = [plan.task(task)]
-        rendered = {t.name: _render_graph(export, t.graph(), fmt) for t in tasks}
+        try:
+            rendered = {t.name: _render_graph(export, t.graph(), fmt) for t in tasks}
+        except export.GraphvizNotFoundError:
+            _usage_error(f"--format {fmt.value} needs Graphviz's 'dot' program, which is "
+                         "not on PATH",
+                         "install Graphviz (apt-get install graphviz, brew install graphviz "
+                         "or conda install graphviz), or export --format dot/json/mermaid")
         binary = fmt in (GraphFormat.svg, GraphFormat.png)
         if output is None:
             if binary:
@@ -314,9 +320,12 @@ def strategies(
         table = Table(title="Manipulation Strategies", title_justify="left")
         for col in ("name", "family", "serves", "outcomes", "estimators", "behaviour"):
             table.add_column(col)
-        for r in rows:
-            table.add_row(r["name"], r["family"], "\n".join(r["serves"]),
-                          ", ".join(r["outcomes"]), ", ".join(r["estimators"]),
+        from rich.markup import escape
+
+        for r in rows:  # escaped: rich would take "[co-manip]" in a phase key for markup
+            table.add_row(escape(r["name"]), escape(r["family"]),
+                          escape("\n".join(r["serves"])), escape(", ".join(r["outcomes"])),
+                          escape(", ".join(r["estimators"])),
                           "implemented" if r["implemented"] else "declared only")
         out.print(table)
 
@@ -344,6 +353,10 @@ def run(
         False, "--keep-going/--stop-on-failure",
         help="After a failed task, go on with the next one (default: stop; the world "
              "carries over, so later tasks would start from the failed one's mess)."),
+    video: Optional[Path] = typer.Option(
+        None, "--video", metavar="OUT.mp4",
+        help="After the run, render it to this video (as csgc render DIR -o OUT.mp4: "
+             "1280x720, 30 fps)."),
     plugins: bool = PluginsOption,
 ) -> None:
     """Execute the task file on the simulated humanoid (MuJoCo + PlaCo)."""
@@ -364,6 +377,8 @@ def run(
                          "WAYLAND_DISPLAY are unset)",
                          "run without --viewer (the run directory has everything), or "
                          "under a virtual display: xvfb-run csgc run ... --viewer")
+        if video is not None:  # before the run: a missing tool must not cost a run
+            _check_video_tools(video)
         from csgc.runtime.progress_display import make_progress
         from csgc.runtime.runner import Runner, RunOptions
 
@@ -390,12 +405,71 @@ def run(
                 err.print(f"plot: {path}", markup=False)
         if summary["interrupted"]:
             return 130
+        if video is not None:
+            _render_video(target, video, show_progress=not as_json)
         ok = summary["tasks"] and all(t["success"] for t in summary["tasks"]) \
             and len(summary["tasks"]) == len(task or names)
         return EXIT_OK if ok else EXIT_TASK_FAILED
 
     code = _guarded(body)
     raise typer.Exit(code)
+
+
+def _check_video_tools(video: Path) -> None:
+    """Exit 2 unless ffmpeg and an off-screen GL context are there (``run --video``)."""
+    from csgc.video import RenderError
+    from csgc.video.render import check_video_tools
+
+    if video.suffix.lower() not in (".mp4", ".mkv", ".mov"):
+        _usage_error(f"--video {video}: the video file must end in .mp4 (or .mkv, .mov)")
+    try:
+        check_video_tools()
+    except RenderError as exc:
+        _usage_error(str(exc), exc.hint)
+
+
+def _render_video(run_dir: Path, output: Optional[Path], fps: float = 30.0,
+                  size: str = "1280x720", show_progress: bool = True) -> None:
+    """Render a run directory (``csgc render`` and ``run --video``); RenderError -> exit 2."""
+    from csgc.video import RenderError
+    from csgc.video.render import parse_size, render_run
+
+    try:
+        dims = parse_size(size)
+        if show_progress:
+            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
+
+            with Progress("render", BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+                          console=err, transient=True) as bar:
+                job = bar.add_task("render", total=None)
+                result = render_run(run_dir, output, fps=fps, size=dims,
+                                    on_frame=lambda k, n: bar.update(job, completed=k, total=n))
+        else:
+            result = render_run(run_dir, output, fps=fps, size=dims)
+    except RenderError as exc:
+        _usage_error(str(exc), exc.hint)
+    for note in result.notes:
+        err.print(f"note: {note}", markup=False)
+    err.print(f"video: {result.path} ({result.frames} frames, {result.size[0]}x{result.size[1]} "
+              f"at {result.fps:g} fps, {result.sim_s:.1f} s of sim time, "
+              f"{result.bytes / 1e6:.1f} MB, rendered in {result.wall_s:.1f} s)", markup=False)
+
+
+@app.command()
+def render(
+    run_dir: Path = typer.Argument(..., help="A run directory written by csgc run."),
+    output: Optional[Path] = typer.Option(
+        None, "-o", "--output", help="Video file (default: RUN_DIR/run.mp4)."),
+    fps: float = typer.Option(30.0, "--fps", help="Frames per second of sim time."),
+    size: str = typer.Option("1280x720", "--size", metavar="WxH", help="Frame size in px."),
+) -> None:
+    """Render a recorded run off-screen as an mp4: a camera following the robot, the task,
+    phase and strategy, the task's graph with the current phase, the estimates."""
+
+    def body() -> None:
+        _render_video(run_dir, output, fps, size)
+
+    _guarded(body)
 
 
 @app.command()

@@ -19,8 +19,8 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import placo
 
+from csgc.control.placo_robot import humanoid_robot
 from csgc.control.smallmath import mat3_mul, quat_wxyz_rows, quat_xyzw_of_rows, rot_z_rows
 
 # The helpers below run several times per control tick on 3x3 matrices: they work on
@@ -75,7 +75,7 @@ class KinematicStateEstimator:
 
     def __init__(self, urdf_path: str, joint_names: tuple[str, ...], trunk_frame: str,
                  imu_frame: str, foot_frames: dict[str, str], extra_frames: tuple[str, ...] = ()):
-        self.robot = placo.HumanoidRobot(str(urdf_path))
+        self.robot = humanoid_robot(str(urdf_path))  # without PlaCo's head-frames note
         self.joint_names = tuple(joint_names)
         self.trunk_frame = trunk_frame
         self.foot_frames = dict(foot_frames)

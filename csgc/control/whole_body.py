@@ -21,6 +21,7 @@ import placo
 
 from csgc.control.errors import WholeBodySolveError
 from csgc.control.payload import Payload, PayloadAttachment
+from csgc.control.placo_robot import humanoid_robot
 
 
 @dataclass(frozen=True)
@@ -67,7 +68,7 @@ class WholeBodySolver:
         self.w = weights or WholeBodyWeights()
         self.frames = dict(frames)
         self.joint_names = tuple(joint_names)
-        self.robot = placo.HumanoidRobot(str(urdf_path))
+        self.robot = humanoid_robot(str(urdf_path))  # without PlaCo's head-frames note
         self._q_idx = np.array([self.robot.get_joint_offset(j) for j in self.joint_names])
         self._v_idx = np.array([self.robot.get_joint_v_offset(j) for j in self.joint_names])
         self.posture = dict(posture)

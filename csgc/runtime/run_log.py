@@ -35,7 +35,8 @@ import numpy as np
 from csgc.atomic_write import write_atomic
 
 
-RUN_FILES = ("events.jsonl", "summary.json", "timeseries.npz", "plan.json")
+RUN_FILES = ("events.jsonl", "summary.json", "timeseries.npz", "plan.json", "replay.json",
+             "replay.bin", "run.mp4")
 """The files a run writes into its folder (``plots/`` comes after the run)."""
 
 PLOT_FILES = ("plots/phases.png", "plots/forces.png", "plots/estimates.png")

@@ -50,6 +50,8 @@ class RunOptions:
         limits: executor limits (time limits, retry budget).
         log_every_s: sampling period of ``timeseries.npz`` (s of sim time).
         sensor_noise: add the robot's default sensor noise model.
+        replay_hz: rate (Hz of sim time) of the replay log (``replay.json``,
+            ``replay.bin``: the whole MuJoCo state, for ``csgc render``); 0 disables it.
         keep_going: run the next task after a failed one. Off by default: the world
             carries over between tasks, so after a failure the next task would start
             from wherever the failed one left the robot and the objects (a half-moved
@@ -64,6 +66,7 @@ class RunOptions:
     log_every_s: float = 0.02
     sensor_noise: bool = False
     keep_going: bool = False
+    replay_hz: float = 30.0
 
 
 @dataclass
@@ -126,6 +129,10 @@ class Runner:
                                  physics_dt=physics_dt, seed=options.seed, noise=noise)
         self.controller = ContactForceController(self.robot, self.control_dt)
         self.log = RunLog(options.out_dir)
+        from csgc.runtime.replay_log import ReplayRecorder
+
+        self.replay = ReplayRecorder(options.out_dir, self.world, loaded_model,
+                                     options.replay_hz)
         self.faults = FaultSchedule(loaded_model.faults, self.world,
                                     {t.name: (t.object, _grasping_hands(t)) for t in plan.tasks},
                                     self._emit)
@@ -194,6 +201,7 @@ class Runner:
             summary = self._summary(status="interrupted" if self.interrupted else "finished")
             self.log.write_summary(summary)
             self.log.close()
+            self.replay.close()
             if self.viewer is not None:
                 self.viewer.close()
         return summary
@@ -208,6 +216,7 @@ class Runner:
         self.controller.reset(frame, start_pose=(0.0, 0.0, 0.0), q_servo=q_servo)
         self.log.event(self.world.time, "run_started", file=self.plan.source,
                        robot=self.plan.robot, seed=self.opts.seed)
+        self.replay.maybe_record(self.world.time)
 
     def _run_task(self, task: TaskPlan) -> TaskResult:
         objects = {name: self.model.objects[name].known_model() for name in self.model.objects}
@@ -246,6 +255,7 @@ class Runner:
                 info = ev.as_dict()
                 self._emit(info.pop("t"), "sim_grasp", **info)
             self._log_sample(ctx, task)
+            self.replay.maybe_record(self.world.time)
             self._report_progress(executor.current_phase or "")
             self._sync_viewer()
         self.task_estimates[task.name] = dict(ctx.estimates)
