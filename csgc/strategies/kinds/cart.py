@@ -34,10 +34,6 @@ class CartBehaviour(ObjectBehaviour):
     estimates the resistance force from the hands' force along that axis)."""
     moment_model = "coulomb"
     """Moment model of the resistance estimator (see :mod:`csgc.estimators.resistance`)."""
-    relocalise_heading = True
-    """The reach re-expresses the cart's belief by the IMU's heading drift since it was
-    last measured (the release stamps it): a cart left behind in task 1 and pushed again
-    in task 5 is otherwise aimed in an odometry frame turned by the drift since."""
 
     # Along the hands' approach (the cart's +x) the push bar is placed only by odometry
     # and the task file's pose: in the paper experiment the odometry was 2.0 cm off in x
