@@ -429,7 +429,8 @@ def _check_video_tools(video: Path) -> None:
 
 
 def _render_video(run_dir: Path, output: Optional[Path], fps: float = 30.0,
-                  size: str = "1280x720", show_progress: bool = True) -> None:
+                  size: str = "1280x720", show_progress: bool = True,
+                  render_scale: float = 0.75) -> None:
     """Render a run directory (``csgc render`` and ``run --video``); RenderError -> exit 2."""
     from csgc.video import RenderError
     from csgc.video.render import parse_size, render_run
@@ -443,9 +444,10 @@ def _render_video(run_dir: Path, output: Optional[Path], fps: float = 30.0,
                           console=err, transient=True) as bar:
                 job = bar.add_task("render", total=None)
                 result = render_run(run_dir, output, fps=fps, size=dims,
+                                    render_scale=render_scale,
                                     on_frame=lambda k, n: bar.update(job, completed=k, total=n))
         else:
-            result = render_run(run_dir, output, fps=fps, size=dims)
+            result = render_run(run_dir, output, fps=fps, size=dims, render_scale=render_scale)
     except RenderError as exc:
         _usage_error(str(exc), exc.hint)
     for note in result.notes:
@@ -462,12 +464,16 @@ def render(
         None, "-o", "--output", help="Video file (default: RUN_DIR/run.mp4)."),
     fps: float = typer.Option(30.0, "--fps", help="Frames per second of sim time."),
     size: str = typer.Option("1280x720", "--size", metavar="WxH", help="Frame size in px."),
+    render_scale: float = typer.Option(
+        0.75, "--render-scale", min=0.25, max=1.0,
+        help="Draw at this share of --size and let ffmpeg scale up (1.0: full size, about "
+             "1.5x slower with a software renderer)."),
 ) -> None:
     """Render a recorded run off-screen as an mp4: a camera following the robot, the task,
     phase and strategy, the task's graph with the current phase, the estimates."""
 
     def body() -> None:
-        _render_video(run_dir, output, fps, size)
+        _render_video(run_dir, output, fps, size, render_scale=render_scale)
 
     _guarded(body)
 

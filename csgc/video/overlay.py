@@ -276,18 +276,27 @@ class GraphInsets:
 
 
 class EstimateTracks:
-    """The estimates of each task that have a truth, from ``timeseries.npz``."""
+    """The estimates of each task that have a truth, from ``timeseries.npz``.
+
+    A key's value at time t is its last published estimate (``estimate/<task>/<key>``)
+    or, before the first one, the live output of the estimator that computes it
+    (``estimator/<task>/<estimator>/<key>``; a door's hinge resistance is published at
+    the end of the push only, its estimator converges during it). ``live`` says which.
+    """
 
     MAX_KEYS = 4
 
     def __init__(self, series: dict[str, np.ndarray], summary: dict[str, Any]) -> None:
-        self.tracks: dict[str, list[tuple[str, np.ndarray, float | None]]] = {}
+        self.tracks: dict[str, list[tuple[str, np.ndarray, float | None, np.ndarray]]] = {}
         tasks = {t["name"]: t for t in summary.get("tasks") or []}
         by_task: dict[str, list[str]] = {}
+        live: dict[tuple[str, str], np.ndarray] = {}
         for name in series:
             parts = name.split("/")
             if len(parts) == 3 and parts[0] == "estimate":
                 by_task.setdefault(parts[1], []).append(parts[2])
+            elif len(parts) == 4 and parts[0] == "estimator":
+                live.setdefault((parts[1], parts[3]), series[name])
         for task, keys in by_task.items():
             info = tasks.get(task, {})
             truth = info.get("truth") or {}
@@ -295,19 +304,28 @@ class EstimateTracks:
                       or _is_number(truth.get(k))]
             chosen = scored or [k for k in keys if not _bookkeeping(k)]
             chosen = sorted(chosen, key=lambda k: (k not in scored, keys.index(k)))
-            self.tracks[task] = [
-                (k, series[f"estimate/{task}/{k}"],
-                 float(truth[k]) if _is_number(truth.get(k)) else None)
-                for k in chosen[:self.MAX_KEYS]]
+            tracks = []
+            for k in chosen[:self.MAX_KEYS]:
+                published = series[f"estimate/{task}/{k}"]
+                before = live.get((task, k), np.zeros((0, 2)))
+                if len(published):
+                    before = before[before[:, 0] < published[0, 0]]
+                tracks.append((k, published,
+                               float(truth[k]) if _is_number(truth.get(k)) else None,
+                               before))
+            self.tracks[task] = tracks
 
     def at(self, task: str | None, t: float) -> list[tuple[str, float | None, float | None,
-                                                           np.ndarray]]:
-        """(key, value at ``t`` or None, truth or None, history (n, 2) up to ``t``)."""
+                                                           np.ndarray, bool]]:
+        """(key, value at ``t`` or None, truth or None, history (n, 2) up to ``t``,
+        live: the value is the estimator's running output, not yet published)."""
         out = []
-        for key, arr, truth in self.tracks.get(task or "", []):
+        for key, arr, truth, before in self.tracks.get(task or "", []):
             n = int(np.searchsorted(arr[:, 0], t + 1e-9, side="right"))
-            value = float(arr[n - 1, 1]) if n > 0 else None
-            out.append((key, value, truth, arr[:n]))
+            m = int(np.searchsorted(before[:, 0], t + 1e-9, side="right"))
+            hist = np.concatenate([before[:m], arr[:n]]) if m else arr[:n]
+            value = float(hist[-1, 1]) if len(hist) else None
+            out.append((key, value, truth, hist, n == 0 and m > 0))
         return out
 
 
@@ -361,7 +379,7 @@ class Overlay:
             inset.draw(frame, self.w - inset.w - m, m)
         values = self.estimates.at(state.task, t)
         if values:
-            est_key = (state.task, tuple(_fmt(v) for _, v, _, _ in values),
+            est_key = (state.task, tuple((_fmt(v[1]), v[4]) for v in values),
                        int(t * 4))  # the sparklines move on every 0.25 s
             if est_key != self._est_key:
                 self._est_key, self._est_img = est_key, self._estimate_panel(values, t)
@@ -393,12 +411,13 @@ class Overlay:
     def _estimate_panel(self, values, t: float) -> Sprite:
         white, grey = (245, 245, 245), (190, 195, 205)
         spark_w, spark_h = int(150 * self.s), int(26 * self.s)
-        lines = [("estimates (truth)", self.f_text, white)]
-        for key, value, truth, _ in values:
-            txt = f"{key}  {_fmt(value)}"
+        lines = [("estimates", self.f_text, white)]
+        for key, value, truth, _, live in values:
+            txt = f"{key}  {_fmt(value)}{' (running)' if live else ''}"
             if truth is not None:
-                txt += f"  ({_fmt(truth)})"
-            lines.append((txt, self.f_small, (255, 210, 120) if value is not None else grey))
+                txt += f"  truth {_fmt(truth)}"
+            colour = grey if value is None else ((200, 200, 150) if live else (255, 210, 120))
+            lines.append((txt, self.f_small, colour))
         img = _panel(lines, self.pad)
         # sparklines to the right of the text, one per line
         from PIL import Image, ImageDraw
@@ -408,7 +427,7 @@ class Overlay:
         wide.paste(img, (0, 0))
         draw = ImageDraw.Draw(wide)
         line_h = (img.height - 2 * self.pad) / len(lines)
-        for i, (key, value, truth, hist) in enumerate(values, start=1):
+        for i, (key, value, truth, hist, live) in enumerate(values, start=1):
             y0 = int(self.pad + i * line_h + (line_h - spark_h) / 2)
             x0 = text_w
             draw.rectangle([x0 - 2, y0 - 2, x0 + spark_w + 2, y0 + spark_h + 2],

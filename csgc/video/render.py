@@ -15,8 +15,14 @@ the azimuth) so that steps and grasps do not shake it.
 
 Off-screen rendering: ``MUJOCO_GL`` selects the backend (``egl`` by default when it is
 unset; ``osmesa`` works too); shadows and multisampling are off by default (they cost 3x
-with a software renderer). Encoding: imageio-ffmpeg's ffmpeg, libx264, yuv420p, CRF 23,
-preset ``veryfast``; written to a ``.partial`` file renamed at the end.
+with a software renderer). By default the scene and the overlay are drawn at 0.75 of the
+video's size (960x540 for 720p) and scaled up by ffmpeg (bilinear): with llvmpipe that
+costs about 0.65 of drawing at full size (``render_scale=1`` draws at full size).
+Encoding: imageio-ffmpeg's ffmpeg, libx264, yuv420p, preset ``ultrafast`` at CRF 28:
+ffmpeg's share of the CPU falls from about 15 to 5 ms per frame against ``veryfast`` at
+CRF 23, for files about twice as large (door-open: 77 s of run, about 15 MB). Both
+choices keep a render near a run's own wall time on two busy cores. Written to a
+``.partial`` file renamed at the end.
 """
 
 from __future__ import annotations
@@ -35,6 +41,7 @@ from csgc.video import RenderError
 
 DEFAULT_FPS = 30
 DEFAULT_SIZE = (1280, 720)
+DEFAULT_RENDER_SCALE = 0.75
 CAMERA_AZIMUTH_OFFSET_DEG = 115.0
 CAMERA_ELEVATION_DEG = -26.0
 CAMERA_DISTANCE_M = 3.2
@@ -112,18 +119,71 @@ def check_video_tools() -> None:
                           f"{os.environ.get('MUJOCO_GL')!r}): {exc}", _GL_HINT) from None
 
 
-class FollowCamera:
-    """The smoothed follow camera of the module docstring (angles in deg, lengths in m)."""
+CAMERA_OFFSETS_DEG = (115.0, 90.0, 140.0, 65.0, 165.0, 40.0, 190.0, 15.0, 215.0, -10.0,
+                      240.0, -35.0, 265.0, -60.0, 290.0)
+"""Azimuth offsets from the robot's heading that the camera may take, preferred first."""
+MIN_CAMERA_DISTANCE_M = 1.2
+ROOM_MARGIN_M = 0.2
 
-    def __init__(self) -> None:
+
+def free_distance(lookat_xy: np.ndarray, azimuth_deg: float, elevation_deg: float,
+                  room: dict[str, Any] | None) -> float:
+    """How far (m, along the view ray) the camera may be from ``lookat_xy`` at this
+    azimuth and elevation before it leaves the room (less :data:`ROOM_MARGIN_M`); inf
+    without a room. The room is convex, so a camera inside it sees past no wall."""
+    if room is None:
+        return math.inf
+    az, el = math.radians(azimuth_deg), math.radians(elevation_deg)
+    back = -np.array([math.cos(az), math.sin(az)]) * math.cos(el)  # per m of distance
+    lo = np.asarray(room["min_xy_m"], dtype=float) + ROOM_MARGIN_M
+    hi = np.asarray(room["max_xy_m"], dtype=float) - ROOM_MARGIN_M
+    p = np.clip(np.asarray(lookat_xy[:2], dtype=float), lo, hi)
+    s = math.inf
+    for k in range(2):
+        if back[k] > 1e-9:
+            s = min(s, (hi[k] - p[k]) / back[k])
+        elif back[k] < -1e-9:
+            s = min(s, (lo[k] - p[k]) / back[k])
+    return max(0.0, s)
+
+
+class FollowCamera:
+    """The smoothed follow camera of the module docstring (angles in deg, lengths in m).
+
+    In a room the camera stays inside its walls: it keeps its azimuth offset from the
+    robot's heading while the camera fits at 90 % of its distance, else takes the first
+    of :data:`CAMERA_OFFSETS_DEG` that fits (the preferred one again once it fits at its
+    whole distance), and its distance is cut to the free distance of the current
+    (smoothed) azimuth, down to :data:`MIN_CAMERA_DISTANCE_M`.
+    """
+
+    def __init__(self, room: dict[str, Any] | None = None) -> None:
         import mujoco
 
+        self.room = room
         self.cam = mujoco.MjvCamera()
         self.cam.type = mujoco.mjtCamera.mjCAMERA_FREE
         self.cam.elevation = CAMERA_ELEVATION_DEG
         self._lookat: np.ndarray | None = None
         self._azimuth = 0.0
         self._distance = CAMERA_DISTANCE_M
+        self.offset = CAMERA_OFFSETS_DEG[0]
+
+    def _choose_offset(self, lookat: np.ndarray, heading_deg: float, distance: float) -> float:
+        def fits(offset: float, share: float = 0.9) -> bool:
+            return free_distance(lookat, heading_deg + offset, CAMERA_ELEVATION_DEG,
+                                 self.room) >= share * distance
+
+        preferred = CAMERA_OFFSETS_DEG[0]
+        if fits(preferred, 0.9 if self.offset == preferred else 1.0):  # hysteresis
+            return preferred
+        if fits(self.offset):
+            return self.offset
+        fitting = [o for o in CAMERA_OFFSETS_DEG if fits(o)]
+        if fitting:
+            return fitting[0]
+        return max(CAMERA_OFFSETS_DEG, key=lambda o: free_distance(
+            lookat, heading_deg + o, CAMERA_ELEVATION_DEG, self.room))
 
     def update(self, robot_xyz: np.ndarray, heading_rad: float,
                held_xyz: list[np.ndarray], dt: float) -> Any:
@@ -133,7 +193,9 @@ class FollowCamera:
             obj = np.mean(held_xyz, axis=0)
             target[:2] = 0.5 * (robot_xyz[:2] + obj[:2])
             distance += 0.5 * float(np.linalg.norm(obj[:2] - robot_xyz[:2]))
-        azimuth = math.degrees(heading_rad) + CAMERA_AZIMUTH_OFFSET_DEG
+        heading = math.degrees(heading_rad)
+        self.offset = self._choose_offset(target, heading, distance)
+        azimuth = heading + self.offset
         if self._lookat is None:
             self._lookat, self._azimuth, self._distance = target, azimuth, distance
         else:
@@ -142,9 +204,10 @@ class FollowCamera:
             self._lookat = self._lookat + a * (target - self._lookat)
             self._distance += a * (distance - self._distance)
             self._azimuth += b * (((azimuth - self._azimuth + 180.0) % 360.0) - 180.0)
+        free = free_distance(self._lookat, self._azimuth, CAMERA_ELEVATION_DEG, self.room)
         self.cam.lookat[:] = self._lookat
         self.cam.azimuth = self._azimuth
-        self.cam.distance = self._distance
+        self.cam.distance = max(MIN_CAMERA_DISTANCE_M, min(self._distance, free))
         return self.cam
 
 
@@ -259,24 +322,145 @@ def _read_json(path: Path) -> dict[str, Any] | None:
         return None
 
 
+class RunPainter:
+    """Everything needed to draw a recorded run's frames (the module docstring's camera,
+    lights and overlay); shared by :func:`render_run` and :func:`render_stills`.
+
+    ``frame(t, dt, out)`` renders the 3D scene at sim time ``t`` (s) into ``out`` (or a new
+    (h, w, 3) uint8 array) after moving the follow camera by ``dt`` s of smoothing, and
+    returns it with the run's state; ``overlay.draw(rgb, t, state)`` adds the panels.
+    Raises :class:`RenderError` like :func:`render_run`. Call ``close()`` at the end.
+    """
+
+    def __init__(self, run_dir: str | Path, size: tuple[int, int] = DEFAULT_SIZE,
+                 shadows: bool = False) -> None:
+        from csgc.runtime.replay_log import ReplayError, read_replay
+        from csgc.video.overlay import EstimateTracks, Overlay, RunTimeline
+
+        run_dir = Path(run_dir)
+        if not run_dir.is_dir() or not (run_dir / "summary.json").is_file():
+            raise RenderError(f"{run_dir} is not a run directory (no summary.json)",
+                              "give the --out folder of a csgc run")
+        try:
+            self.replay = replay = read_replay(run_dir)
+        except ReplayError as exc:
+            raise RenderError(str(exc), "record the run again with this csgc version (csgc "
+                              "run FILE --out DIR writes replay.json and replay.bin)") from None
+        self.width, self.height = width, height = size
+        self.shadows = bool(shadows)
+        summary = _read_json(run_dir / "summary.json") or {}
+        plan = _read_json(run_dir / "plan.json")
+        self.timeline = RunTimeline.from_run_dir(run_dir, plan)
+        series: dict[str, np.ndarray] = {}
+        if (run_dir / "timeseries.npz").is_file():
+            with np.load(run_dir / "timeseries.npz") as npz:
+                series = {k: npz[k] for k in npz.files
+                          if k.startswith(("estimate/", "estimator/"))}
+        caption = f"{summary.get('file', '')}  seed {summary.get('seed', '?')}  csgc"
+
+        _ensure_gl_backend()
+        try:
+            import mujoco
+        except (ImportError, RuntimeError) as exc:  # e.g. an invalid MUJOCO_GL
+            raise RenderError(f"MuJoCo cannot be loaded for rendering: {exc}",
+                              _GL_HINT) from None
+        from csgc.video.scene import ReplayScene
+
+        self._mujoco = mujoco
+        self.scene = ReplayScene(replay, self.timeline.obstacles)
+        self.room = (replay.header.get("world") or {}).get("room")
+        vis = self.scene.model.vis
+        vis.global_.offwidth = max(int(vis.global_.offwidth), width)
+        vis.global_.offheight = max(int(vis.global_.offheight), height)
+        vis.quality.offsamples = 4 if shadows else 0
+        vis.quality.numslices, vis.quality.numstacks = 16, 8  # 28, 16 cost 20 % more
+        vis.headlight.ambient[:] = [0.36, 0.36, 0.36]
+        vis.headlight.diffuse[:] = [0.45, 0.45, 0.45]
+        try:
+            self.renderer = mujoco.Renderer(self.scene.model, height, width)
+        except Exception as exc:  # noqa: BLE001 - the backend's own error is in the message
+            raise RenderError(f"cannot create the off-screen renderer (MUJOCO_GL="
+                              f"{os.environ.get('MUJOCO_GL')!r}): {exc}", _GL_HINT) from None
+        self.option = mujoco.MjvOption()
+        self.option.sitegroup[:] = 0
+        self.overlay = Overlay(width, height, plan, EstimateTracks(series, summary), caption)
+        self.camera = FollowCamera(self.room)
+        self.t0, self.t_end = float(replay.t[0]), float(replay.t[-1])
+
+    def frame(self, t: float, dt: float, out: np.ndarray | None = None):
+        """The 3D frame at sim time ``t`` (s) and the run's state then."""
+        scene, mujoco = self.scene, self._mujoco
+        scene.pose(self.replay.index_at(t))
+        state = self.timeline.state_at(t)
+        robot_xyz, heading = scene.robot_root()
+        held = [p for p in (scene.object_position(o) for o in state.held) if p is not None]
+        cam = self.camera.update(robot_xyz, heading, held, dt)
+        self.renderer.update_scene(scene.data, cam, self.option)
+        self.renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = self.shadows
+        add_floor_grid(self.renderer.scene, robot_xyz, self.room)
+        return self.renderer.render(out=out), state
+
+    def notes(self) -> list[str]:
+        notes = [n for n in (self.overlay.graphs.missing,) if n]
+        if self.scene.root_error_m > 1e-3:
+            notes.append(f"an object was drawn up to {self.scene.root_error_m * 1000:.1f} mm "
+                         "from its logged pose")
+        return notes
+
+    def close(self) -> None:
+        self.renderer.close()
+
+
+def render_stills(run_dir: str | Path, times: list[float], *,
+                  size: tuple[int, int] = DEFAULT_SIZE, shadows: bool = False,
+                  settle_s: float = 3.0, fps: float = DEFAULT_FPS) -> list[np.ndarray]:
+    """Frames of the run at the sim ``times`` (s, ascending), overlay included, as the
+    video shows them: the follow camera is run for ``settle_s`` s of frames before each
+    time so that its smoothing is where the video's would be. (h, w, 3) uint8 arrays."""
+    painter = RunPainter(run_dir, size, shadows)
+    stills = []
+    try:
+        for t in times:
+            t = min(max(float(t), painter.t0), painter.t_end)
+            k0 = max(0, int((t - settle_s - painter.t0) * fps))
+            painter.camera = FollowCamera(painter.room)
+            for k in range(k0, int(round((t - painter.t0) * fps))):
+                tk = painter.t0 + k / fps
+                painter.scene.pose(painter.replay.index_at(tk))
+                xyz, heading = painter.scene.robot_root()
+                state = painter.timeline.state_at(tk)
+                held = [p for p in (painter.scene.object_position(o) for o in state.held)
+                        if p is not None]
+                painter.camera.update(xyz, heading, held, 1.0 / fps)
+            rgb, state = painter.frame(t, 1.0 / fps)
+            stills.append(painter.overlay.draw(rgb.copy(), t, state))
+    finally:
+        painter.close()
+    return stills
+
+
+def drawing_size(size: tuple[int, int], scale: float) -> tuple[int, int]:
+    """The size (px, even) frames are drawn at for an output ``size`` and ``scale``."""
+    return (max(64, 2 * round(size[0] * scale / 2)), max(64, 2 * round(size[1] * scale / 2)))
+
+
 def render_run(run_dir: str | Path, out: str | Path | None = None, *, fps: float = DEFAULT_FPS,
-               size: tuple[int, int] = DEFAULT_SIZE, shadows: bool = False,
-               max_frames: int | None = None,
+               size: tuple[int, int] = DEFAULT_SIZE, render_scale: float = DEFAULT_RENDER_SCALE,
+               shadows: bool = False, max_frames: int | None = None,
                on_frame: Callable[[int, int], None] | None = None,
                frame_hook: Callable[[int, float, np.ndarray], None] | None = None
                ) -> RenderResult:
     """Render the run in ``run_dir`` to ``out`` (default ``RUN_DIR/run.mp4``).
 
-    ``fps``: frames per second of sim time; ``size``: (width, height) px, even;
-    ``shadows``: MuJoCo's shadows and 4x multisampling (about 3x slower in software);
+    ``fps``: frames per second of sim time; ``size``: (width, height) px of the video,
+    even; ``render_scale``: the scene and the overlay are drawn at this share of
+    ``size`` and scaled up by ffmpeg (bilinear): at 0.75 drawing costs about 0.65 of
+    full size with the software renderer (1.0: drawn at full size); ``shadows``: MuJoCo's shadows and 4x multisampling (about 3x slower in software);
     ``max_frames``: stop after that many frames (previews); ``on_frame(k, n)``: progress;
-    ``frame_hook(k, t, rgb)``: sees every finished frame (``rgb`` (h, w, 3) uint8, sim
-    time ``t`` s), e.g. to save stills. Raises :class:`RenderError` for a missing or
+    ``frame_hook(k, t, rgb)``: sees every finished frame as drawn (``rgb`` (h, w, 3)
+    uint8 at the drawing size, sim time ``t`` s), e.g. to save stills. Raises :class:`RenderError` for a missing or
     invalid run directory, a run without a replay log, a missing ffmpeg or GL backend.
     """
-    from csgc.runtime.replay_log import ReplayError, read_replay
-    from csgc.video.overlay import EstimateTracks, Overlay, RunTimeline
-
     wall0 = time.monotonic()
     run_dir = Path(run_dir)
     if not run_dir.is_dir() or not (run_dir / "summary.json").is_file():
@@ -288,50 +472,12 @@ def render_run(run_dir: str | Path, out: str | Path | None = None, *, fps: float
     if fps <= 0 or fps > 240:
         raise RenderError(f"invalid fps {fps}", "give a frame rate from 1 to 240")
     width, height = size
-    exe = ffmpeg_exe()
-    try:
-        replay = read_replay(run_dir)
-    except ReplayError as exc:
-        raise RenderError(str(exc), "record the run again with this csgc version "
-                          "(csgc run FILE --out DIR writes replay.json and replay.bin)") from None
-    summary = _read_json(run_dir / "summary.json") or {}
-    plan = _read_json(run_dir / "plan.json")
-    timeline = RunTimeline.from_run_dir(run_dir, plan)
-    series: dict[str, np.ndarray] = {}
-    if (run_dir / "timeseries.npz").is_file():
-        with np.load(run_dir / "timeseries.npz") as npz:
-            series = {k: npz[k] for k in npz.files if k.startswith("estimate/")}
-    caption = f"{summary.get('file', '')}  seed {summary.get('seed', '?')}  csgc"
-
-    _ensure_gl_backend()
-    try:
-        import mujoco
-    except (ImportError, RuntimeError) as exc:  # e.g. an invalid MUJOCO_GL
-        raise RenderError(f"MuJoCo cannot be loaded for rendering: {exc}", _GL_HINT) from None
-
-    from csgc.video.scene import ReplayScene
-
-    scene = ReplayScene(replay, timeline.obstacles)
-    room = (replay.header.get("world") or {}).get("room")
-    model = scene.model
-    vis = model.vis
-    vis.global_.offwidth = max(int(vis.global_.offwidth), width)
-    vis.global_.offheight = max(int(vis.global_.offheight), height)
-    vis.quality.offsamples = 4 if shadows else 0
-    vis.quality.numslices, vis.quality.numstacks = 16, 8  # 28, 16 cost 20 % more
-    vis.headlight.ambient[:] = [0.36, 0.36, 0.36]
-    vis.headlight.diffuse[:] = [0.45, 0.45, 0.45]
-    try:
-        renderer = mujoco.Renderer(model, height, width)
-    except Exception as exc:  # noqa: BLE001 - the backend's own error is in the message
-        raise RenderError(f"cannot create the off-screen renderer (MUJOCO_GL="
-                          f"{os.environ.get('MUJOCO_GL')!r}): {exc}", _GL_HINT) from None
-    option = mujoco.MjvOption()
-    option.sitegroup[:] = 0
-    overlay = Overlay(width, height, plan, EstimateTracks(series, summary), caption)
-    camera = FollowCamera()
-
-    t0, t_end = float(replay.t[0]), float(replay.t[-1])
+    if not 0.25 <= render_scale <= 1.0:
+        raise RenderError(f"invalid render scale {render_scale}", "give 0.25 to 1.0")
+    ffmpeg_exe()
+    draw_w, draw_h = drawing_size(size, render_scale)
+    painter = RunPainter(run_dir, (draw_w, draw_h), shadows)
+    t0, t_end = painter.t0, painter.t_end
     n_frames = int(math.floor((t_end - t0 + TIME_TOL_S) * fps)) + 1
     if max_frames is not None:
         n_frames = min(n_frames, int(max_frames))
@@ -339,40 +485,30 @@ def render_run(run_dir: str | Path, out: str | Path | None = None, *, fps: float
     partial = out.with_name(out.stem + ".partial" + out.suffix)
     import imageio_ffmpeg
 
+    scale = ([] if (draw_w, draw_h) == (width, height)
+             else ["-vf", f"scale={width}:{height}:flags=bilinear"])
     writer = imageio_ffmpeg.write_frames(
-        str(partial), (width, height), fps=fps, codec="libx264", quality=None,
+        str(partial), (draw_w, draw_h), fps=fps, codec="libx264", quality=None,
         macro_block_size=2, ffmpeg_log_level="error",
-        output_params=["-preset", "veryfast", "-crf", "23", "-movflags", "+faststart"])
+        output_params=[*scale, "-preset", "ultrafast", "-crf", "28", "-movflags", "+faststart"])
     writer.send(None)
-    encoder = _Encoder(writer, overlay, frame_hook, on_frame, n_frames)
-    buffers = [np.empty((height, width, 3), dtype=np.uint8) for _ in range(_PIPELINE + 2)]
+    encoder = _Encoder(writer, painter.overlay, frame_hook, on_frame, n_frames)
+    buffers = [np.empty((draw_h, draw_w, 3), dtype=np.uint8) for _ in range(_PIPELINE + 2)]
     try:
         for k in range(n_frames):
             t = t0 + k / fps
-            scene.pose(replay.index_at(t))
-            state = timeline.state_at(t)
-            robot_xyz, heading = scene.robot_root()
-            held = [p for p in (scene.object_position(o) for o in state.held) if p is not None]
-            cam = camera.update(robot_xyz, heading, held, 1.0 / fps)
-            renderer.update_scene(scene.data, cam, option)
-            renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = bool(shadows)
-            add_floor_grid(renderer.scene, robot_xyz, room)
-            rgb = renderer.render(out=buffers[k % len(buffers)])
+            rgb, state = painter.frame(t, 1.0 / fps, out=buffers[k % len(buffers)])
             encoder.put((k, t, state, rgb))
         encoder.finish()
     except BaseException:
         encoder.abort()
         writer.close()
         partial.unlink(missing_ok=True)
-        renderer.close()
+        painter.close()
         raise
     writer.close()
-    renderer.close()
+    painter.close()
     os.replace(partial, out)
-    notes = [n for n in (overlay.graphs.missing,) if n]
-    if scene.root_error_m > 1e-3:
-        notes.append(f"an object was drawn up to {scene.root_error_m * 1000:.1f} mm from "
-                     "its logged pose")
     return RenderResult(path=out, frames=n_frames, size=(width, height), fps=float(fps),
                         sim_s=t_end - t0, wall_s=time.monotonic() - wall0,
-                        bytes=out.stat().st_size, notes=notes)
+                        bytes=out.stat().st_size, notes=painter.notes())

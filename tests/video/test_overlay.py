@@ -87,11 +87,27 @@ def test_estimates_with_a_truth_are_shown_first_and_bookkeeping_left_out():
     tracks = EstimateTracks(series, summary)
     keys = [k for k, *_ in tracks.at("push", 2.5)]
     assert keys == ["resistance_force_n"]
-    key, value, truth, hist = tracks.at("push", 2.5)[0]
-    assert (value, truth, len(hist)) == (7.0, 7.5, 2)
+    key, value, truth, hist, live = tracks.at("push", 2.5)[0]
+    assert (value, truth, len(hist), live) == (7.0, 7.5, 2, False)
     assert tracks.at("push", 0.5)[0][1] is None  # nothing estimated yet
     no_truth = EstimateTracks(series, {"tasks": [{"name": "push"}]})
     assert [k for k, *_ in no_truth.at("push", 5.0)] == ["resistance_force_n", "other_m"]
+
+
+def test_before_an_estimate_is_published_the_estimators_running_output_is_shown():
+    series = {
+        "estimate/door/hinge_resistance_nm": np.array([[10.0, 1.17]]),  # at the end only
+        "estimator/door/hinge_resistance/hinge_resistance_nm":
+            np.array([[4.0, 3.0], [6.0, 1.5], [9.0, 1.2], [11.0, 0.1]]),
+    }
+    tracks = EstimateTracks(series, {"tasks": [{"name": "door",
+                                                "truth": {"hinge_resistance_nm": 1.2}}]})
+    assert tracks.at("door", 3.0)[0][1] is None
+    _, value, truth, hist, live = tracks.at("door", 7.0)[0]
+    assert (value, truth, live, len(hist)) == (1.5, 1.2, True, 2)
+    _, value, _, hist, live = tracks.at("door", 12.0)[0]
+    assert (value, live) == (1.17, False)  # the published value, not the later live one
+    assert hist[:, 0].tolist() == [4.0, 6.0, 9.0, 10.0]
 
 
 def test_the_overlay_draws_its_panels_and_the_graph_inset():

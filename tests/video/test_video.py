@@ -131,6 +131,16 @@ def test_render_cli_frame_count_size_and_overlay(recorded, tmp_path):
     assert np.abs(frames[0].astype(float) - last).mean() > 1.0  # the scene changed
 
 
+def test_stills_are_the_frames_at_given_times(recorded):
+    if recorded["no_gl"]:
+        pytest.skip(f"no off-screen renderer: {recorded['no_gl']}")
+    from csgc.video.render import render_stills
+
+    a, b = render_stills(recorded["out"], [1.0, 4.0], size=(320, 240), settle_s=0.5)
+    assert a.shape == b.shape == (240, 320, 3)
+    assert np.abs(a.astype(float) - b).mean() > 1.0  # the sim time text and the robot
+
+
 def test_render_exit_codes(recorded, tmp_path):
     from typer.testing import CliRunner
 
