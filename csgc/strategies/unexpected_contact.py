@@ -44,11 +44,13 @@ class UnexpectedContactDetector:
     in_contact: bool = False
     filtered_n: float | None = None
     max_excess_n: float = 0.0
-    """Largest low-passed excess seen while no contact was detected (N): the margin the
-    thresholds left on this push."""
+    """Largest low-passed excess (N) of the samples that started no contact: below the
+    bound, or in an excursion above it too short to start one. The margin the thresholds
+    left on this push."""
     _above_since: float | None = field(default=None, repr=False)
     _below_since: float | None = field(default=None, repr=False)
     _t_last: float | None = field(default=None, repr=False)
+    _excursion_max_n: float = field(default=0.0, repr=False)
 
     def bound_n(self, expected_n: float) -> float:
         """The excess (N) above which the push force means an unexpected contact."""
@@ -61,7 +63,14 @@ class UnexpectedContactDetector:
     def reset_filter(self) -> None:
         """Forget the filtered force (e.g. while the push is not at cruise)."""
         self.filtered_n, self._t_last = None, None
-        self._above_since = None
+        self._end_excursion(started=False)
+
+    def _end_excursion(self, started: bool) -> None:
+        """An excursion above the bound ends: it counts for ``max_excess_n`` unless it
+        started a contact."""
+        if self._above_since is not None and not started:
+            self.max_excess_n = max(self.max_excess_n, self._excursion_max_n)
+        self._above_since, self._excursion_max_n = None, 0.0
 
     def update(self, t: float, push_n: float, expected_n: float) -> str | None:
         """One sample at time ``t`` (s): ``"started"`` or ``"ended"`` on a change, else None."""
@@ -74,13 +83,15 @@ class UnexpectedContactDetector:
         self._t_last = t
         excess, bound = self.excess_n(expected_n), self.bound_n(expected_n)
         if not self.in_contact:
-            self.max_excess_n = max(self.max_excess_n, excess)
             if excess <= bound:
-                self._above_since = None
+                self._end_excursion(started=False)
+                self.max_excess_n = max(self.max_excess_n, excess)
                 return None
             if self._above_since is None:
                 self._above_since = t
+            self._excursion_max_n = max(self._excursion_max_n, excess)
             if t - self._above_since >= self.persist_s:
+                self._end_excursion(started=True)
                 self.in_contact, self._below_since = True, None
                 return "started"
             return None

@@ -41,13 +41,17 @@ def test_a_lasting_excess_starts_a_contact_and_its_end_ends_it():
     t, changes = _feed(det, t, 5.0, lambda t: 12.0)
     assert [c for _, c in changes] == ["ended"]
     assert not det.in_contact
+    # the excursion that started the contact does not count; the ramps below the bound do
+    assert det.max_excess_n <= det.bound_n(12.0)
 
 
 def test_a_short_knock_is_no_contact():
     det = UnexpectedContactDetector()
     t, _ = _feed(det, 0.0, 3.0, lambda t: 12.0)
-    _, changes = _feed(det, t, 0.3, lambda t: 30.0)
-    assert changes == []
+    t, changes = _feed(det, t, 0.2, lambda t: 20.0)  # 8 N more for 0.2 s
+    t, more = _feed(det, t, 3.0, lambda t: 12.0)
+    assert changes == [] and more == []
+    assert det.max_excess_n > det.bound_n(12.0)  # the knock's excursion is the margin used
 
 
 @pytest.mark.parametrize("expected, bound", [(2.0, 3.0), (12.0, 3.0), (40.0, 10.0)])
