@@ -157,10 +157,15 @@ class FollowCamera:
     (smoothed) azimuth, down to :data:`MIN_CAMERA_DISTANCE_M`.
     """
 
-    def __init__(self, room: dict[str, Any] | None = None) -> None:
+    def __init__(self, room: dict[str, Any] | None = None,
+                 occluder: Callable[[np.ndarray, float, float], float] | None = None) -> None:
         import mujoco
 
         self.room = room
+        self.occluder = occluder
+        """``occluder(lookat_xyz, azimuth_deg, elevation_deg)``: the distance (m) at which
+        the view ray from the look-at point back toward the camera first meets an
+        object (inf if none); the camera stays in front of it."""
         self.cam = mujoco.MjvCamera()
         self.cam.type = mujoco.mjtCamera.mjCAMERA_FREE
         self.cam.elevation = CAMERA_ELEVATION_DEG
@@ -169,10 +174,16 @@ class FollowCamera:
         self._distance = CAMERA_DISTANCE_M
         self.offset = CAMERA_OFFSETS_DEG[0]
 
+    def free(self, lookat: np.ndarray, azimuth_deg: float) -> float:
+        """Free distance (m) at this azimuth: to the room's walls and to any occluder."""
+        d = free_distance(lookat, azimuth_deg, CAMERA_ELEVATION_DEG, self.room)
+        if self.occluder is not None:
+            d = min(d, self.occluder(lookat, azimuth_deg, CAMERA_ELEVATION_DEG))
+        return d
+
     def _choose_offset(self, lookat: np.ndarray, heading_deg: float, distance: float) -> float:
         def fits(offset: float, share: float = 0.9) -> bool:
-            return free_distance(lookat, heading_deg + offset, CAMERA_ELEVATION_DEG,
-                                 self.room) >= share * distance
+            return self.free(lookat, heading_deg + offset) >= share * distance
 
         preferred = CAMERA_OFFSETS_DEG[0]
         if fits(preferred, 0.9 if self.offset == preferred else 1.0):  # hysteresis
@@ -182,8 +193,7 @@ class FollowCamera:
         fitting = [o for o in CAMERA_OFFSETS_DEG if fits(o)]
         if fitting:
             return fitting[0]
-        return max(CAMERA_OFFSETS_DEG, key=lambda o: free_distance(
-            lookat, heading_deg + o, CAMERA_ELEVATION_DEG, self.room))
+        return max(CAMERA_OFFSETS_DEG, key=lambda o: self.free(lookat, heading_deg + o))
 
     def update(self, robot_xyz: np.ndarray, heading_rad: float,
                held_xyz: list[np.ndarray], dt: float) -> Any:
@@ -204,7 +214,7 @@ class FollowCamera:
             self._lookat = self._lookat + a * (target - self._lookat)
             self._distance += a * (distance - self._distance)
             self._azimuth += b * (((azimuth - self._azimuth + 180.0) % 360.0) - 180.0)
-        free = free_distance(self._lookat, self._azimuth, CAMERA_ELEVATION_DEG, self.room)
+        free = self.free(self._lookat, self._azimuth)
         self.cam.lookat[:] = self._lookat
         self.cam.azimuth = self._azimuth
         self.cam.distance = max(MIN_CAMERA_DISTANCE_M, min(self._distance, free))
@@ -384,7 +394,7 @@ class RunPainter:
         self.option = mujoco.MjvOption()
         self.option.sitegroup[:] = 0
         self.overlay = Overlay(width, height, plan, EstimateTracks(series, summary), caption)
-        self.camera = FollowCamera(self.room)
+        self.camera = FollowCamera(self.room, self.scene.occluder)
         self.t0, self.t_end = float(replay.t[0]), float(replay.t[-1])
 
     def frame(self, t: float, dt: float, out: np.ndarray | None = None):
@@ -394,6 +404,7 @@ class RunPainter:
         state = self.timeline.state_at(t)
         robot_xyz, heading = scene.robot_root()
         held = [p for p in (scene.object_position(o) for o in state.held) if p is not None]
+        scene.set_held(state.held)
         cam = self.camera.update(robot_xyz, heading, held, dt)
         self.renderer.update_scene(scene.data, cam, self.option)
         self.renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = self.shadows
@@ -423,7 +434,7 @@ def render_stills(run_dir: str | Path, times: list[float], *,
         for t in times:
             t = min(max(float(t), painter.t0), painter.t_end)
             k0 = max(0, int((t - settle_s - painter.t0) * fps))
-            painter.camera = FollowCamera(painter.room)
+            painter.camera = FollowCamera(painter.room, painter.scene.occluder)
             for k in range(k0, int(round((t - painter.t0) * fps))):
                 tk = painter.t0 + k / fps
                 painter.scene.pose(painter.replay.index_at(tk))
@@ -431,6 +442,7 @@ def render_stills(run_dir: str | Path, times: list[float], *,
                 state = painter.timeline.state_at(tk)
                 held = [p for p in (painter.scene.object_position(o) for o in state.held)
                         if p is not None]
+                painter.scene.set_held(state.held)
                 painter.camera.update(xyz, heading, held, 1.0 / fps)
             rgb, state = painter.frame(t, 1.0 / fps)
             stills.append(painter.overlay.draw(rgb.copy(), t, state))

@@ -141,6 +141,52 @@ class ReplayScene:
             self._sizes_applied[slot] = size
 
     # ------------------------------------------------------------------ what to look at
+    OCCLUDER_MARGIN_M = 0.15
+    OCCLUDER_RAYS_M = (0.0, -0.3, 0.3)
+    """Rays start at the look-at point and 0.3 m to either side of it (across the view)."""
+
+    def set_held(self, held: Sequence[str]) -> None:
+        """The objects held now: they are in the picture, not in the camera's way."""
+        self._held = tuple(held)
+
+    def occluder(self, lookat: np.ndarray, azimuth_deg: float, elevation_deg: float) -> float:
+        """Distance (m) from ``lookat`` (world) back along the camera's view rays (azimuth,
+        elevation in deg, MuJoCo's free-camera convention; :data:`OCCLUDER_RAYS_M`) to the
+        first geom that is not the robot's, not a held object's and not the floor, less
+        :data:`OCCLUDER_MARGIN_M`; inf if the rays are clear (``mj_ray``, the data
+        posed)."""
+        import mujoco
+
+        m, d = self.model, self.data
+        if not hasattr(self, "_robot_root"):
+            self._robot_root = int(m.body_rootid[self.world.robot.root_body_id])
+            self._geomid = np.zeros(1, dtype=np.int32)
+        ignore_roots = {self._robot_root}
+        for name in getattr(self, "_held", ()):
+            info = self.replay.header["objects"].get(name)
+            if info is not None:
+                ignore_roots.add(int(m.body_rootid[m.body(info["root_body"]).id]))
+        az, el = np.radians(azimuth_deg), np.radians(elevation_deg)
+        direction = -np.array([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)])
+        side = np.array([-np.sin(az), np.cos(az), 0.0])
+        nearest = float("inf")
+        for shift in self.OCCLUDER_RAYS_M:  # the robot's middle and its two sides
+            start = np.asarray(lookat, dtype=float) + shift * side
+            travelled = 0.0
+            for _ in range(8):  # step past ignored geoms
+                dist = mujoco.mj_ray(m, d, start, direction, None, 1, -1, self._geomid)
+                if dist < 0:
+                    break
+                geom = int(self._geomid[0])
+                body = int(m.geom_bodyid[geom])
+                if int(m.body_rootid[body]) not in ignore_roots and m.geom_type[geom] != \
+                        mujoco.mjtGeom.mjGEOM_PLANE:
+                    nearest = min(nearest, travelled + dist - self.OCCLUDER_MARGIN_M)
+                    break
+                travelled += dist + 1e-3
+                start = start + direction * (dist + 1e-3)
+        return max(0.0, nearest)
+
     def robot_root(self) -> tuple[np.ndarray, float]:
         """The robot's root body position (m, world) and heading (rad, about z)."""
         b = self.world.robot.root_body_id

@@ -58,3 +58,33 @@ def test_drawing_size_is_even():
     assert drawing_size((1280, 720), 1.0) == (1280, 720)
     w, h = drawing_size((650, 366), 0.5)
     assert w % 2 == 0 and h % 2 == 0
+
+
+def test_an_object_between_camera_and_robot_shortens_the_view(tmp_path):
+    """The paper room's shelf stands at (5.0, 0.35); looking at a point 1 m on its -x
+    side from the +x side, the ray back to the camera meets the shelf; from the other
+    side it is clear (to the room's wall, which the room check handles)."""
+    from pathlib import Path
+
+    from csgc.compiler import CompileContext, load_checked
+    from csgc.robots import load_robot
+    from csgc.runtime.replay_log import ReplayRecorder, read_replay
+    from csgc.sim.world import build_world
+    from csgc.video.scene import ReplayScene
+
+    root = Path(__file__).resolve().parents[2]
+    spec = load_checked(root / "tasks" / "paper-experiment.yaml", (),
+                        CompileContext.default()).model
+    world = build_world(spec.objects, load_robot(spec.robot), room=spec.room)
+    rec = ReplayRecorder(tmp_path, world, spec, rate_hz=30.0)
+    rec.record(0.0)
+    rec.close()
+    scene = ReplayScene(read_replay(tmp_path))
+    scene.pose(0)
+    lookat = np.array([4.0, 0.35, 0.85])
+    # azimuth 180: the camera looks toward -x, so it sits on the +x side, behind the shelf
+    blocked = scene.occluder(lookat, 180.0, -26.0)
+    assert 0.3 < blocked < 1.2  # the shelf's near face is ~0.8 m away along the ray
+    assert scene.occluder(lookat, 0.0, -26.0) > 3.0  # toward -x: nothing but the far wall
+    scene.set_held(("shelf",))  # a held object is in the picture, not in the way
+    assert scene.occluder(lookat, 180.0, -26.0) > 1.2
