@@ -174,16 +174,18 @@ class FollowCamera:
         self._distance = CAMERA_DISTANCE_M
         self.offset = CAMERA_OFFSETS_DEG[0]
 
-    def free(self, lookat: np.ndarray, azimuth_deg: float) -> float:
-        """Free distance (m) at this azimuth: to the room's walls and to any occluder."""
+    def free(self, lookat: np.ndarray, azimuth_deg: float, need: float = 0.0) -> float:
+        """Free distance (m) at this azimuth: to the room's walls and to any occluder
+        (the rays are cast only if the walls leave at least ``need`` m)."""
         d = free_distance(lookat, azimuth_deg, CAMERA_ELEVATION_DEG, self.room)
-        if self.occluder is not None:
+        if self.occluder is not None and d >= need:
             d = min(d, self.occluder(lookat, azimuth_deg, CAMERA_ELEVATION_DEG))
         return d
 
     def _choose_offset(self, lookat: np.ndarray, heading_deg: float, distance: float) -> float:
         def fits(offset: float, share: float = 0.9) -> bool:
-            return self.free(lookat, heading_deg + offset) >= share * distance
+            need = share * distance
+            return self.free(lookat, heading_deg + offset, need) >= need
 
         preferred = CAMERA_OFFSETS_DEG[0]
         if fits(preferred, 0.9 if self.offset == preferred else 1.0):  # hysteresis
