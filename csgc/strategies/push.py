@@ -156,6 +156,8 @@ class PushPull(ManipulationStrategy):
             self.path.wiggle(amp, float(getattr(self.kind, "identification_s", 4.0)))
             self.path.hold(0.3)
         self.goal = self._goal(ctx)
+        self.world_heading_drift_rad = 0.0
+        """IMU heading drift (rad) a world-frame velocity objective was turned by."""
         self._add_objective_motion(ctx)
         self.corrections = 0
         self.distance_m = 0.0
@@ -164,6 +166,7 @@ class PushPull(ManipulationStrategy):
         motion.update_inputs(ctx, follow_hands=True)
         self._schedule_walk(ctx)
         ctx.emit(ctx.t, "push_planned", task=ctx.task.name, start=self.start_pose.tolist(),
+                 heading_drift_deg=math.degrees(self.world_heading_drift_rad),
                  goal=None if self.goal is None else self.goal.tolist(),
                  t_end=self.path.t_end,
                  segments=[(s.kind, s.t_start, s.t_end) for s in self.path.segments])
@@ -212,7 +215,18 @@ class PushPull(ManipulationStrategy):
                 T = max(2 * RAMP_S, float(v.after_s) - (self.t_travel - ctx.t))
             else:
                 T = float(v.distance_m) / max(speed, 1e-6) + RAMP_S
-            self.path.drive((v.vx_mps, v.vy_mps), math.radians(v.wz_dps), v.frame, T, RAMP_S)
+            vx, vy = float(v.vx_mps), float(v.vy_mps)
+            if v.frame == "world":
+                # the world's axes in the odometry frame the path lives in: turned by the
+                # IMU-measured heading drift (motion.heading_drift = IMU yaw - odometry
+                # yaw), so the object goes along the world's direction, not the drifted
+                # odometry's
+                from csgc.strategies import motion
+
+                self.world_heading_drift_rad = motion.heading_drift(ctx)
+                c, s = math.cos(self.world_heading_drift_rad), math.sin(self.world_heading_drift_rad)
+                vx, vy = c * vx + s * vy, -s * vx + c * vy
+            self.path.drive((vx, vy), math.radians(v.wz_dps), v.frame, T, RAMP_S)
         self.t_walk = self.t_travel - lead_in
         self.walk_sent = False
 
