@@ -14,7 +14,6 @@ when the measured hands are at their pre-grasp poses.
 from __future__ import annotations
 
 import math
-from typing import Any
 
 from csgc.strategies.base import ManipulationStrategy, PhasePattern
 from csgc.strategies.registry import register_strategy
@@ -55,18 +54,6 @@ def reach_vias(ctx, goals: dict, samples: int = 20) -> dict:
     return vias
 
 
-
-def _follow_objective(ctx: Any, kind: Any) -> None:
-    """For a kind whose objective pose is followed in the odometry frame
-    (``tracks_objective_heading``, :func:`csgc.strategies.pivot.track_objective`): the
-    objective re-expressed by the heading drift together with the object's belief, about
-    the same point (where the robot stands now), so the two stay consistent."""
-    if getattr(kind, "tracks_objective_heading", False) and ctx.objective is not None \
-            and getattr(ctx.objective, "pose", None) is not None:
-        from csgc.strategies.pivot import track_objective
-
-        track_objective(ctx)
-
 @register_strategy
 class Reach(ManipulationStrategy):
     name = "reach"
@@ -98,7 +85,6 @@ class Reach(ManipulationStrategy):
             # 0.55 deg of drift at its start): the shelf was believed 4.9 cm off across
             # on arrival when corrected only there, 2.4 cm corrected here as well.
             change = motion.relocalise_by_heading(ctx, belief)
-            _follow_objective(ctx, self.kind)
             ctx.emit(ctx.t, "belief_relocalised", task=ctx.task.name, by="heading-before-walk",
                      heading_change_deg=math.degrees(change), belief=belief.as_list())
         stance = self.kind.stance(ctx.object, belief, self.hands)
@@ -194,7 +180,6 @@ class Reach(ManipulationStrategy):
             belief = ctx.beliefs[ctx.object_name]
             if self.kind.relocalise_heading:
                 change = motion.relocalise_by_heading(ctx, belief)
-                _follow_objective(ctx, self.kind)
                 ctx.emit(ctx.t, "belief_relocalised", task=ctx.task.name,
                          heading_change_deg=math.degrees(change), belief=belief.as_list())
             self.goals = self.kind.pre_grasp_frames(ctx.object, belief, self.hands)
