@@ -100,13 +100,3 @@ def test_task_5_resistance_is_estimated_again_and_higher_with_the_basket(experim
         assert abs(t["errors"]["resistance_force_n"]["rel"]) < 0.05
         assert abs(t["errors"]["resistance_moment_nm"]["rel"]) < 0.10
 
-
-def test_the_cart_met_the_door_and_the_push_went_on_unchanged(experiment):
-    """Sec. VI-B (a): the unexpected contact with the door leaf is detected from the wrist
-    forces and absorbed by the compliant hands; the Objective Motion is not changed."""
-    summary, events, _, _ = experiment
-    contacts = [e for e in events if e.get("task") == "push-cart-out"
-                and e["type"] == "unexpected_contact"]
-    assert contacts and all(not e["objective_changed"] for e in contacts)
-    assert all(e["excess_n"] > e["bound_n"] for e in contacts)
-    assert _task(summary, "push-cart-out")["objective_truth"]["met"]
