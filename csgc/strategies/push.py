@@ -367,9 +367,7 @@ class PushPull(ManipulationStrategy):
             F = self.resistance.estimate()["resistance_force_n"]
             if F is not None and math.isfinite(F):
                 self._expected_push_n = max(float(F), 0.0)
-        d = self.path.direction_at(ctx.t)
-        forces = ctx.controller.status.hand_forces_world
-        push = -sum(float(np.dot(forces[h][:2], d)) for h in self.hands if h in forces)
+        push = self._measured_push_n(ctx, self.path.direction_at(ctx.t))
         change = watch.update(ctx.t, push, self._expected_push_n)
         if change is None:
             return
@@ -456,14 +454,19 @@ class PushPull(ManipulationStrategy):
         f_ref = np.array([-share * d[0], -share * d[1], 0.0])
         motion.update_inputs(ctx, hand_forces_ref={h: f_ref.copy() for h in self.hands})
 
+    def _measured_push_n(self, ctx, d: np.ndarray) -> float:
+        """The force (N) the hands push the object with along the planned horizontal
+        direction ``d`` (world, unit), from the controller's measured hand forces (the
+        forces on the hands, hence the minus sign)."""
+        forces = ctx.controller.status.hand_forces_world
+        return -sum(float(np.dot(forces[h][:2], d)) for h in self.hands if h in forces)
+
     def _check_force_vanished(self, ctx) -> bool:
         """True when the hands stop feeling the object while pushing it at cruise speed."""
         if self.push_force_n < 2.0 or self.path.speed_scale_at(ctx.t) < 0.95:
             self._weak_force_since = None
             return False
-        d = self.path.direction_at(ctx.t)
-        forces = ctx.controller.status.hand_forces_world
-        push = -sum(float(np.dot(forces[h][:2], d)) for h in self.hands if h in forces)
+        push = self._measured_push_n(ctx, self.path.direction_at(ctx.t))
         if push >= FORCE_VANISH_FRACTION * self.push_force_n:
             self._weak_force_since = None
             return False

@@ -50,8 +50,6 @@ from csgc.sim.objects.base import (
 )
 from csgc.sim.objects.registry import register_object_kind
 
-GRAVITY = 9.81
-"""m/s^2, for the load-scaled resistance."""
 LOAD_FILTER_S = 0.2
 """Time constant (s) of the low-pass on the deck's normal load: contact forces chatter
 from step to step; a load put down reaches the resistance within about a second."""
@@ -175,7 +173,8 @@ class CartKind(ObjectKind):
         filtered = built.stats.get("deck_load_n", 0.0)
         filtered += alpha * (load - filtered)
         built.stats["deck_load_n"] = filtered
-        scale = (p.mass_kg * GRAVITY + filtered) / (p.mass_kg * GRAVITY)
+        weight = p.mass_kg * -float(model.opt.gravity[2])  # the empty cart's (N)
+        scale = (weight + filtered) / weight
         model.dof_frictionloss[fwd.dofadr[0]] = p.resistance_force_n * scale
         model.dof_frictionloss[lat.dofadr[0]] = p.resistance_force_n * scale
         model.dof_frictionloss[yaw.dofadr[0]] = p.resistance_moment_nm * scale
