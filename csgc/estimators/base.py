@@ -54,6 +54,10 @@ class Estimator(abc.ABC):
 
     def __init__(self) -> None:
         self._last_t: float | None = None
+        self.rate_hz: float | None = None
+        """Rate (Hz of ``t``) at which :meth:`update` takes samples, for the estimators
+        that accept one (``rate_hz=`` of their constructor); None: every call."""
+        self._next_due_t: float | None = None
 
     # -- life cycle -------------------------------------------------------------------
     @abc.abstractmethod
@@ -67,6 +71,7 @@ class Estimator(abc.ABC):
     def reset(self) -> None:
         """Forget all samples; subclasses extend this and call ``super().reset()``."""
         self._last_t = None
+        self._next_due_t = None
 
     @property
     @abc.abstractmethod
@@ -79,6 +84,28 @@ class Estimator(abc.ABC):
         return 1.0 if self.ready else 0.0
 
     # -- helpers for subclasses -----------------------------------------------------------
+    def _set_rate(self, rate_hz: float | None) -> None:
+        """Validate and keep ``rate_hz`` (None or > 0, Hz)."""
+        if rate_hz is not None and not (math.isfinite(float(rate_hz)) and float(rate_hz) > 0):
+            raise ValueError(f"rate_hz must be > 0 or None, got {rate_hz}")
+        self.rate_hz = None if rate_hz is None else float(rate_hz)
+
+    def _due(self, t: float) -> bool:
+        """Rate limiting of :meth:`update`: True when the call at time ``t`` (s) is to be
+        taken, i.e. the first call, then the first call at or after each ``1 / rate_hz``
+        since the last taken one (calls at a fixed tick that divides the period are taken
+        every ``period / tick`` calls). Always True without ``rate_hz``. A skipped call
+        changes nothing; times going backwards are still refused by
+        :meth:`_advance_time` on the next taken call."""
+        if self.rate_hz is None:
+            return True
+        t = float(t)
+        if self._next_due_t is not None and t < self._next_due_t:
+            return False
+        # a tolerance of 1e-6 s: a sum of control ticks reaches the period within rounding
+        self._next_due_t = t + 1.0 / self.rate_hz - 1e-6
+        return True
+
     def _advance_time(self, t: float) -> float:
         """Check that ``t`` does not go backwards; return dt (s) since the last update (0 first)."""
         t = float(t)

@@ -36,6 +36,9 @@ class InclinationEstimator(Estimator):
         filter_tau_s: low-pass time constant of the inclination, s.
         max_hand_disagreement_deg: above this the hands disagree (slip): confidence 0.
         up: world vertical.
+        rate_hz: take a sample at this rate (Hz of ``t``) and ignore the calls between
+            (:meth:`Estimator._due`); None: every call. ``min_duration_s`` and
+            ``filter_tau_s`` stay in seconds.
     """
 
     provides = ("inclination_deg", "tumbling_time_s")
@@ -48,8 +51,10 @@ class InclinationEstimator(Estimator):
         filter_tau_s: float = 0.05,
         max_hand_disagreement_deg: float = 5.0,
         up=(0.0, 0.0, 1.0),
+        rate_hz: float | None = None,
     ) -> None:
         super().__init__()
+        self._set_rate(rate_hz)
         self.threshold_deg = float(threshold_deg)
         self.release_deg = float(release_deg)
         self.min_duration_s = float(min_duration_s)
@@ -79,6 +84,8 @@ class InclinationEstimator(Estimator):
 
         The first call after :meth:`reset` sets the reference unless :meth:`set_reference`
         was called."""
+        if not self._due(t):
+            return
         dt = self._advance_time(t)
         R = as_hand_array(R_world_hands, (3, 3), "R_world_hands")
         if self._R0 is None:

@@ -119,6 +119,9 @@ class ResistanceEstimator(Estimator):
         moment_model: ``"steady"``, ``"coulomb"`` or ``"auto"`` (module docstring).
         min_turn_rate_rad_s: turning samples for the Coulomb moment need this rate, rad/s.
         up: world vertical.
+        rate_hz: take a sample at this rate (Hz of ``t``) and ignore the calls between
+            (:meth:`Estimator._due`); None: every call. ``min_samples`` counts the samples
+            taken.
     """
 
     provides = ("resistance_force_n", "resistance_moment_nm")
@@ -133,8 +136,10 @@ class ResistanceEstimator(Estimator):
         moment_model: str = "auto",
         min_turn_rate_rad_s: float = 0.02,
         up=(0.0, 0.0, 1.0),
+        rate_hz: float | None = None,
     ) -> None:
         super().__init__()
+        self._set_rate(rate_hz)
         if window_s <= 0:
             raise ValueError("window_s must be > 0")
         self.window_s = float(window_s)
@@ -163,6 +168,7 @@ class ResistanceEstimator(Estimator):
         self._sum_a_h = np.zeros(3)
         self._psi_unwrapped: float | None = None
         self.last_speed_m_s = math.nan
+        self._cached: dict[str, Any] | None = None
 
     def _horizontal(self, v: np.ndarray) -> np.ndarray:
         return v - np.outer(v @ self.up, self.up) if v.ndim == 2 else v - (v @ self.up) * self.up
@@ -189,7 +195,10 @@ class ResistanceEstimator(Estimator):
             p_world_ref: (3,) point of the object's vertical axis for the moment, m,
                 world, moving rigidly with the object; None: the hands' midpoint.
         """
+        if not self._due(t):
+            return
         self._advance_time(t)
+        self._cached = None
         p = as_hand_array(p_world_hands, (3,), "p_world_hands")
         f = as_hand_array(f_world_on_object, (3,), "f_world_on_object")
         n = np.zeros_like(f) if n_world_on_object is None else as_hand_array(n_world_on_object, (3,), "n_world_on_object")
@@ -252,6 +261,8 @@ class ResistanceEstimator(Estimator):
         ``resistance_moment_se_nm``, ``resistance_moment_model`` ("steady", "coulomb" or None
         while too few samples), ``resistance_force_world_n``, ``object_mass_fit_kg``,
         ``object_inertia_fit_kgm2``, ``n_samples``, ``n_turning_samples``."""
+        if self._cached is not None:  # no sample since the last call: the same values
+            return self._copy(self._cached)
         (F_r, m_fit), (F_se, _) = self._force_fit.solve()
         model, fit = self._moment_fit_used()
         (M_r, I_fit), (M_se, _) = fit.solve()
@@ -260,7 +271,7 @@ class ResistanceEstimator(Estimator):
             F_world = -(self._sum_F_h - m_fit * self._sum_a_h) / n
         else:
             F_world = np.full(3, math.nan)
-        return {
+        result = {
             "resistance_force_n": finite_or_none(F_r),
             "resistance_force_se_n": finite_or_none(F_se),
             "resistance_moment_nm": finite_or_none(M_r),
@@ -272,3 +283,10 @@ class ResistanceEstimator(Estimator):
             "n_samples": n,
             "n_turning_samples": self._coulomb_fit.n,
         }
+        self._cached = result
+        return self._copy(result)
+
+    @staticmethod
+    def _copy(result: dict[str, Any]) -> dict[str, Any]:
+        """A copy of a kept estimate the caller may change (its one list copied too)."""
+        return {**result, "resistance_force_world_n": list(result["resistance_force_world_n"])}

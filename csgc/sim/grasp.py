@@ -270,6 +270,28 @@ class GraspSupervisor:
             result[key] = (len(dirs), enclosing)
         return result
 
+    def _pressing(self, data: mujoco.MjData) -> set[tuple[str, str]]:
+        """The (hand, object) pairs in which a finger presses one of the object's handles
+        with at least ``min_force_n`` (:meth:`finger_contacts` without the enclosing
+        test, for the steps in which every closed hand already holds its object)."""
+        ncon = data.ncon
+        if ncon == 0:
+            return set()
+        contact = data.contact
+        geoms = contact.geom[:ncon]
+        finger1 = self._finger_of_geom[geoms[:, 0]]
+        finger2 = self._finger_of_geom[geoms[:, 1]]
+        handle1 = self._handle_of_geom[geoms[:, 0]]
+        handle2 = self._handle_of_geom[geoms[:, 1]]
+        hits = np.flatnonzero(((finger1 >= 0) & (handle2 >= 0)) | ((finger2 >= 0) & (handle1 >= 0)))
+        if hits.size == 0:
+            return set()
+        hits = hits[self._normal_forces(data, contact, hits) >= self.min_force_n]
+        first = finger1[hits] >= 0
+        fingers = np.where(first, finger1[hits], finger2[hits]).tolist()
+        handles_ = np.where(first, handle2[hits], handle1[hits]).tolist()
+        return {(self._fingers[f][0], self._objects[o]) for f, o in zip(fingers, handles_)}
+
     def _normal_forces(self, data: mujoco.MjData, contact, ids: np.ndarray) -> np.ndarray:
         """Normal force (N) of the contacts ``ids``: with elliptic cones the first of each
         contact's constraint forces (what ``mj_contactForce`` copies; 0 for a contact
@@ -291,12 +313,16 @@ class GraspSupervisor:
         more than ``grace_steps`` steps (the hand slipped off or was pulled away).
         """
         changes: list[GraspEvent] = []
-        if not any(st.held is not None or self.effective_closure(name) >= CLOSING_THRESHOLD
-                   for name, st in self._hands.items()):
+        closing_of = {name: self.effective_closure(name) >= CLOSING_THRESHOLD
+                      for name in self._hands}
+        if not any(st.held is not None or closing_of[name] for name, st in self._hands.items()):
             return changes  # every hand open and empty: nothing to switch
-        contacts = self.finger_contacts(data)
+        if any(st.held is None and closing_of[name] for name, st in self._hands.items()):
+            contacts = self.finger_contacts(data)  # a hand may attach: the full test
+        else:  # only the held objects' contacts are asked about: which fingers press
+            contacts = {key: (1, False) for key in self._pressing(data)}
         for name, st in self._hands.items():
-            closing = self.effective_closure(name) >= CLOSING_THRESHOLD
+            closing = closing_of[name]
             if st.held is not None:
                 touching = contacts.get((name, st.held), (0, False))[0] > 0
                 st.missing_steps = 0 if touching else st.missing_steps + 1

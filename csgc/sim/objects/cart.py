@@ -30,6 +30,7 @@ and ``<name>/grip_right``).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -156,28 +157,49 @@ class CartKind(ObjectKind):
     def deck_load_n(model: mujoco.MjModel, data: mujoco.MjData, deck_geom: int) -> float:
         """Normal force (N) other bodies press the deck geom ``deck_geom`` with, summed
         over its contacts (the vertical part of each contact's normal force)."""
-        if data.ncon == 0:
+        ncon = data.ncon
+        if ncon == 0:
             return 0.0
-        geoms = data.contact.geom
+        contact = data.contact  # (each access of data.contact builds a new view)
+        geoms = contact.geom[:ncon]
         rows = np.flatnonzero((geoms[:, 0] == deck_geom) | (geoms[:, 1] == deck_geom))
+        if rows.size == 0:
+            return 0.0
         total, f6 = 0.0, np.zeros(6)
-        for i in rows:
-            mujoco.mj_contactForce(model, data, int(i), f6)
-            total += float(f6[0]) * abs(float(data.contact.frame[i, 2]))
+        frame_z = contact.frame[rows, 2].tolist()
+        for i, fz in zip(rows.tolist(), frame_z):
+            mujoco.mj_contactForce(model, data, i, f6)
+            total += float(f6[0]) * abs(fz)
         return total
 
-    def _scale_resistance(self, model, data, built, fwd, lat, yaw) -> None:
+    @staticmethod
+    def _ids(model: mujoco.MjModel, built: BuiltObject) -> tuple[int, ...]:
+        """(forward, lateral, yaw) joint ids, their qpos and dof addresses and the deck
+        geom id, looked up by name once and kept in ``built.stats`` (this runs before
+        every physics step)."""
+        st = built.stats
+        if "fwd_jnt" not in st:
+            fwd, lat, yaw = (model.joint(j) for j in built.joints)
+            st.update(fwd_jnt=int(fwd.id), lat_jnt=int(lat.id), fwd_q=int(fwd.qposadr[0]),
+                      lat_q=int(lat.qposadr[0]), yaw_q=int(yaw.qposadr[0]),
+                      fwd_v=int(fwd.dofadr[0]), lat_v=int(lat.dofadr[0]),
+                      yaw_v=int(yaw.dofadr[0]),
+                      deck_geom=int(model.geom(f"{built.name}/deck").id))
+        return tuple(int(st[k]) for k in ("fwd_jnt", "lat_jnt", "fwd_q", "lat_q", "yaw_q",
+                                          "fwd_v", "lat_v", "yaw_v", "deck_geom"))
+
+    def _scale_resistance(self, model, data, built, fwd_v, lat_v, yaw_v, deck_geom) -> None:
         p = built.params
-        load = self.deck_load_n(model, data, model.geom(f"{built.name}/deck").id)
+        load = self.deck_load_n(model, data, deck_geom)
         alpha = min(1.0, model.opt.timestep / LOAD_FILTER_S)
         filtered = built.stats.get("deck_load_n", 0.0)
         filtered += alpha * (load - filtered)
         built.stats["deck_load_n"] = filtered
         weight = p.mass_kg * -float(model.opt.gravity[2])  # the empty cart's (N)
         scale = (weight + filtered) / weight
-        model.dof_frictionloss[fwd.dofadr[0]] = p.resistance_force_n * scale
-        model.dof_frictionloss[lat.dofadr[0]] = p.resistance_force_n * scale
-        model.dof_frictionloss[yaw.dofadr[0]] = p.resistance_moment_nm * scale
+        model.dof_frictionloss[fwd_v] = p.resistance_force_n * scale
+        model.dof_frictionloss[lat_v] = p.resistance_force_n * scale
+        model.dof_frictionloss[yaw_v] = p.resistance_moment_nm * scale
 
     def before_step(self, model: mujoco.MjModel, data: mujoco.MjData, built: BuiltObject) -> None:
         """Turn the slide axes onto the cart's current heading, keeping pose and velocity.
@@ -187,22 +209,24 @@ class CartKind(ObjectKind):
         ``(-sin h, cos h)``, h the hinge angle, the same point and velocity are
         re-expressed by projection.
         """
-        fwd, lat, yaw = (model.joint(j) for j in built.joints)
+        fj, lj, qf, ql, qy, vf, vl, vy, deck = self._ids(model, built)
         if built.params.resistance_scales_with_load:
-            self._scale_resistance(model, data, built, fwd, lat, yaw)
-        heading = data.qpos[yaw.qposadr[0]]
-        new_f = np.array([np.cos(heading), np.sin(heading), 0.0])
-        old_f = model.jnt_axis[fwd.id]
-        if abs(new_f @ old_f - 1.0) < 1e-12:
+            self._scale_resistance(model, data, built, vf, vl, vy, deck)
+        heading = float(data.qpos[qy])
+        cf, sf = math.cos(heading), math.sin(heading)
+        axes = model.jnt_axis
+        ofx, ofy, _ = axes[fj].tolist()
+        if abs(cf * ofx + sf * ofy - 1.0) < 1e-12:
             return
-        new_l = np.array([-new_f[1], new_f[0], 0.0])
-        qf, ql = fwd.qposadr[0], lat.qposadr[0]
-        vf, vl = fwd.dofadr[0], lat.dofadr[0]
-        position = old_f * data.qpos[qf] + model.jnt_axis[lat.id] * data.qpos[ql]
-        velocity = old_f * data.qvel[vf] + model.jnt_axis[lat.id] * data.qvel[vl]
-        model.jnt_axis[fwd.id], model.jnt_axis[lat.id] = new_f, new_l
-        data.qpos[qf], data.qpos[ql] = position @ new_f, position @ new_l
-        data.qvel[vf], data.qvel[vl] = velocity @ new_f, velocity @ new_l
+        olx, oly, _ = axes[lj].tolist()
+        pf, pl = float(data.qpos[qf]), float(data.qpos[ql])
+        wf, wl = float(data.qvel[vf]), float(data.qvel[vl])
+        px, py = ofx * pf + olx * pl, ofy * pf + oly * pl
+        ux, uy = ofx * wf + olx * wl, ofy * wf + oly * wl
+        axes[fj] = (cf, sf, 0.0)
+        axes[lj] = (-sf, cf, 0.0)
+        data.qpos[qf], data.qpos[ql] = px * cf + py * sf, -px * sf + py * cf
+        data.qvel[vf], data.qvel[vl] = ux * cf + uy * sf, -ux * sf + uy * cf
 
     def truth(self, model: mujoco.MjModel, data: mujoco.MjData, built: BuiltObject) -> dict:
         bid = model.body(built.root_body).id
