@@ -19,8 +19,10 @@ called inside them (a timer stack: an estimator's ``update`` called from a strat
   Transition Condition, beliefs), minus the estimators;
 - ``estimators``: every public method of every ``csgc.estimators`` estimator class
   (``update``, ``estimate``, ``classify``, ...), wherever it is called from;
-- ``physics``: ``World.step`` (MuJoCo's ``mj_step``, the objects' before-step hooks and
-  the grasp supervisor, shown also alone as ``grasp``);
+- ``physics``: ``World.step`` (MuJoCo's ``mj_step``, the objects' before-step hooks),
+  without the grasp supervisor;
+- ``grasp``: the simulator-side grasp supervisor (``GraspSupervisor.update``, every
+  physics step);
 - ``sensors``: ``World.sensors`` and the wrist zeroing's ``correct``;
 - ``logging``: the time series, the replay rows, events and summaries
   (``Runner._log_sample``, ``ReplayRecorder.maybe_record``, ``RunLog.event``,
@@ -160,6 +162,13 @@ def measure_one(file: Path, sets: list[str]) -> dict:
         "tasks_ok": sum(bool(t["success"]) for t in tasks), "tasks": len(tasks),
         "objectives_met": sum(bool(t.get("objective_truth", {}).get("met")) for t in tasks),
         "fell": bool(summary["fell"]),
+        "quality": [{"task": t["name"], "success": bool(t["success"]),
+                     "objective_truth": t.get("objective_truth", {}),
+                     "estimate_rel_errors": {k: v.get("rel") for k, v in t["errors"].items()
+                                             if isinstance(v, dict)},
+                     "estimates": {k: v for k, v in t["estimates"].items()
+                                   if isinstance(v, (int, float)) and not isinstance(v, bool)}}
+                    for t in tasks],
         "run_dir": str(out),
     }
 
@@ -172,18 +181,34 @@ def _files(args) -> list[Path]:
 
 
 def _table(rows: list[dict]) -> str:
-    parts = [p for p in PARTS if p != "grasp"]
+    parts = list(PARTS)
     head = ("| file | Hz | sim s | wall s | CPU s | RTF wall | RTF CPU | "
-            + " | ".join(parts) + " | (grasp) | tasks ok / met |")
-    lines = [head, "|---|" + "---:|" * (7 + len(parts)) + "---|"]
+            + " | ".join(parts) + " | tasks ok / met |")
+    lines = [head, "|---|" + "---:|" * (6 + len(parts)) + "---|"]
     for r in rows:
         sh = r["cpu_share"]
         lines.append(
             f"| {r['file']} | {r['control_hz']:g} | {r['sim_s']:.1f} | {r['wall_s']:.1f} | "
             f"{r['cpu_s']:.1f} | {r['rtf_wall']:.2f} | {r['rtf_cpu']:.2f} | "
             + " | ".join(f"{100 * sh[p]:.0f} %" for p in parts)
-            + f" | {100 * sh['grasp']:.0f} % | {r['tasks_ok']}/{r['objectives_met']} of "
+            + f" | {r['tasks_ok']}/{r['objectives_met']} of "
               f"{r['tasks']}{' FELL' if r['fell'] else ''} |")
+    return "\n".join(lines)
+
+
+def _quality(rows: list[dict]) -> str:
+    """Per file and task: the objective's error in truth and each estimate's error."""
+    lines = ["| file | task | objective in truth | estimate errors (relative) |",
+             "|---|---|---|---|"]
+    for r in rows:
+        for q in r["quality"]:
+            o = q["objective_truth"]
+            obj = ", ".join(f"{k.replace('_error', '')} {v:.3g}" for k, v in o.items()
+                            if k.endswith("_error_m") or k.endswith("_error_deg"))
+            obj = f"{'met' if o.get('met') else 'NOT met'}: {obj}"
+            est = ", ".join(f"{k} {100 * v:+.2f} %" if v is not None else f"{k} -"
+                            for k, v in q["estimate_rel_errors"].items())
+            lines.append(f"| {r['file']} | {q['task']} | {obj} | {est} |")
     return "\n".join(lines)
 
 
@@ -218,6 +243,8 @@ def main(argv: list[str] | None = None) -> int:
     else:
         print("shares of the run's CPU time; RTF = sim s / wall s and sim s / CPU s")
         print(_table(rows))
+        print()
+        print(_quality(rows))
     return 0
 
 
