@@ -175,6 +175,10 @@ class GraspSupervisor:
                     self._handle_of_geom[m.geom(g).id] = len(self._objects) - 1
             for hand in self.hands:
                 self._weld[(hand.name, obj.name)] = m.equality(weld_name(hand.name, obj.name)).id
+        # the same tables as lists (per-element reads are cheaper on lists), the cone type
+        self._finger_of_geom_list = self._finger_of_geom.tolist()
+        self._handle_of_geom_list = self._handle_of_geom.tolist()
+        self._elliptic = m.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
 
     # --- commands ------------------------------------------------------------------
 
@@ -273,32 +277,38 @@ class GraspSupervisor:
     def _pressing(self, data: mujoco.MjData) -> set[tuple[str, str]]:
         """The (hand, object) pairs in which a finger presses one of the object's handles
         with at least ``min_force_n`` (:meth:`finger_contacts` without the enclosing
-        test, for the steps in which every closed hand already holds its object)."""
+        test, for the steps in which every closed hand already holds its object). On
+        Python lists: a few dozen contacts, where numpy's per-call cost dominates."""
         ncon = data.ncon
         if ncon == 0:
             return set()
         contact = data.contact
-        geoms = contact.geom[:ncon]
-        finger1 = self._finger_of_geom[geoms[:, 0]]
-        finger2 = self._finger_of_geom[geoms[:, 1]]
-        handle1 = self._handle_of_geom[geoms[:, 0]]
-        handle2 = self._handle_of_geom[geoms[:, 1]]
-        hits = np.flatnonzero(((finger1 >= 0) & (handle2 >= 0)) | ((finger2 >= 0) & (handle1 >= 0)))
-        if hits.size == 0:
+        finger_of, handle_of = self._finger_of_geom_list, self._handle_of_geom_list
+        hits, pairs = [], []
+        for i, (g1, g2) in enumerate(contact.geom[:ncon].tolist()):
+            f1, h2 = finger_of[g1], handle_of[g2]
+            if f1 >= 0 and h2 >= 0:
+                hits.append(i)
+                pairs.append((f1, h2))
+                continue
+            f2, h1 = finger_of[g2], handle_of[g1]
+            if f2 >= 0 and h1 >= 0:
+                hits.append(i)
+                pairs.append((f2, h1))
+        if not hits:
             return set()
-        hits = hits[self._normal_forces(data, contact, hits) >= self.min_force_n]
-        first = finger1[hits] >= 0
-        fingers = np.where(first, finger1[hits], finger2[hits]).tolist()
-        handles_ = np.where(first, handle2[hits], handle1[hits]).tolist()
-        return {(self._fingers[f][0], self._objects[o]) for f, o in zip(fingers, handles_)}
+        forces = self._normal_forces(data, contact, np.array(hits)).tolist()
+        return {(self._fingers[f][0], self._objects[o])
+                for (f, o), force in zip(pairs, forces) if force >= self.min_force_n}
 
     def _normal_forces(self, data: mujoco.MjData, contact, ids: np.ndarray) -> np.ndarray:
         """Normal force (N) of the contacts ``ids``: with elliptic cones the first of each
         contact's constraint forces (what ``mj_contactForce`` copies; 0 for a contact
         without constraint rows), else ``mj_contactForce`` one by one."""
-        if self.model.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC:
-            adr = contact.efc_address[ids]
-            return np.where(adr >= 0, data.efc_force[np.maximum(adr, 0)], 0.0)
+        if self._elliptic:
+            efc = data.efc_force
+            return np.array([float(efc[a]) if a >= 0 else 0.0
+                             for a in contact.efc_address[ids].tolist()])
         force, out = np.zeros(6), np.empty(len(ids))
         for k, i in enumerate(ids.tolist()):
             mujoco.mj_contactForce(self.model, data, i, force)

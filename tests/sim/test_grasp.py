@@ -98,3 +98,24 @@ def test_closed_fingers_pushed_onto_a_handle_do_not_grasp_it():
     touching = world.grasp.finger_contacts(world.data).get((HAND, "basket"), (0, False))
     assert touching[0] >= 1 and not touching[1]  # in contact, but not enclosing
     assert not _weld_active(world)
+
+
+def test_the_held_hands_contact_check_agrees_with_the_full_test():
+    """While every closed hand holds its object the supervisor asks only which fingers
+    press which handles (``_pressing``): the same pairs as ``finger_contacts`` finds, at
+    every step of a grasp, a lift and a release."""
+    world = _world()
+    world.set_probe_pose(HAND, *probe_pose_for_site(world.model, world.data, "basket/handle_left"))
+    world.step(n_substeps=100)
+    seen = set()
+    for k in range(900):
+        closure = 1.0 if k < 700 else 0.0
+        world.step(hand_targets={HAND: closure})
+        if 300 <= k < 550:
+            xyz, quat = world.probe_pose(HAND)
+            world.set_probe_pose(HAND, xyz + [0, 0, 0.05 / 250], quat)
+        full = {key for key, (n, _) in world.grasp.finger_contacts(world.data).items() if n > 0}
+        assert world.grasp._pressing(world.data) == full
+        seen |= full
+    assert seen == {(HAND, "basket")}
+    assert [e.kind for e in world.grasp.events] == ["weld-on", "weld-off"]
