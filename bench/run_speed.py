@@ -198,7 +198,7 @@ def _table(rows: list[dict]) -> str:
 
 def _quality(rows: list[dict]) -> str:
     """Per file and task: the objective's error in truth and each estimate's error."""
-    lines = ["| file | task | objective in truth | estimate errors (relative) |",
+    lines = ["| file | task | objective in truth | estimate errors (absolute, relative to truth) |",
              "|---|---|---|---|"]
     for r in rows:
         for q in r["quality"]:
@@ -206,7 +206,7 @@ def _quality(rows: list[dict]) -> str:
             obj = ", ".join(f"{k.replace('_error', '')} {v:.3g}" for k, v in o.items()
                             if k.endswith("_error_m") or k.endswith("_error_deg"))
             obj = f"{'met' if o.get('met') else 'NOT met'}: {obj}"
-            est = ", ".join(f"{k} {100 * v:+.2f} %" if v is not None else f"{k} -"
+            est = ", ".join(f"{k} {100 * v:.2f} %" if v is not None else f"{k} -"
                             for k, v in q["estimate_rel_errors"].items())
             lines.append(f"| {r['file']} | {q['task']} | {obj} | {est} |")
     return "\n".join(lines)

@@ -115,16 +115,24 @@ class ObjectBehaviour:
         ``T_object_hands``: each hand's pose in the object frame when the grasp closed.
         The object pose is the average of what each hand implies (planar part).
         """
-        xs, ys, cs, ss, zs = [], [], [], [], []
+        # T_wo = T_wh T_oh^-1 with the rigid inverse, on floats (this runs every tick):
+        # its origin R_wh (-R_oh^T p_oh) + p_wh and its x axis R_wh (row 0 of R_oh)
+        x = y = z = c = s = 0.0
         for h, T_wh in T_world_hands.items():
-            T_wo = T_wh @ np.linalg.inv(T_object_hands[h])
-            xs.append(T_wo[0, 3])
-            ys.append(T_wo[1, 3])
-            zs.append(T_wo[2, 3])
-            cs.append(T_wo[0, 0])
-            ss.append(T_wo[1, 0])
-        belief.x, belief.y, belief.z = float(np.mean(xs)), float(np.mean(ys)), float(np.mean(zs))
-        belief.yaw = math.atan2(float(np.mean(ss)), float(np.mean(cs)))
+            (a0, a1, a2, ax), (a3, a4, a5, ay), (a6, a7, a8, az), _ = np.asarray(T_wh).tolist()
+            (r0, r1, r2, px), (r3, r4, r5, py), (r6, r7, r8, pz), _ = \
+                np.asarray(T_object_hands[h]).tolist()
+            qx = -(r0 * px + r3 * py + r6 * pz)  # -R_oh^T p_oh
+            qy = -(r1 * px + r4 * py + r7 * pz)
+            qz = -(r2 * px + r5 * py + r8 * pz)
+            x += a0 * qx + a1 * qy + a2 * qz + ax
+            y += a3 * qx + a4 * qy + a5 * qz + ay
+            z += a6 * qx + a7 * qy + a8 * qz + az
+            c += a0 * r0 + a1 * r1 + a2 * r2
+            s += a3 * r0 + a4 * r1 + a5 * r2
+        n = len(T_world_hands)
+        belief.x, belief.y, belief.z = x / n, y / n, z / n
+        belief.yaw = math.atan2(s / n, c / n)
 
 
 _KINDS: dict[str, ObjectBehaviour] = {}
