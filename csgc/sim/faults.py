@@ -189,7 +189,7 @@ class SensorFaults:
         self._rng = np.random.default_rng(seed + 7919)
         self.noise_windows: list[tuple[str, float, float | None, float]] = []
         self.dropout_windows: list[tuple[str, float, float]] = []
-        self._last: dict[str, Any] = {}
+        self._last_frame: Any = None  # the last frame delivered (its channels: _last)
 
     @staticmethod
     def channel_for(sensor: str, world: World) -> str:
@@ -223,12 +223,16 @@ class SensorFaults:
         return replace(frame, **{channel: value})
 
     def apply(self, frame):
-        """The frame with the active noise and dropout windows applied (a new frame).
+        """The frame with the active noise and dropout windows applied (a new frame; the
+        same one when no window is active).
 
         Every delivered value is remembered, so a dropout that starts now holds the last
         reading the controller got.
         """
-        t = frame.t
+        if not self.noise_windows and not self.dropout_windows:  # nothing to apply
+            self._last_frame = frame
+            return frame
+        t, last = frame.t, self._last()
         active = {c for c, t0, t1, _ in self.noise_windows if t >= t0 and (t1 is None or t < t1)}
         active |= {c for c, t0, t1 in self.dropout_windows if t0 <= t < t1}
         for channel in sorted(active):
@@ -240,13 +244,20 @@ class SensorFaults:
                          if isinstance(value, tuple)
                          else value + self._rng.normal(0, std, np.shape(value)))
             dropped = any(c == channel and t0 <= t < t1 for c, t0, t1 in self.dropout_windows)
-            if dropped and channel in self._last:
-                value = self._last[channel]
+            if dropped and channel in last:
+                value = last[channel]
             frame = self._set(frame, channel, value)
         self._remember(frame)
         return frame
 
     def _remember(self, frame) -> None:
-        self._last = {"q": frame.q, "dq": frame.dq, "imu": (frame.imu_gyro, frame.imu_acc),
-                      **{f"wrench:{k}": v for k, v in frame.wrench.items()},
-                      **{f"hand_q:{h}": v for h, v in frame.hand_q.items()}}
+        self._last_frame = frame
+
+    def _last(self) -> dict[str, Any]:
+        """The last delivered frame's values by channel (empty before the first frame)."""
+        frame = self._last_frame
+        if frame is None:
+            return {}
+        return {"q": frame.q, "dq": frame.dq, "imu": (frame.imu_gyro, frame.imu_acc),
+                **{f"wrench:{k}": v for k, v in frame.wrench.items()},
+                **{f"hand_q:{h}": v for h, v in frame.hand_q.items()}}
