@@ -40,9 +40,14 @@ KNOB_STANDOFF_M = 0.06
 
 def rotation_from_axes(approach: np.ndarray, bar: np.ndarray) -> np.ndarray:
     """Hand rotation with x = approach, y = bar, z = x cross y (columns, object frame)."""
-    x = np.asarray(approach, dtype=float) / np.linalg.norm(approach)
-    y = np.asarray(bar, dtype=float) / np.linalg.norm(bar)
-    return np.column_stack([x, y, np.cross(x, y)])
+    # on floats: several calls a tick, on 3-vectors (numpy's per-call cost dominates)
+    ax, ay, az = np.asarray(approach, dtype=float).tolist()
+    bx, by, bz = np.asarray(bar, dtype=float).tolist()
+    na, nb = math.sqrt(ax * ax + ay * ay + az * az), math.sqrt(bx * bx + by * by + bz * bz)
+    ax, ay, az, bx, by, bz = ax / na, ay / na, az / na, bx / nb, by / nb, bz / nb
+    return np.array(((ax, bx, ay * bz - az * by),
+                     (ay, by, az * bx - ax * bz),
+                     (az, bz, ax * by - ay * bx)))
 
 
 def make_T(R: np.ndarray, p: Any) -> np.ndarray:
