@@ -15,14 +15,21 @@ motions about the pivot corner (tilt about a horizontal axis through it, turn ab
 vertical through it, tilt back) with minimum-jerk timing, the hands under stiff
 impedance, their commanded heights corrected by the measured hands' height errors
 (:func:`_lift_corrected`: the arms yield under the weight; faded out as the object is put
-down). Between steps (``dbl-f-manip``) the robot re-grips to re-place its feet in
-front of the object (:meth:`PivotCheck._regrip`: open, hands off and down, walk, hands
+down). Between steps (``dbl-f-manip``) the next step is planned (the kind's planner: a
+zig-zag of alternating corners for a move along the shelf's x); when it would take the
+bars beyond the arms' reach of where the feet stand (:func:`_within_reach`; the first
+step after the grasp takes what the reach allows) the robot re-grips to re-place its
+feet first, to the stance amid the shelf now and after the next two planned steps
+(:meth:`PivotCheck._regrip_stance`: one re-grip serves two steps;
+:meth:`PivotCheck._regrip`: open, hands off and down, walk, hands
 back on the bars, close, grasp checked by the finger encoders; the shelf's belief is
 turned with the IMU's heading drift while the hands are off, :meth:`PivotCheck._follow_heading`). After every grasp and
 step the belief is re-located from where the closed hands hold the bars
 (:func:`relocalise_from_bars`), and the world objective is followed in the odometry
-frame through the IMU's heading drift (:func:`track_objective`). The step (which corner, how far to turn) comes from the object kind's planner
-(:meth:`csgc.strategies.kinds.shelf.ShelfBehaviour.plan_pivot_step`).
+frame through the IMU's heading drift (:func:`track_objective`); the pose published
+(``object_pose``) is the belief mapped back to the world the same way
+(:func:`_odometry_to_world`). The step (which corner, how far to turn) comes from the
+object kind's planner (:meth:`csgc.strategies.kinds.shelf.ShelfBehaviour.plan_pivot_steps`).
 
 Frames: the controller's world (odometry) frame, z up; metres, radians, seconds.
 """
@@ -34,6 +41,7 @@ from typing import Any
 
 import numpy as np
 
+from csgc.control.smallmath import rot2
 from csgc.strategies.base import ManipulationStrategy, PhasePattern
 from csgc.strategies.registry import register_strategy
 
@@ -44,21 +52,33 @@ _PUT_DOWN_TRANSITIONS = ("dbl-l->dbl-f", "dbl-p->dbl-f")
 
 TILT_DEG = 3.5
 """Tilt of a pivoting step (deg): small, the shelf must never be near falling over."""
-TILT_S = 1.2
+TILT_S = 1.0
 """Duration of the tilt and of the put-down (s)."""
-TURN_RAD_PER_S = math.radians(8.0)
+TURN_RAD_PER_S = math.radians(12.0)
 """Mean turning rate about the corner (rad/s)."""
-SETTLE_S = 0.3
+SETTLE_S = 0.2
 """Hold after each motion before the phase reports (s)."""
-STANCE_TOLERANCE_M = 0.04
-STANCE_TOLERANCE_RAD = math.radians(5.0)
-"""Between steps the robot re-grips to a new stance only when the shelf's stance is this
-far from where it stands (a re-grip costs ~15 s; the hands reach the bars from 2-4 cm
-off, measured)."""
+REACH_SLACK_M = 0.11
+"""Between steps the robot re-grips (walks to a new stance, ~12 s) only when the next
+step would take a held bar further than this (m, horizontally) from where the hands hold
+the bars at the shelf's own stance (``kind.stance``: the bars ``reach_m`` ahead), seen
+from where the feet stand, at the step's start or end pose."""
+REACH_NEAR_SLACK_M = 0.16
+"""...or nearer to the feet than this (m) along the feet's x (the arms bend, they do not
+stretch; :func:`_reach_excess`)."""
+REACH_SLACK_RAD = math.radians(8.0)
+"""...or turn the shelf further than this (rad) from the feet's heading."""
+REGRIP_LOOKAHEAD_STEPS = 2
+"""A re-grip walks to the stance of the pose midway (position and yaw averaged) between
+the shelf now and after this many planned steps, when from there every pose of those
+steps is within the reach slack; else to the stance midway through the next step."""
+REGRIP_STANCE_AHEAD_M = (0.0, 0.01, 0.02, -0.01)
+"""Offsets (m, along its heading) of the re-grip's stance from the one amid the covered
+poses, tried in this order until one has them all within reach."""
 MIN_IMPROVEMENT = 0.3
-"""Inside the tolerances, more steps are taken only if one or two steps toward the goal
-can cut the error (position + turn_weight * yaw) by this fraction: the steps are coarse
-(3-8 deg) and the belief lives in the odometry, which is a couple of centimetres off."""
+"""Inside the tolerances, another step is taken only if the planned steps cut the error
+(position + turn_weight * yaw) by this fraction: the steps are coarse (2-12 deg) and the
+belief lives in the odometry, which is a couple of centimetres off."""
 HAND_STIFFNESS_N_PER_M = 4000.0
 """Hand impedance while the hands carry the object's pose (N/m per axis)."""
 OPEN_HAND_STIFFNESS_N_PER_M = 300.0
@@ -75,6 +95,9 @@ its odometry saw a few cm forward (measured with the stiff hold, 4000 N/m, and w
 compliant hands, 300 N/m, alike)."""
 REGRIP_MOVE_S = 0.6
 """Shortest hand motion of the re-grip (s)."""
+REGRIP_ARM_SPEED_MPS = 0.55
+"""Mean speed (m/s) of the open hands' moves between the backed-off poses and the standing
+posture, down for the walk and up again after it (0.35 and 0.30 took 3.3 s each way)."""
 REGRIP_BACK_M = 0.06
 """How far the open hands draw back off the bars along their approach (m)."""
 REGRIP_SERVO_GAIN = 4.0
@@ -89,11 +112,13 @@ REGRIP_STOP_FORCE_N = 6.0
 the shelf (~30 N at 1 m for 15 kg)."""
 REGRIP_CLOSE_TIMEOUT_S = 2.0
 REGRIP_RETRIES = 2
+REGRIP_MAX_SHIFT_M = 0.04
+"""Largest move of the shelf's belief from the bars felt in the jaws of a failed re-closing (m)."""
 REGRIP_INWARD_STEP_M = 0.01
 """Each re-closing comes in this much further inwards (m)."""
 """Re-closings after a failed one (each backs off and comes in again, the force that stops
 the correction raised by REGRIP_STOP_FORCE_N each time) before ``contact-lost``."""
-CONVERGED_FRACTION = 0.6
+CONVERGED_FRACTION = 0.3
 """The pose counts as reached inside this fraction of the objective's tolerances (the
 odometry the belief lives in drifts a little), or inside the tolerances when no step
 would bring it nearer."""
@@ -111,6 +136,10 @@ OBJECT_SERVO_TOLERANCE_M = 0.004
 OBJECT_SERVO_WAIT_S = 1.0
 """After the motion (and ``SETTLE_S``) the phase waits until every measured hand is this
 near its target (m), or this much longer (s)."""
+PUT_DOWN_SERVO_WAIT_S = 0.2
+"""The put-down's wait (s): its correction fades out with the motion, so the measured
+hands, yielding as the floor takes the weight, do not come within the tolerance; the check
+after it re-locates the shelf from the bars in the jaws and holds the measured hands."""
 MIN_GRIP_FORCE_N = 1.0
 """Below this total measured hand force while the object is tilted, the grasp is lost (N)."""
 
@@ -216,6 +245,15 @@ def track_objective(ctx: Any) -> Any:
     return goal
 
 
+def _odometry_to_world(ctx: Any, pose: Any) -> tuple[float, float, float]:
+    """A planar pose (x, y, yaw) of the odometry frame in the world frame, by
+    ``ctx.odometry_map`` (the IMU's heading drift): the robot's estimate of where the pose
+    is in the world (the odometry's position drift, unobserved, stays in it)."""
+    omap = getattr(ctx, "odometry_map", None)
+    x, y, yaw = (float(v) for v in pose[:3])
+    return (x, y, yaw) if omap is None else omap.to_world(x, y, yaw)
+
+
 def _objective_pose(ctx: Any) -> tuple[float, float, float]:
     goal = track_objective(ctx)
     return (goal.x, goal.y, goal.yaw)
@@ -292,6 +330,9 @@ class _ObjectMotion:
 class _RigidObjectPhase(ManipulationStrategy):
     """Common behaviour: move the held object along one :class:`_ObjectMotion`."""
 
+    servo_wait_s = OBJECT_SERVO_WAIT_S
+    """Longest wait (s) after the motion for the measured hands to reach their targets."""
+
     def make_motion(self, ctx: Any, mem: dict[str, Any]) -> _ObjectMotion:
         raise NotImplementedError
 
@@ -326,7 +367,7 @@ class _RigidObjectPhase(ManipulationStrategy):
         if not self.motion.done(ctx.t):
             return None
         if max(errors.values()) > OBJECT_SERVO_TOLERANCE_M and \
-                not self.motion.done(ctx.t - OBJECT_SERVO_WAIT_S):
+                not self.motion.done(ctx.t - self.servo_wait_s):
             return None
         self.mem["T_object"] = self.motion.T_end
         return self.finish(ctx)
@@ -378,17 +419,16 @@ class PivotCheck(ManipulationStrategy):
             return
         belief = ctx.beliefs[ctx.object_name]
         hands_now = tuple(ctx.memory["grasp"])
-        stance = self.kind.stance(ctx.object, belief, motion.hands_of(ctx))
+        pose = (belief.x, belief.y, belief.yaw)
+        # a re-grip only when the planned step leaves the arms' reach of where the feet
+        # stand (the first step, just grasped, takes what the reach allows)
+        free = self.kind.plan_pivot_step(ctx.object, pose, self.mem["path"],
+                                         self.mem["last_corner"])
         here = motion.mid_feet_pose(ctx)
-        far = math.hypot(stance[0] - here[0], stance[1] - here[1]) > STANCE_TOLERANCE_M
-        turned = abs(math.remainder(stance[2] - here[2], math.tau)) > STANCE_TOLERANCE_RAD
-        if far or turned:
+        if not self.first and not _within_reach(self.kind, ctx.object, hands_now, here,
+                                                (pose, free.pose_after)):
             # the feet re-place with the grip loosened (see REGRIP_OPEN_S)
-            self.stance = stance
-            # where the closed hands hold the bars now: they come back there to re-close
-            # (the shelf stands still meanwhile), not onto the grasp frames of the belief,
-            # which misplaces the bars in the jaws by the grasp's own offset (a jaw then
-            # met the side panel: fail2, measured)
+            self.stance = self._regrip_stance(ctx, belief)
             # the grasp frames of the shelf just re-located from the bars in the jaws:
             # the bars at the jaws' centre, the approach that keeps the outer jaw clear
             # of the side panel (the measured hands, turned a little on the bars, came
@@ -403,6 +443,38 @@ class PivotCheck(ManipulationStrategy):
 
     def _relocalise(self, ctx) -> None:
         relocalise_from_bars(ctx, self.kind)
+
+    def _plan_step(self, ctx, pose) -> Any:
+        """The next step (``kind.plan_pivot_step``) among those whose end pose keeps the
+        bars within reach of where the feet stand (:func:`_within_reach`); None when no
+        step is."""
+        from csgc.strategies import motion
+
+        hands = tuple(ctx.memory["grasp"])
+        here = motion.mid_feet_pose(ctx)
+
+        def allowed(p1):
+            return _within_reach(self.kind, ctx.object, hands, here, (pose, p1))
+
+        return self.kind.plan_pivot_step(ctx.object, pose, self.mem["path"],
+                                         self.mem["last_corner"], allowed=allowed)
+
+    def _regrip_stance(self, ctx, belief) -> tuple[float, float, float]:
+        """The mid-feet pose (x, y, yaw; odometry frame) a re-grip walks to
+        (:func:`_regrip_stance_for` of the shelf now and after each of the next planned
+        steps): amid the next ``REGRIP_LOOKAHEAD_STEPS`` steps when they fit the reach
+        slack (:func:`_within_reach`), else amid the next one."""
+        hands = tuple(ctx.memory["grasp"])
+        pose = (belief.x, belief.y, belief.yaw)
+        steps = self.kind.plan_pivot_steps(ctx.object, pose, self.mem["path"],
+                                           self.mem["last_corner"])
+        poses = [pose] + [s.pose_after for s in steps]
+        last = steps[-1].corner if steps else self.mem["last_corner"]
+        while len(poses) < REGRIP_LOOKAHEAD_STEPS + 1:
+            nxt = self.kind.plan_pivot_step(ctx.object, poses[-1], self.mem["path"], last)
+            poses.append(nxt.pose_after)
+            last = nxt.corner
+        return _regrip_stance_for(self.kind, ctx.object, hands, poses)
 
     def _follow_heading(self, ctx) -> bool:
         """While the hands are off the bars: re-express the shelf's belief in the odometry
@@ -459,8 +531,9 @@ class PivotCheck(ManipulationStrategy):
             self.mem["path"] = self.kind.pivot_path(pose, goal)
             self.mem["path_goal"] = goal
         err_m, err_rad = pose_error(pose, goal)
-        ctx.publish(object_pose=[round(pose[0], 4), round(pose[1], 4),
-                                 round(math.degrees(pose[2]), 2)],
+        world = _odometry_to_world(ctx, pose)
+        ctx.publish(object_pose=[round(world[0], 4), round(world[1], 4),
+                                 round(math.degrees(world[2]), 2)],
                     pose_error_m=round(err_m, 4), pose_error_deg=round(math.degrees(err_rad), 2),
                     pivot_steps=self.mem["steps"])
         tol_m = float(ctx.objective.tolerance_m)
@@ -469,12 +542,15 @@ class PivotCheck(ManipulationStrategy):
         if err_m <= CONVERGED_FRACTION * tol_m and err_rad <= CONVERGED_FRACTION * tol_rad:
             self.converged = True
         elif err_m <= tol_m and err_rad <= tol_rad:
-            # inside the tolerances: done unless one or two more steps toward the goal
-            # itself can still cut the error (a run at seed 0 stopped at 9.5 cm / 4.1 deg
-            # of its 10 cm because the path-following next step could not, and the
-            # shelf was 12.8 cm off in truth)
+            # inside the tolerances: done unless more steps can still cut the error, by
+            # the planned sequence (a straight move alternates corners: one step alone
+            # turns the shelf away, the next brings it back) or one or two steps toward
+            # the goal itself (the path-following sequence can stop short of it)
+            steps = self.kind.plan_pivot_steps(ctx.object, pose, self.mem["path"],
+                                               self.mem["last_corner"])
             w = float(getattr(self.kind, "turn_weight_m", 0.45))
-            best = self.kind.best_cost_toward(ctx.object, pose, goal)
+            best = min([d + w * a for d, a in (pose_error(s.pose_after, goal) for s in steps)]
+                       + [self.kind.best_cost_toward(ctx.object, pose, goal)])
             self.converged = best >= (1.0 - MIN_IMPROVEMENT) * (err_m + w * err_rad)
         return self.converged and not self.first
 
@@ -497,8 +573,9 @@ class PivotCheck(ManipulationStrategy):
             T = belief.T_world_object()
             T[2, 3] = 0.0
             self.mem["T_object"] = T
-        step = self.kind.plan_pivot_step(ctx.object, (belief.x, belief.y, belief.yaw),
-                                         self.mem["path"], self.mem["last_corner"])
+        pose = (belief.x, belief.y, belief.yaw)
+        step = self._plan_step(ctx, pose) or self.kind.plan_pivot_step(
+            ctx.object, pose, self.mem["path"], self.mem["last_corner"])
         self.mem["step"] = step
         ctx.emit(ctx.t, "pivot_step", task=ctx.task.name, corner=step.corner,
                  turn_deg=round(math.degrees(step.turn_rad), 2),
@@ -510,6 +587,41 @@ class PivotCheck(ManipulationStrategy):
         ctx.emit(ctx.t, "regrip_stage", task=ctx.task.name, stage=stage,
                  after_s=round(ctx.t - self.t_stage, 3))
         self.stage, self.t_stage = stage, ctx.t
+
+    def _shift_to_bars_in_jaws(self, ctx, labels: dict[str, str]) -> None:
+        """After a failed re-closing: where the closed jaws felt the bars (the bar's centre
+        from the measured hand and its jaw encoders, :func:`_bar_offset`, for every hand
+        whose angles fit a two-jaw contact), the shelf's belief and the re-grip's hold and
+        back-off frames are moved by the mean horizontal offset of those bars from the
+        hold frames (position only; at most ``REGRIP_MAX_SHIFT_M``). The walk's odometry
+        error (soles slipping) misplaces every bar alike."""
+        from csgc.strategies import motion
+
+        hands = tuple(self.hold_poses)
+        believed = self.kind.bar_frames(ctx.object, ctx.beliefs[ctx.object_name], hands)
+        shifts = {}
+        for h in hands:
+            off = _bar_offset(ctx, h)
+            if not off.any():
+                continue
+            T = motion.measured_hand(ctx, h)
+            bar = T[:3, 3] + T[:3, :3] @ off
+            shifts[h] = bar[:2] - believed[h][:2, 3]
+        if not shifts:
+            return
+        shift = np.mean(list(shifts.values()), axis=0)
+        n = float(np.linalg.norm(shift))
+        if n > REGRIP_MAX_SHIFT_M:
+            shift *= REGRIP_MAX_SHIFT_M / n
+        belief = ctx.beliefs[ctx.object_name]
+        belief.x += float(shift[0])
+        belief.y += float(shift[1])
+        for poses in (self.hold_poses, self.back_poses, self.hold_nominal):
+            for T in poses.values():
+                T[:2, 3] += shift
+        ctx.emit(ctx.t, "belief_relocalised", task=ctx.task.name, by="regrip-jaws",
+                 labels=labels, shift_m=[round(float(v), 4) for v in shift],
+                 hands=sorted(shifts), belief=[round(v, 4) for v in belief.as_list()])
 
     def _regrip(self, ctx) -> str | None:
         """Re-place the feet between steps: the jaws open around the bars (the hands stay
@@ -528,7 +640,7 @@ class PivotCheck(ManipulationStrategy):
             # odometry missed 11 cm and the shelf turned 4 deg, measured)
             self.hand_motion = motion.HandMotion()
             self.back_poses = _backed_off(self.hold_poses)
-            self.hand_motion.move(ctx, self.back_poses, speed_mps=0.15, min_s=REGRIP_MOVE_S)
+            self.hand_motion.move(ctx, self.back_poses, speed_mps=0.25, min_s=REGRIP_MOVE_S)
             # free hands: the default impedance, the hand-force ZMP term back (as a reach)
             motion.free_hands(ctx, hands)
             self._to(ctx, "withdraw")
@@ -541,7 +653,7 @@ class PivotCheck(ManipulationStrategy):
             # out at the bars' poses (world-fixed) the soles slid, 10 cm of odometry error
             # in one 20 cm walk (measured); the walks of the reach carry them this way
             self.hand_motion.move(ctx, {h: motion.standing_hand(ctx, h) for h in hands},
-                                  speed_mps=0.35, min_s=REGRIP_MOVE_S)
+                                  speed_mps=REGRIP_ARM_SPEED_MPS, min_s=REGRIP_MOVE_S)
             self._to(ctx, "lower")
             return None
         if self.stage == "lower":
@@ -552,8 +664,7 @@ class PivotCheck(ManipulationStrategy):
             # the robot twisted on its soles as the arms' pre-load let go (the IMU saw it,
             # the odometry did not): the shelf is re-expressed first, the stance with it
             if self._follow_heading(ctx):
-                belief = ctx.beliefs[ctx.object_name]
-                self.stance = self.kind.stance(ctx.object, belief, hands)
+                self.stance = self._regrip_stance(ctx, ctx.beliefs[ctx.object_name])
             motion.walk_to(ctx, self.stance)
             ctx.emit(ctx.t, "walk_planned", task=ctx.task.name, target=list(self.stance))
             self._to(ctx, "walk")
@@ -569,7 +680,7 @@ class PivotCheck(ManipulationStrategy):
             # and again after the walk (the feet twist as they step)
             self._follow_heading(ctx)
             self.hand_motion = motion.HandMotion()
-            self.hand_motion.move(ctx, self.back_poses, speed_mps=0.3)
+            self.hand_motion.move(ctx, self.back_poses, speed_mps=REGRIP_ARM_SPEED_MPS)
             self._to(ctx, "reach")
             return None
         if self.stage == "reach":
@@ -577,7 +688,7 @@ class PivotCheck(ManipulationStrategy):
             if not self.hand_motion.done(ctx):
                 return None
             motion.zero_wrists(ctx, hands)  # off the bars, still: before this grasp too
-            self.hand_motion.move(ctx, self.hold_poses, speed_mps=0.08, min_s=REGRIP_MOVE_S)
+            self.hand_motion.move(ctx, self.hold_poses, speed_mps=0.1, min_s=REGRIP_MOVE_S)
             self._to(ctx, "approach")
             return None
         if self.stage == "reopen":
@@ -651,6 +762,7 @@ class PivotCheck(ManipulationStrategy):
             # open again, back off and come in once more (a jaw that met the side panel
             # reads fail2; the release after it dragged the shelf, measured)
             self.regrip_tries += 1
+            self._shift_to_bars_in_jaws(ctx, labels)
             motion.set_fingers(ctx, hands, closed=False)
             motion.free_hands(ctx, hands)
             self._to(ctx, "reopen")
@@ -661,6 +773,76 @@ class PivotCheck(ManipulationStrategy):
         self.mem.pop("hand_correction", None)
         self._to(ctx, "settle")
         return None
+
+
+def _bars_from_stance(kind: Any, model: Any, hands: tuple[str, ...], pose: Any,
+                      feet: Any) -> dict[str, np.ndarray]:
+    """The grasp frames' horizontal positions of the shelf at planar ``pose`` seen from the
+    mid-feet pose ``feet`` (feet frame: x forward, y left; (2,) per hand, m)."""
+    from csgc.strategies.kinds import ObjectBelief
+
+    frames = kind.grasp_frames(model, ObjectBelief(*pose), hands)
+    R = rot2(-float(feet[2]))
+    return {h: R @ (T[:2, 3] - np.asarray(feet[:2], float)) for h, T in frames.items()}
+
+
+def _within_reach(kind: Any, model: Any, hands: tuple[str, ...], feet: Any,
+                  poses: Any) -> bool:
+    """Whether every shelf pose of ``poses`` (planar, odometry frame) keeps each grasp frame
+    within ``REACH_SLACK_M`` of where it is at that pose's own stance, seen from the
+    mid-feet pose ``feet``, and the shelf's stance heading within ``REACH_SLACK_RAD`` of
+    the feet's."""
+    from csgc.strategies.kinds import ObjectBelief
+
+    for pose in poses:
+        own = kind.stance(model, ObjectBelief(*pose), hands)
+        if abs(math.remainder(own[2] - float(feet[2]), math.tau)) > REACH_SLACK_RAD:
+            return False
+        nominal = _bars_from_stance(kind, model, hands, pose, own)
+        seen = _bars_from_stance(kind, model, hands, pose, feet)
+        if any(_reach_excess(seen[h] - nominal[h]) > 1.0 for h in hands):
+            return False
+    return True
+
+
+def _reach_excess(d: np.ndarray) -> float:
+    """How far a bar's offset ``d`` (feet frame, (2,), m: x forward, y left) from where it
+    is at the shelf's own stance uses the reach slack: 1 on the boundary, an ellipse of
+    half-axes ``REACH_SLACK_M`` forward and sideways, ``REACH_NEAR_SLACK_M`` back toward
+    the feet."""
+    ax = REACH_SLACK_M if float(d[0]) >= 0.0 else REACH_NEAR_SLACK_M
+    return math.hypot(float(d[0]) / ax, float(d[1]) / REACH_SLACK_M)
+
+
+def _regrip_stance_for(kind: Any, model: Any, hands: tuple[str, ...],
+                       poses: Any) -> tuple[float, float, float]:
+    """Where a re-grip walks to (mid-feet pose, odometry frame) for the shelf poses
+    ``poses`` (now, then after each planned step): the stance amid as many of the first
+    ``REGRIP_LOOKAHEAD_STEPS + 1`` poses as one can keep within reach
+    (:func:`_stance_covering` moved ahead by one of ``REGRIP_STANCE_AHEAD_M``); amid the
+    first two when none does."""
+    for n in range(min(REGRIP_LOOKAHEAD_STEPS, len(poses) - 1), 0, -1):
+        mid = _stance_covering(kind, model, hands, poses[:n + 1])
+        for ahead in REGRIP_STANCE_AHEAD_M:
+            stance = (mid[0] + ahead * math.cos(mid[2]), mid[1] + ahead * math.sin(mid[2]),
+                      mid[2])
+            if _within_reach(kind, model, hands, stance, poses[:n + 1]):
+                return stance
+    return mid
+
+
+def _stance_covering(kind: Any, model: Any, hands: tuple[str, ...],
+                     poses: Any) -> tuple[float, float, float]:
+    """The stance (``kind.stance``) of the planar pose amid ``poses``: the position
+    midway between the first and the last, the yaw midway between the smallest and the
+    largest (a zig-zag's poses swing both ways about its heading)."""
+    from csgc.strategies.kinds import ObjectBelief
+
+    a, b = poses[0], poses[-1]
+    yaws = [a[2] + math.remainder(p[2] - a[2], math.tau) for p in poses]
+    mid = ObjectBelief(0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]),
+                       0.5 * (min(yaws) + max(yaws)))
+    return kind.stance(model, mid, hands)
 
 
 def relocalise_from_bars(ctx: Any, kind: Any) -> None:
@@ -746,6 +928,8 @@ class PutDown(_RigidObjectPhase):
     outcomes = frozenset({"done", "contact-lost"})
     estimators = ("inclination",)
     implemented = True
+
+    servo_wait_s = PUT_DOWN_SERVO_WAIT_S
 
     def lift_correction_scale(self, ctx) -> float:
         """The lift correction fades out with the put-down (min-jerk, as the motion): kept,

@@ -159,11 +159,15 @@ class ShelfBehaviour(ObjectBehaviour):
         pivot_corners: corners the robot tilts the shelf onto (back-left, back-right: the
             shelf leans away from the robot, tilted by pushing the bars, the cheap way
             since the hands are high).
-        max_turn_rad, min_turn_rad: the largest and smallest turn of one pivoting step.
+        max_turn_rad, min_turn_rad: the largest and smallest turn of one pivoting step
+            (13 deg: 10.1 cm of travel; two such steps from a stance amid them keep the
+            bars within the pivot's reach slack).
         backward_weight: cost per metre a step moves the shelf backwards (toward the
             robot, which must then step back): allowed, not preferred.
         turn_weight_m: metres of position error one radian of yaw error is worth when
             choosing a step.
+        plan_depth, step_cost_m, same_corner_cost_m, swing_rad, swing_weight,
+        track_weight, endgame_*: the step planner's costs (:meth:`plan_pivot_steps`).
     """
 
     kind = "shelf"
@@ -209,10 +213,34 @@ class ShelfBehaviour(ObjectBehaviour):
     (fail2); 1 cm further in it closed (measured at re-grips)."""
     grip_inward_rad: float = math.radians(35.0)
     pivot_corners: tuple[int, ...] = (0, 1)
-    max_turn_rad: float = math.radians(8.0)
-    min_turn_rad: float = math.radians(3.0)
+    max_turn_rad: float = math.radians(12.0)
+    min_turn_rad: float = math.radians(2.0)
     backward_weight: float = 1.0
     turn_weight_m: float = 0.45
+    plan_depth: int = 3
+    """Steps looked ahead by the step planner (:meth:`plan_pivot_steps`)."""
+    lookahead_steps: float = 3.0
+    """How far ahead on the path the planner's target lies, in full steps' travel."""
+    step_cost_m: float = 0.01
+    """Planner cost of one step (m): of two sequences about as good, the shorter."""
+    same_corner_cost_m: float = 0.05
+    """Planner cost of pivoting on the corner of the step before (m)."""
+    swing_rad: float = math.radians(6.5)
+    """Yaw off the path's heading the planner allows for free (rad): about half a full
+    step."""
+    swing_weight: float = 2.0
+    """Planner cost per radian of yaw beyond ``swing_rad`` (m/rad)."""
+    track_weight: float = 0.0
+    """Planner cost per metre each step's end lies off the path (m/m; 0: off)."""
+    endgame_radius_m: float = 0.12
+    endgame_swing_rad: float = math.radians(13.0)
+    endgame_depth: int = 4
+    endgame_turns: int = 9
+    """The planner's deeper, coarser search (steps, turns in [-max, max], a swing of
+    ``endgame_swing_rad`` for free, no same-corner or backward costs) when its ordinary one
+    finds nothing better than the pose now, or the goal is within ``endgame_radius_m``
+    (m)."""
+    """Planner cost per radian of yaw beyond ``swing_rad`` (m/rad)."""
 
     def grasp_frames(self, model: Mapping[str, Any], belief: Any,
                      hands: tuple[str, ...]) -> dict[str, np.ndarray]:
@@ -304,49 +332,145 @@ class ShelfBehaviour(ObjectBehaviour):
 
     def plan_pivot_step(self, model: Mapping[str, Any], pose: Sequence[float],
                         path: "PivotPath", last_corner: int | None = None,
-                        n_turns: int = 12, lookahead_m: float = 0.2) -> PivotStep:
-        """The step (corner, turn) that follows ``path`` best (pure pursuit).
+                        n_turns: int = 25, lookahead_m: float | None = None,
+                        allowed: Any = None) -> PivotStep | None:
+        """The first step of the best sequence of up to ``plan_depth`` steps toward the
+        goal (receding horizon); the sequence itself is :meth:`plan_pivot_steps`.
 
-        The target is the path point ``lookahead_m`` beyond the point nearest to the
-        shelf (the goal near the end). Candidates are pairs of steps over the pivot
-        corners and turns in [-max, max], scored by the distance of the pair's end to the
-        target plus ``turn_weight_m`` times its yaw error to the path tangent there; the
-        first step of the best pair is returned (alternating corners only move the shelf
-        straight together). At equal cost the corner not used last time wins.
-        """
+        ``allowed``: optional predicate on the first step's end pose (planar, as ``pose``);
+        only first steps it accepts are candidates (the later ones are free). None when it
+        accepts none."""
+        steps = self.plan_pivot_steps(model, pose, path, last_corner, n_turns, lookahead_m,
+                                      allowed)
+        return steps[0] if steps else None
+
+    def plan_pivot_steps(self, model: Mapping[str, Any], pose: Sequence[float],
+                         path: "PivotPath", last_corner: int | None = None,
+                         n_turns: int = 25, lookahead_m: float | None = None,
+                         allowed: Any = None, depth: int | None = None,
+                         endgame: bool = False) -> list[PivotStep]:
+        """The best sequence of 1 to ``plan_depth`` steps (corner, turn) from ``pose``.
+
+        Candidates: every sequence of steps over the pivot corners and ``n_turns`` turns in
+        [-max_turn_rad, max_turn_rad] (at least ``min_turn_rad``). A sequence ending (after
+        any of its steps) at pose p costs the position error of p to the target (m) plus
+        ``turn_weight_m`` times its yaw error (rad), plus per step: ``step_cost_m``,
+        ``backward_weight`` times how far (m) it moves the shelf toward its front (-x),
+        ``same_corner_cost_m`` when it pivots on the corner of the step before (the first
+        step: on ``last_corner``), and ``swing_weight`` times how far (rad) it leaves the
+        shelf's yaw beyond ``swing_rad`` off the target's (beyond the start's offset when
+        that is larger). So a move along the shelf's x alternates the corners (a zig-zag,
+        the yaw within +-``swing_rad`` of the path's heading), and near the goal the
+        sequence lands on the goal itself, not on the tolerance's edge. The target is the
+        goal when the path left beyond the point nearest to the shelf is shorter than
+        ``lookahead_m`` (default: ``lookahead_steps`` times the largest step's travel),
+        else the path's point that far ahead, with the path's heading there.
+
+        When no such sequence ends better than the pose now (a sideways offset, which
+        pivoting on the back corners undoes only over several steps) or the goal is
+        within ``endgame_radius_m``, the search is repeated ``endgame_depth`` steps deep
+        over ``endgame_turns`` turns, the yaw free within ``endgame_swing_rad``, with no
+        same-corner or backward costs (the manoeuvre may back up).
+
+        Returns the steps, their ``pose_after`` chained from ``pose``; [] when ``allowed``
+        (a predicate on the first step's end pose) accepts no first step."""
         corners = bottom_corners(model)
         turns = np.linspace(-self.max_turn_rad, self.max_turn_rad, n_turns)
+        turns = turns[np.abs(turns) >= self.min_turn_rad - 1e-12]
+        cs = np.array([c for c in self.pivot_corners for _ in turns], dtype=int)
+        ts = np.array([t for _ in self.pivot_corners for t in turns], dtype=float)
+        depth = max(1, int(depth or self.plan_depth))
+        if lookahead_m is None:
+            lookahead_m = self.lookahead_steps * 2.0 * float(np.linalg.norm(corners[0])) * \
+                math.sin(0.5 * self.max_turn_rad)
         s = path.nearest(pose[:2])
-        target = path.pose_at_length(path.length_at(s) + lookahead_m)
+        left = path.length - path.length_at(s)
+        target = tuple(float(v) for v in (path.goal if left <= lookahead_m else
+                                          path.pose_at_length(path.length_at(s) + lookahead_m)))
+        ahead = path.points[s:path.index_at_length(path.length_at(s) + lookahead_m) + 1]
+        mask = None
+        if allowed is not None:
+            mask = np.array([bool(allowed(pose_after_turn(pose, corners[c], t)))
+                             for c, t in zip(cs, ts)])
+            if not mask.any():
+                return []
+        p, last = tuple(float(v) for v in pose), last_corner
+        seq: list[PivotStep] = []
+        for level in range(depth):
+            costs = self._sequence_costs(model, p, last, cs, ts, target, depth - level,
+                                         mask if level == 0 else None, ahead,
+                                         0.0 if endgame else 1.0)
+            k = int(np.argmin(costs))
+            if level == 0 and not endgame and (not costs[k] < self._end_cost(p, target) or (
+                    target == path.goal and pose_error(p, target)[0] < self.endgame_radius_m)):
+                deep = self.plan_pivot_steps(model, pose, path, last_corner,
+                                             self.endgame_turns, lookahead_m, allowed,
+                                             self.endgame_depth, endgame=True)
+                if deep:
+                    return deep
+            if level > 0 and not costs[k] < self._end_cost(p, target):
+                break  # stopping here is best
+            c, t = int(cs[k]), float(ts[k])
+            p1 = pose_after_turn(p, corners[c], t)
+            toward = 1 - c if c in (0, 1) else 5 - c
+            u = tilt_axis(model, c, toward)
+            seq.append(PivotStep(c, t, (float(u[0]), float(u[1])), p1))
+            p, last = p1, c
+        return seq
 
-        def cost(p):
-            d, a = pose_error(p, target)
-            return d + self.turn_weight_m * a
+    def _end_cost(self, p: Sequence[float], target: Sequence[float]) -> float:
+        d, a = pose_error(p, target)
+        return d + self.turn_weight_m * a
 
-        def candidates(c):
-            return [float(t) for t in turns if abs(t) >= self.min_turn_rad]
+    def _sequence_costs(self, model: Mapping[str, Any], pose: Sequence[float],
+                        last: int | None, cs: np.ndarray, ts: np.ndarray,
+                        target: Sequence[float], depth: int,
+                        mask: np.ndarray | None, ahead: np.ndarray,
+                        penalties: float = 1.0) -> np.ndarray:
+        """Per first step (index into ``cs``/``ts``): the least cost (as
+        :meth:`plan_pivot_steps`) of the sequences of 1..``depth`` steps from ``pose``
+        that start with it; inf where ``mask`` is False."""
+        corners = bottom_corners(model)
+        tx, ty, tyaw = (float(v) for v in target)
+        n = len(ts)
+        cx, cy = corners[cs, 0], corners[cs, 1]
+        ct, st = np.cos(ts), np.sin(ts)
 
-        def backward_m(p0, c, t):
-            # how far a step moves the centre toward -x of the object (walking back)
-            p1 = pose_after_turn(p0, corners[c], t)
-            d = np.array(p1[:2]) - np.array(p0[:2])
-            return max(0.0, -float(d @ np.array([math.cos(p0[2]), math.sin(p0[2])])))
+        def off(yaw):
+            return np.abs(np.remainder(yaw - tyaw + math.pi, 2 * math.pi) - math.pi)
 
+        x, y, yaw = (np.full(1, float(v)) for v in pose)
+        prev_c = np.full(1, -1 if last is None else int(last))
+        allow = max(float(self.swing_rad), float(off(np.float64(pose[2]))))
+        running = np.zeros(1)
         best = None
-        for c in self.pivot_corners:
-            for t in candidates(c):
-                p1 = pose_after_turn(pose, corners[c], t)
-                second = min(cost(pose_after_turn(p1, corners[c2], t2))
-                             + self.backward_weight * backward_m(p1, c2, t2)
-                             for c2 in self.pivot_corners for t2 in candidates(c2) if c2 != c)
-                score = (min(cost(p1), second) + self.backward_weight * backward_m(pose, c, t)
-                         + (1e-3 if c == last_corner else 0.0))
-                if best is None or score < best[0]:
-                    best = (score, c, t, p1)
-        _, c, t, p = best
-        toward = 1 - c if c in (0, 1) else 5 - c
-        u = tilt_axis(model, c, toward)
-        return PivotStep(c, t, (float(u[0]), float(u[1])), p)
+        for level in range(depth):
+            X, Y, YAW = (a[..., None] for a in (x, y, yaw))
+            co, so = np.cos(YAW), np.sin(YAW)
+            wx, wy = X + co * cx - so * cy, Y + so * cx + co * cy
+            dx, dy = X - wx, Y - wy
+            x1, y1 = wx + ct * dx - st * dy, wy + st * dx + ct * dy
+            yaw1 = YAW + ts
+            back = np.maximum(0.0, -((x1 - X) * co + (y1 - Y) * so))
+            excess = np.maximum(0.0, off(yaw1) - allow)
+            same = (prev_c[..., None] == cs).astype(float)
+            xt = np.min(np.hypot(x1[..., None] - ahead[:, 0], y1[..., None] - ahead[:, 1]),
+                        axis=-1) if self.track_weight else 0.0
+            if penalties == 0.0:  # the endgame: a wider swing, costed all the same
+                excess = np.maximum(0.0, off(yaw1) - self.endgame_swing_rad - allow
+                                    + self.swing_rad)
+            running = (running[..., None] + self.step_cost_m + self.track_weight * xt
+                       + self.swing_weight * excess
+                       + penalties * (self.backward_weight * back
+                                      + self.same_corner_cost_m * same))
+            if level == 0 and mask is not None:
+                running = np.where(mask, running, np.inf)
+            total = running + np.hypot(x1 - tx, y1 - ty) + self.turn_weight_m * off(yaw1)
+            here = total.reshape(n, -1).min(axis=1)
+            best = here if best is None else np.minimum(best, here)
+            x, y, yaw = x1, y1, yaw1
+            prev_c = np.broadcast_to(cs, x.shape)
+        return best
 
     def best_cost_toward(self, model: Mapping[str, Any], pose: Sequence[float],
                          goal: Sequence[float], n_turns: int = 12) -> float:
@@ -407,6 +531,10 @@ class PivotPath:
 
     def length_at(self, i: int) -> float:
         return float(self.arc[i])
+
+    def index_at_length(self, length: float) -> int:
+        """Index of the first path sample at least ``length`` along (the last beyond)."""
+        return int(min(np.searchsorted(self.arc, length), len(self.arc) - 1))
 
     def pose_at_length(self, length: float) -> tuple[float, float, float]:
         """Planar pose on the path at arc length ``length`` (the goal beyond the end)."""
