@@ -71,10 +71,6 @@ FORCE_VANISH_PERSIST_S = 1.0
 FORCE_REF_CUTOFF_HZ = 0.5
 """Low-pass of the estimated push force before it becomes the hands' reference (Hz)."""
 DEFAULT_TUMBLING_THRESHOLD_DEG = 5.0
-FIT_RATE_HZ = 50.0
-"""Sampling rate (Hz) of the resistance fits and the inclination (their inputs change on
-the scale of the 0.4 s fit window and the 0.1 s tumbling persistence; at the control
-rate they cost a third of the push; docs/benchmarks.md, whole runs)."""
 CONTACT_WATCH_AFTER_S = 1.5
 """The unexpected-contact watch starts this long into the cruise (s): the hands' force
 settles after the speed ramp (measured: up to 7.6 N above the estimate just after it)."""
@@ -270,14 +266,13 @@ class PushPull(ManipulationStrategy):
         # pushed straight, the heading's small wobble comes with the forward push's own
         # moment, not the turning resistance, and would bias the fit (measured: 0.57 N m
         # instead of 0.8 with a 15 N resistance)
-        self.resistance = ctx.estimator("resistance", moment_model="steady", rate_hz=FIT_RATE_HZ)
+        self.resistance = ctx.estimator("resistance", moment_model="steady")
         if "turning_estimator" not in ctx.memory:
             ctx.memory["turning_estimator"] = estimators.create(
-                "resistance", moment_model=getattr(self.kind, "moment_model", "auto"),
-                rate_hz=FIT_RATE_HZ)
+                "resistance", moment_model=getattr(self.kind, "moment_model", "auto"))
         self.turning = ctx.memory["turning_estimator"]
         self.inclination = ctx.estimator(
-            "inclination", rate_hz=FIT_RATE_HZ,
+            "inclination",
             threshold_deg=float(getattr(self.kind, "tumbling_threshold_deg",
                                         DEFAULT_TUMBLING_THRESHOLD_DEG)),
             release_deg=float(getattr(self.kind, "tumbling_release_deg", 3.0)))
