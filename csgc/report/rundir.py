@@ -51,7 +51,7 @@ class RunData:
         return list(self.summary.get("tasks") or [])
 
     def object_kind(self, name: str) -> str | None:
-        """The kind (``cart``, ``basket``, ``shelf``, ``door``) of object ``name``."""
+        """The kind (the task file's ``kind:``) of object ``name``."""
         if self.plan is not None:
             obj = (self.plan.get("objects") or {}).get(name)
             if isinstance(obj, dict) and obj.get("kind"):
@@ -75,15 +75,9 @@ class RunData:
 
 
 def _kind_from_truth(truth: dict[str, Any]) -> str | None:
-    if "hinge_deg" in truth:
-        return "door"
-    if "tilt_deg" in truth:
-        return "shelf"
-    if "com_world_m" in truth:
-        return "basket"
-    if "resistance_force_n" in truth:
-        return "cart"
-    return None
+    from csgc.object_kinds import kind_from_truth
+
+    return kind_from_truth(truth)
 
 
 def load_run(path: str | Path) -> RunData:

@@ -19,6 +19,17 @@ def _wrap_deg(a: float) -> float:
     return (a + 180.0) % 360.0 - 180.0
 
 
+def task_objective_check(kind: str, objective: Any, truth_start: dict, truth_end: dict,
+                         all_truth_end: dict) -> dict[str, Any]:
+    """The objective check of a task on an object of ``kind``: the kind's own
+    ``objective_check`` (its bundle in :mod:`csgc.object_kinds`), else
+    :func:`objective_check`; same arguments and result."""
+    from csgc import object_kinds
+
+    check = object_kinds.get(kind).objective_check_function() or objective_check
+    return check(objective, truth_start, truth_end, all_truth_end)
+
+
 def objective_check(objective: Any, truth_start: dict, truth_end: dict,
                     all_truth_end: dict) -> dict[str, Any]:
     """True objective error of one task.

@@ -13,7 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from csgc.runtime.evaluation import objective_check
+from csgc.runtime.evaluation import objective_check, task_objective_check
 
 
 @dataclass
@@ -23,13 +23,17 @@ class ObjectiveProgress:
     objective: Any
     object_name: str
     truth_start: dict[str, Any]
+    kind: str | None = None
+    """The object's kind: its own objective check if it has one (None: the generic)."""
     _start_error: float | None = None
 
     def update(self, truth_now: dict[str, dict[str, Any]]) -> tuple[str, float | None]:
         """(text of what is left, fraction done or None) for every object's truth now."""
         try:
-            check = objective_check(self.objective, self.truth_start,
-                                    truth_now.get(self.object_name, {}), truth_now)
+            args = (self.objective, self.truth_start, truth_now.get(self.object_name, {}),
+                    truth_now)
+            check = (objective_check(*args) if self.kind is None
+                     else task_objective_check(self.kind, *args))
         except (KeyError, TypeError, ValueError, IndexError):
             return "", None  # a truth this objective needs is not there (yet)
         parts, error = [], None

@@ -30,7 +30,7 @@ from csgc.control.errors import ControllerError
 from csgc.plan import Plan, TaskPlan
 from csgc.runtime.context import PhaseContext
 from csgc.runtime.evaluation import (EstimateTruth, estimate_errors, loads_and_room_check,
-                                     objective_check)
+                                     task_objective_check)
 from csgc.runtime.executor import ExecutorLimits, TaskExecutor, TaskResult
 from csgc.runtime.fault_schedule import FaultSchedule
 from csgc.runtime.run_log import RunLog
@@ -309,7 +309,8 @@ class Runner:
         truth_start = truth_start_all.get(task.object, {})
         from csgc.runtime.objective_progress import ObjectiveProgress
 
-        self._objective_progress = ObjectiveProgress(objective, task.object, truth_start)
+        self._objective_progress = ObjectiveProgress(objective, task.object, truth_start,
+                                                   kind=objects[task.object]["kind"])
         self._phase_order = [p.name for p in task.phases]
         self._progress_refresh = -math.inf
         self.progress.n_phases, self.progress.visits = len(task.phases), 0
@@ -345,8 +346,9 @@ class Runner:
         self.task_estimates[task.name] = dict(ctx.estimates)
         truth_end = self.world.truth()
         self.task_truth[task.name] = truth_end.get(task.object, {})
-        self.objective_checks[task.name] = objective_check(
-            objective, truth_start, truth_end.get(task.object, {}), truth_end)
+        self.objective_checks[task.name] = task_objective_check(
+            objects[task.object]["kind"], objective, truth_start,
+            truth_end.get(task.object, {}), truth_end)
         carried = loads_and_room_check(task.object, objects[task.object].get("size_m"),
                                        truth_start_all, truth_end, self.model.room)
         if carried:

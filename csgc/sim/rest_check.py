@@ -76,9 +76,11 @@ class ObjectMotion:
 
     def hint(self) -> str:
         """The likely cause, from how it moved."""
-        if self.kind == "door":
-            return ("its leaf swung on its own: check the hinge's sim values (a door closer "
-                    "pulls it shut) and that nothing overlaps the leaf")
+        from csgc.sim.objects.registry import object_kind
+
+        own = object_kind(self.kind).unrest_hint
+        if own:
+            return own
         if self.tilt_deg > MAX_TILT_DEG:
             return ("it tipped over: its centre of mass is outside its support (check "
                     "sim.com_m against its footprint), or it stands on an edge of what is "

@@ -35,22 +35,16 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from csgc import object_kinds
 from csgc.sim.objects.registry import object_kind
 
 if TYPE_CHECKING:
     from csgc.sim.world import World
 
-#: The keys each built-in kind reports (checked by the tests against the docs above).
-TRUTH_KEYS: dict[str, frozenset[str]] = {
-    "cart": frozenset({"mass_kg", "resistance_force_n", "resistance_moment_nm", "pose_xyz_yaw"}),
-    "basket": frozenset({"mass_kg", "com_m", "com_world_m", "pose_xyz_yaw"}),
-    "shelf": frozenset({"mass_kg", "com_m", "friction", "pose_xyz_yaw", "tilt_deg",
-                        "env_force_world_n", "env_moment_z_nm", "grip_velocity_world_mps",
-                        "yaw_rate_rad_s"}),
-    "door": frozenset({"hinge_deg", "hinge_damping", "hinge_friction_nm",
-                       "hinge_stiffness_nm_per_rad", "hinge_resistance_nm",
-                       "leaf_inertia_kgm2", "mass_kg", "pose_xyz_yaw"}),
-}
+def truth_keys(kind: str) -> frozenset[str]:
+    """The keys kind ``kind`` reports: its bundle's ``truth_keys`` (csgc.object_kinds;
+    the tests check them against the docs above and against ``truth()``)."""
+    return object_kinds.get(kind).truth_keys
 
 
 def object_truth(world: World, name: str) -> dict:

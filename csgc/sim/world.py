@@ -20,7 +20,6 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from csgc.sim import objects as _objects  # noqa: F401  (registers the built-in kinds)
 from csgc.sim.faults import OBSTACLE_PARK_XYZ, SensorFaults, add_obstacle_slots
 from csgc.sim.grasp import (
     FingerDescriptor,

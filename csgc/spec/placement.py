@@ -34,6 +34,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+from csgc import object_kinds
 from csgc.spec.diagnostics import Diagnostic, YamlPath, format_yaml_path
 from csgc.spec.yaml_source import Location, SourceMap
 
@@ -149,67 +150,86 @@ def _in_frame(pose_xy: tuple[float, float], yaw: float, x0: float, x1: float,
                 (x1 - x0) / 2, (y1 - y0) / 2, yaw)
 
 
-def object_solid(name: str, obj) -> Solid:
-    """The solid of a validated object (``csgc.spec.models`` cart, basket, shelf, door).
+def object_solid(name: str, obj) -> Solid | None:
+    """The solid of a validated object: its kind's ``solid`` function
+    (:mod:`csgc.object_kinds`), None for a kind without one (not checked)."""
+    fn = object_kinds.get(obj.kind).solid_function()
+    return None if fn is None else fn(name, obj)
 
-    Boxes per kind, in the object frame (see ``csgc.spec.models`` for the frames):
 
-    * cart: the body ``size_m`` x/y from the floor to the deck; the handle bar and its
-      posts behind the -x face up to ``handle_height_m``; its top is the deck;
-    * basket: the body ``size_m`` from its pose z; the two handle bars on +-y at
-      ``handles.height_m``; its top is its rim;
-    * shelf: the body ``size_m``; the two grip bars in front of its -x face; its top;
-    * door: the frame (jambs and lintel) ``width_m`` + 2 x (gap + jamb) wide, the knobs
-      on both faces; nothing rests on a door.
-    """
+def _in_wall(obj) -> bool:
+    """Whether the object stands in a room wall (a door: its kind's ``stands_in_wall``)."""
+    return object_kinds.get(obj.kind).stands_in_wall
+
+
+def _frame(obj) -> tuple[float, tuple[float, float], float]:
     x, y, z = obj.pose.xyz
-    yaw = math.radians(obj.pose.yaw_deg)
-    xy = (x, y)
+    return z, (x, y), math.radians(obj.pose.yaw_deg)
+
+
+def cart_solid(name: str, obj) -> Solid:
+    """A cart: the body ``size_m`` x/y from the floor to the deck; the handle bar and its
+    posts behind the -x face up to ``handle_height_m``; its top is the deck."""
+    z, xy, yaw = _frame(obj)
     r = HANDLE_RADIUS_M
-    kind = obj.kind
-    if kind == "cart":
-        ln, wd = obj.size_m[0] / 2, obj.size_m[1] / 2
-        deck = obj.deck_height_m
-        body = _in_frame(xy, yaw, -ln, ln, -wd, wd)
-        hw = max(obj.handle_width_m / 2, r)
-        bar = -ln - CART_HANDLE_BEHIND_M
-        handle = _in_frame(xy, yaw, bar - r, -ln + CART_HANDLE_BRACKET_IN_M, -hw, hw)
-        hz0 = min(deck - CART_HANDLE_BRACKET_M, obj.handle_height_m - r)
-        parts = (Part(body, z, z + deck, "body"),
-                 Part(handle, z + hz0, z + max(deck, obj.handle_height_m + r), "handle"))
-        return Solid(name, parts, body, z + deck)
-    if kind == "basket":
-        ln, wd, h = obj.size_m[0] / 2, obj.size_m[1] / 2, obj.size_m[2]
-        body = _in_frame(xy, yaw, -ln, ln, -wd, wd)
-        spread = obj.handles.spacing_m / 2 + r
-        hl = BASKET_HANDLE_HALF_M
-        handles = _in_frame(xy, yaw, -hl, hl, -spread, spread)
-        hz = obj.handles.height_m
-        parts = (Part(body, z, z + h, "body"), Part(handles, z + hz - r, z + hz + r, "handles"))
-        return Solid(name, parts, body, z + h)
-    if kind == "shelf":
-        dp, wd, h = obj.size_m[0] / 2, obj.size_m[1] / 2, obj.size_m[2]
-        body = _in_frame(xy, yaw, -dp, dp, -wd, wd)
-        gy = wd - SHELF_GRIP_INSET_M + r
-        grips = _in_frame(xy, yaw, -dp - SHELF_GRIP_STANDOFF_M - r, -dp, -gy, gy)
-        gz = obj.grasp_height_m
-        parts = (Part(body, z, z + h, "body"),
-                 Part(grips, z + gz - SHELF_GRIP_HALF_M, z + gz + SHELF_GRIP_HALF_M, "grips"))
-        return Solid(name, parts, body, z + h)
-    if kind == "door":
-        half_w = obj.width_m / 2 + DOOR_GAP_M + DOOR_JAMB_M
-        top = obj.height_m + DOOR_GAP_M + DOOR_JAMB_M
-        d = DOOR_FRAME_HALF_DEPTH_M
-        frame = _in_frame(xy, yaw, -d, d, -half_w, half_w)
-        # the knobs: centred knob_offset_m from the free edge, on both faces
-        free_sign = -1.0 if obj.hinge_side == "left" else 1.0
-        ky = free_sign * (obj.width_m / 2 - obj.knob_offset_m)
-        kx = obj.thickness_m / 2 + DOOR_KNOB_STANDOFF_M + r
-        knobs = _in_frame(xy, yaw, -kx, kx, ky - DOOR_KNOB_HALF_M - r, ky + DOOR_KNOB_HALF_M + r)
-        kz = obj.knob_height_m
-        return Solid(name, (Part(frame, z, z + top, "frame"),
-                            Part(knobs, z + kz - r, z + kz + r, "knobs")))
-    raise ValueError(f"unknown object kind {kind!r}")  # pragma: no cover - models refuse it
+    ln, wd = obj.size_m[0] / 2, obj.size_m[1] / 2
+    deck = obj.deck_height_m
+    body = _in_frame(xy, yaw, -ln, ln, -wd, wd)
+    hw = max(obj.handle_width_m / 2, r)
+    bar = -ln - CART_HANDLE_BEHIND_M
+    handle = _in_frame(xy, yaw, bar - r, -ln + CART_HANDLE_BRACKET_IN_M, -hw, hw)
+    hz0 = min(deck - CART_HANDLE_BRACKET_M, obj.handle_height_m - r)
+    parts = (Part(body, z, z + deck, "body"),
+             Part(handle, z + hz0, z + max(deck, obj.handle_height_m + r), "handle"))
+    return Solid(name, parts, body, z + deck)
+
+
+def basket_solid(name: str, obj) -> Solid:
+    """A basket: the body ``size_m`` from its pose z; the two handle bars on +-y at
+    ``handles.height_m``; its top is its rim."""
+    z, xy, yaw = _frame(obj)
+    r = HANDLE_RADIUS_M
+    ln, wd, h = obj.size_m[0] / 2, obj.size_m[1] / 2, obj.size_m[2]
+    body = _in_frame(xy, yaw, -ln, ln, -wd, wd)
+    spread = obj.handles.spacing_m / 2 + r
+    hl = BASKET_HANDLE_HALF_M
+    handles = _in_frame(xy, yaw, -hl, hl, -spread, spread)
+    hz = obj.handles.height_m
+    parts = (Part(body, z, z + h, "body"), Part(handles, z + hz - r, z + hz + r, "handles"))
+    return Solid(name, parts, body, z + h)
+
+
+def shelf_solid(name: str, obj) -> Solid:
+    """A shelf: the body ``size_m``; the two grip bars in front of its -x face; its top."""
+    z, xy, yaw = _frame(obj)
+    r = HANDLE_RADIUS_M
+    dp, wd, h = obj.size_m[0] / 2, obj.size_m[1] / 2, obj.size_m[2]
+    body = _in_frame(xy, yaw, -dp, dp, -wd, wd)
+    gy = wd - SHELF_GRIP_INSET_M + r
+    grips = _in_frame(xy, yaw, -dp - SHELF_GRIP_STANDOFF_M - r, -dp, -gy, gy)
+    gz = obj.grasp_height_m
+    parts = (Part(body, z, z + h, "body"),
+             Part(grips, z + gz - SHELF_GRIP_HALF_M, z + gz + SHELF_GRIP_HALF_M, "grips"))
+    return Solid(name, parts, body, z + h)
+
+
+def door_solid(name: str, obj) -> Solid:
+    """A door: the frame (jambs and lintel) ``width_m`` + 2 x (gap + jamb) wide, the knobs
+    on both faces; nothing rests on a door."""
+    z, xy, yaw = _frame(obj)
+    r = HANDLE_RADIUS_M
+    half_w = obj.width_m / 2 + DOOR_GAP_M + DOOR_JAMB_M
+    top = obj.height_m + DOOR_GAP_M + DOOR_JAMB_M
+    d = DOOR_FRAME_HALF_DEPTH_M
+    frame = _in_frame(xy, yaw, -d, d, -half_w, half_w)
+    # the knobs: centred knob_offset_m from the free edge, on both faces
+    free_sign = -1.0 if obj.hinge_side == "left" else 1.0
+    ky = free_sign * (obj.width_m / 2 - obj.knob_offset_m)
+    kx = obj.thickness_m / 2 + DOOR_KNOB_STANDOFF_M + r
+    knobs = _in_frame(xy, yaw, -kx, kx, ky - DOOR_KNOB_HALF_M - r, ky + DOOR_KNOB_HALF_M + r)
+    kz = obj.knob_height_m
+    return Solid(name, (Part(frame, z, z + top, "frame"),
+                        Part(knobs, z + kz - r, z + kz + r, "knobs")))
 
 
 @dataclass(frozen=True)
@@ -356,9 +376,9 @@ def check_placement(model, source_map: SourceMap,
     """Overlaps at the start of a validated :class:`~csgc.spec.models.TaskFile` (see the
     module docstring); ``robot=None`` skips the robot's start pose. All errors."""
     out: list[Diagnostic] = []
-    names = list(model.objects)
     objs = model.objects
-    solids = {n: object_solid(n, objs[n]) for n in names}
+    solids = {n: object_solid(n, objs[n]) for n in objs}
+    names = [n for n in objs if solids[n] is not None]  # a kind without a solid: unchecked
     where = {n: _pose_location(source_map, n) for n in names}
 
     def add(name: str, message: str, hint: str) -> None:
@@ -419,19 +439,19 @@ def check_placement(model, source_map: SourceMap,
 
     room = model.room
     if room is not None and room.wall_height_m > 0:
-        doors = [objs[n] for n in names if objs[n].kind == "door"]
+        doors = [objs[n] for n in names if _in_wall(objs[n])]
         (rx0, ry0), (rx1, ry1) = room.min_xy_m, room.max_xy_m
         t = WALL_THICKNESS_M / 2
         inside = (f"inside the walls' inner faces: x in [{rx0 + t:g}, {rx1 - t:g}] m, "
                   f"y in [{ry0 + t:g}, {ry1 - t:g}] m")
         for wall, solid in _wall_solids(room, doors):
             for n in names:
-                if objs[n].kind == "door" and _door_opening(objs[n], wall) is not None:
+                if _in_wall(objs[n]) and _door_opening(objs[n], wall) is not None:
                     continue  # a door standing in this wall: its doorway is cut out
                 lap = solids_overlap(solid, solids[n])
                 if lap.depth <= OVERLAP_EPS_M:
                     continue
-                if objs[n].kind == "door":
+                if _in_wall(objs[n]):
                     hint = (f"a door stands in a wall with its pose on the wall's centre line "
                             f"({'y' if wall.along_x else 'x'} = {wall.line:g} m) and its leaf "
                             f"along it (yaw_deg {'90 or -90' if wall.along_x else '0 or 180'})"

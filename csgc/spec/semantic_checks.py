@@ -21,6 +21,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from csgc import object_kinds
 from csgc.spec.diagnostics import Diagnostic, YamlPath, did_you_mean, format_yaml_path
 from csgc.spec.yaml_source import Location, SourceMap
 
@@ -67,7 +68,7 @@ def check_semantics(data: Any, source_map: SourceMap) -> list[Diagnostic]:
     root = _dict(data)
     objects = _dict(root.get("objects"))
     tasks = _list(root.get("tasks"))
-    object_kinds = {name: _str(_dict(obj).get("kind")) for name, obj in objects.items()}
+    kinds_by_name = {name: _str(_dict(obj).get("kind")) for name, obj in objects.items()}
     used_objects: set[str] = set()
 
     first_task_index: dict[str, int] = {}
@@ -88,7 +89,7 @@ def check_semantics(data: Any, source_map: SourceMap) -> list[Diagnostic]:
                 report.add(("tasks", i, "object"), f"unknown object '{object_name}'",
                            did_you_mean(object_name, objects))
         _check_primitives(report, ("tasks", i), task)
-        _check_objective(report, ("tasks", i), task, objects, object_kinds, used_objects)
+        _check_objective(report, ("tasks", i), task, objects, kinds_by_name, used_objects)
 
     task_names = list(first_task_index)
     for j, fault_raw in enumerate(_list(root.get("faults"))):
@@ -147,31 +148,43 @@ def _check_primitives(report: _Report, task_path: YamlPath, task: dict) -> None:
                        f"primitives[{with_priority[0]}] has one")
 
 
+def _bundle(kind: str | None):
+    """The registered bundle of ``kind``, or None (no kind, or one the models refuse)."""
+    if kind is None or kind not in object_kinds.known():
+        return None
+    return object_kinds.get(kind)
+
+
 def _check_objective(report: _Report, task_path: YamlPath, task: dict, objects: dict,
-                     object_kinds: dict[str, str | None], used_objects: set[str]) -> None:
+                     object_kinds_by_name: dict[str, str | None],
+                     used_objects: set[str]) -> None:
     objective = _dict(task.get("objective"))
     path = task_path + ("objective",)
     object_name = _str(task.get("object"))
-    kind = object_kinds.get(object_name) if object_name is not None else None
+    kind = object_kinds_by_name.get(object_name) if object_name is not None else None
     types = [_str(_dict(p).get("type")) for p in _list(task.get("primitives"))]
     given = [k for k in ("pose", "move_by", "velocity", "hinge_deg", "place_on")
              if objective.get(k) is not None]
 
-    if "hinge_deg" in given and kind is not None and kind != "door":
+    bundle = _bundle(kind)
+    if "hinge_deg" in given and bundle is not None and "hinge_deg" not in bundle.objectives:
+        hinged = [b.name + "s" for b in object_kinds.bundles() if "hinge_deg" in b.objectives]
         report.add(path + ("hinge_deg",),
-                   f"hinge_deg only applies to doors; '{object_name}' is a {kind}",
-                   "use pose, move_by or velocity to move it")
-    if kind == "door":
+                   f"hinge_deg only applies to {' and '.join(hinged)}; "
+                   f"'{object_name}' is a {kind}", "use pose, move_by or velocity to move it")
+    if bundle is not None and "hinge_deg" in bundle.objectives:
         for other in given:
-            if other != "hinge_deg":
-                report.add(path + (other,), f"a door only turns about its hinge; '{other}' "
+            if other not in bundle.objectives:
+                what = ("only turns about its hinge" if bundle.objectives == {"hinge_deg"}
+                        else f"takes only {', '.join(sorted(bundle.objectives))}")
+                report.add(path + (other,), f"a {kind} {what}; '{other}' "
                            "does not apply", "use 'hinge_deg: <opening angle>'")
         angle = _number(objective.get("hinge_deg"))
         door = _dict(objects.get(object_name))
         limit = _number(door.get("max_open_deg"))
         limit = DEFAULT_DOOR_MAX_OPEN_DEG if limit is None else limit
         if angle is not None and abs(angle) > limit:
-            report.add(path + ("hinge_deg",), f"hinge_deg {angle:g} is beyond the door's "
+            report.add(path + ("hinge_deg",), f"hinge_deg {angle:g} is beyond the {kind}'s "
                        f"max_open_deg {limit:g}", f"use a value within +-{limit:g}")
     if "place_on" in given:
         place_on = objective.get("place_on")
@@ -188,9 +201,10 @@ def _check_objective(report: _Report, task_path: YamlPath, task: dict, objects: 
             elif support not in objects and objects:
                 report.add(path + ("place_on", "object"), f"unknown object '{support}'",
                            did_you_mean(support, objects))
-            elif object_kinds.get(support) == "door":
-                report.add(path + ("place_on", "object"),
-                           f"cannot place an object on the door '{support}'")
+            elif (_bundle(object_kinds_by_name.get(support)) is not None
+                  and not _bundle(object_kinds_by_name.get(support)).supports_objects):
+                report.add(path + ("place_on", "object"), "cannot place an object on the "
+                           f"{object_kinds_by_name.get(support)} '{support}'")
     if "velocity" in given:
         others = sorted({t for t in types if t is not None and t != "push-pull"})
         if others:

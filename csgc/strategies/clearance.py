@@ -24,7 +24,7 @@ def object_top(model: Mapping[str, Any], belief: Any) -> float | None:
     footprint (``size_m``) or a belief."""
     if not isinstance(model, Mapping) or model.get("size_m") is None or belief is None:
         return None
-    from csgc.strategies.kinds.basket import support_top_height
+    from csgc.strategies.geometry import support_top_height
 
     return float(belief.z) + support_top_height(model)
 

@@ -97,9 +97,10 @@ class HingeOpening:
         from csgc.estimators import GraspStateEstimator
         from csgc.strategies import motion
         from csgc.strategies.kinds import behaviour_for
+        from csgc.strategies.kinds.capabilities import Hinged
 
         self.hand = motion.hands_of(ctx)[0]
-        self.kind = behaviour_for(ctx.object["kind"])
+        self.kind: Hinged = behaviour_for(ctx.object["kind"])
         self.model = ctx.object
         self.belief = ctx.beliefs[ctx.object_name]
         grasp = ctx.memory.get("grasp", {})

@@ -88,7 +88,7 @@ class Grasp(ManipulationStrategy):
         self.motion = motion.HandMotion()
         belief = ctx.beliefs[ctx.object_name]
         self.grasps = self.kind.grasp_frames(ctx.object, belief, self.hands)
-        self.search_m = float(getattr(self.kind, "approach_search_m", 0.0))
+        self.search_m = float(self.kind.approach_search_m)
         self.attempt = GraspAttempt(t=ctx.t, believed=belief.as_list(), handles_m={
             h: [float(v) for v in T[:3, 3]] for h, T in self.grasps.items()})
         goals = self.grasps
@@ -100,11 +100,11 @@ class Grasp(ManipulationStrategy):
             self.touched: dict[str, float] = {}
         # kinds with ``grasp_servo_s > 0`` (the shelf): before the jaws close, the command
         # is corrected by the measured hands' error until they are on the grasp frames
-        self.servo_s = float(getattr(self.kind, "grasp_servo_s", 0.0))
+        self.servo_s = float(self.kind.grasp_servo_s)
         self.servo_t0: float | None = None
-        self.bar_search_m = float(getattr(self.kind, "bar_search_m", 0.0))
+        self.bar_search_m = float(self.kind.bar_search_m)
         self.bar_searched = False
-        self.depth_search_m = float(getattr(self.kind, "depth_search_m", 0.0))
+        self.depth_search_m = float(self.kind.depth_search_m)
         self.depth_searched = False
         self.search = None
         self.motion.move(ctx, goals, speed_mps=0.08)
@@ -183,7 +183,7 @@ class Grasp(ManipulationStrategy):
             return "contact"
         ctx.memory["release_reason"] = "grasp-failed"
         ctx.memory["grasp_failures"] = ctx.memory.get("grasp_failures", 0) + 1
-        if getattr(self.kind, "relocalise_on_failed_grasp", False):
+        if self.kind.relocalise_on_failed_grasp:
             relocalise_from_closed_hands(ctx, self.kind, self.hands, labels)
         return "grasp-failed"
 
@@ -225,7 +225,7 @@ class Grasp(ManipulationStrategy):
                 continue
             self.touched[h] = ctx.t
             back = _moved_along_approach(motion.measured_hand(ctx, h),
-                                         -float(getattr(self.kind, "touch_backoff_m", 0.0)))
+                                         -float(self.kind.touch_backoff_m))
             self.motion.move(ctx, {h: back}, speed_mps=0.08, min_s=0.3)
             beyond = float((back[:3, 3] - self.grasps[h][:3, 3]) @ back[:3, 0])
             self.attempt.searches[0].touched_m[h] = beyond
@@ -236,7 +236,7 @@ class Grasp(ManipulationStrategy):
     # ------------------------------------------------------------ search along the bars
     def _bar_direction(self, ctx) -> np.ndarray:
         R = ctx.beliefs[ctx.object_name].T_world_object()[:3, :3]
-        d = R @ np.asarray(getattr(self.kind, "bar_search_dir", (1.0, 0.0, 0.0)), dtype=float)
+        d = R @ np.asarray(self.kind.bar_search_dir, dtype=float)
         return d / np.linalg.norm(d)
 
     def _start_bar_search(self, ctx) -> None:
@@ -244,7 +244,7 @@ class Grasp(ManipulationStrategy):
 
         d = self._bar_direction(ctx)
         self.bar_dir = d
-        speed = float(getattr(self.kind, "bar_search_speed_mps", 0.02))
+        speed = float(self.kind.bar_search_speed_mps)
         self.search = TouchSearch(ctx, self.motion, self.grasps, {h: d for h in self.hands},
                                   self.bar_search_m, speed)
         self.stage, self.t_stage = "bar-search", ctx.t
@@ -282,7 +282,7 @@ class Grasp(ManipulationStrategy):
         from csgc.strategies.touch_search import TouchSearch
 
         dirs = {h: self.grasps[h][:3, 0].copy() for h in self.hands}
-        speed = float(getattr(self.kind, "depth_search_speed_mps", 0.02))
+        speed = float(self.kind.depth_search_speed_mps)
         self.search = TouchSearch(ctx, self.motion, self.grasps, dirs, self.depth_search_m,
                                   speed)
         self.stage, self.t_stage = "depth-search", ctx.t
@@ -325,7 +325,7 @@ def relocalise_from_closed_hands(ctx, kind, hands: tuple[str, ...],
     edge). The re-grasp that follows then goes to the corrected grasps. Returns whether
     the belief moved."""
     from csgc.strategies import motion
-    from csgc.strategies.kinds.shelf import handle_in_hand
+    from csgc.strategies.geometry import handle_in_hand
 
     belief = ctx.beliefs[ctx.object_name]
     believed = kind.bar_frames(ctx.object, belief, hands)

@@ -43,6 +43,7 @@ from typing import Any
 import numpy as np
 
 from csgc.strategies.base import ManipulationStrategy, PhasePattern
+from csgc.strategies.geometry import rotate_about_line
 from csgc.strategies.registry import register_strategy
 
 GRAVITY_M_S2 = 9.81
@@ -216,16 +217,6 @@ def carrying_frame(ctx) -> np.ndarray:
     return np.asarray(ctx.controller.walk_hand_frame())
 
 
-def rotate_about_line(T: np.ndarray, p_a: np.ndarray, p_b: np.ndarray, angle: float) -> np.ndarray:
-    """``T`` (4x4) rotated by ``angle`` (rad) about the line from ``p_a`` to ``p_b``."""
-    axis = np.asarray(p_b, float) - np.asarray(p_a, float)
-    axis /= np.linalg.norm(axis)
-    K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
-    R = np.eye(3) + math.sin(angle) * K + (1 - math.cos(angle)) * K @ K
-    out = np.eye(4)
-    out[:3, :3] = R @ T[:3, :3]
-    out[:3, 3] = R @ (T[:3, 3] - p_a) + p_a
-    return out
 
 
 def shifted_up(targets: dict[str, np.ndarray], dz: float) -> dict[str, np.ndarray]:
@@ -262,10 +253,12 @@ def place_target(ctx, kind) -> Any:
     """
     from csgc.strategies.kinds import ObjectBelief
 
-    place = getattr(ctx.objective, "place_on", None)
-    if place is not None and hasattr(kind, "place_pose"):
-        support = ctx.objects[place.object]
-        return kind.place_pose(support, ctx.beliefs[place.object], place.offset_xyz, place.yaw_deg)
+    place = ctx.objective.place_on
+    if place is not None:
+        pose = kind.place_pose(ctx.objects[place.object], ctx.beliefs[place.object],
+                               place.offset_xyz, place.yaw_deg)
+        if pose is not None:
+            return pose
     lifted = ctx.memory.get("lifted_from")
     b = ctx.beliefs[ctx.object_name]
     return lifted or ObjectBelief(b.x, b.y, b.yaw, b.z)
@@ -429,7 +422,7 @@ class Carry(_LiftPhase):
         """
         from csgc.strategies import motion
 
-        reach = getattr(self.kind, "reach_for", None)
+        reach = self.kind.reach_for(ctx.object)
         if reach is None:
             return np.zeros(3)
         x, y, yaw = motion.mid_feet_pose(ctx)
@@ -437,7 +430,7 @@ class Carry(_LiftPhase):
         grasps = self.kind.grasp_frames(ctx.object, b, self.hands)
         mid = np.mean([T[:3, 3] for T in grasps.values()], axis=0)
         ahead = math.cos(yaw) * (mid[0] - x) + math.sin(yaw) * (mid[1] - y)
-        shift = max(-MAX_REACH_CORRECTION_M, min(MAX_REACH_CORRECTION_M, reach(ctx.object) - ahead))
+        shift = max(-MAX_REACH_CORRECTION_M, min(MAX_REACH_CORRECTION_M, reach - ahead))
         ctx.emit(ctx.t, "carry_reach", task=ctx.task.name, held_ahead_m=ahead, shift_m=shift)
         return np.array([shift * math.cos(yaw), shift * math.sin(yaw), 0.0])
 
@@ -518,7 +511,7 @@ class Carry(_LiftPhase):
         or the pose the object was lifted from) for the heading drift measured so far."""
         from csgc.strategies import motion
 
-        place = getattr(ctx.objective, "place_on", None)
+        place = ctx.objective.place_on
         ref = ctx.beliefs.get(place.object) if place is not None else ctx.memory.get("lifted_from")
         if ref is not None:
             change = motion.relocalise_by_heading(ctx, ref)

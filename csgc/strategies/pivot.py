@@ -180,7 +180,7 @@ def _bar_offset(ctx: Any, hand: str) -> np.ndarray:
     """The held bar's centre relative to the hand's grasp point (hand frame, (3,), m), from
     the jaw encoders (:func:`csgc.strategies.kinds.shelf.handle_in_hand`); zero when the
     angles fit no two-jaw contact."""
-    from csgc.strategies.kinds.shelf import handle_in_hand
+    from csgc.strategies.geometry import handle_in_hand
 
     q = np.asarray(ctx.frame.hand_q[hand], dtype=float)
     fit = handle_in_hand(ctx.robot.hand_geometry, 0.5 * float(ctx.robot.handle_diameter_m),
@@ -275,7 +275,7 @@ class _ObjectMotion:
         self.angle, self.t0, self.duration = angle, t0, max(duration_s, 1e-3)
 
     def at(self, t: float) -> np.ndarray:
-        from csgc.strategies.kinds.shelf import rotate_about
+        from csgc.strategies.geometry import rotate_about
         from csgc.strategies.trajectory import min_jerk
 
         s = min_jerk((t - self.t0) / self.duration)
@@ -361,8 +361,9 @@ class PivotCheck(ManipulationStrategy):
     def enter(self, ctx) -> None:
         from csgc.strategies import motion
         from csgc.strategies.kinds import behaviour_for
+        from csgc.strategies.kinds.capabilities import Pivotable
 
-        self.kind = behaviour_for(ctx.object["kind"])
+        self.kind: Pivotable = behaviour_for(ctx.object["kind"])
         self.mem = _pivot_memory(ctx)
         self.first = ctx.phase.states[0].endswith("1")
         track_objective(ctx)
@@ -438,7 +439,7 @@ class PivotCheck(ManipulationStrategy):
         not the first check, which always starts a step)."""
         from csgc.estimators import create
         from csgc.strategies import motion
-        from csgc.strategies.kinds.shelf import pose_error
+        from csgc.strategies.geometry import pose_error
 
         belief = ctx.beliefs[ctx.object_name]
         if self.first or "inclination" not in self.mem:
@@ -473,7 +474,7 @@ class PivotCheck(ManipulationStrategy):
             # itself can still cut the error (a run at seed 0 stopped at 9.5 cm / 4.1 deg
             # of its 10 cm because the path-following next step could not, and the
             # shelf was 12.8 cm off in truth)
-            w = float(getattr(self.kind, "turn_weight_m", 0.45))
+            w = float(self.kind.turn_weight_m)
             best = self.kind.best_cost_toward(ctx.object, pose, goal)
             self.converged = best >= (1.0 - MIN_IMPROVEMENT) * (err_m + w * err_rad)
         return self.converged and not self.first
@@ -688,7 +689,7 @@ def relocalise_from_bars(ctx: Any, kind: Any) -> None:
 
 
 def _corner_world(ctx: Any, T_object: np.ndarray, corner: int) -> np.ndarray:
-    from csgc.strategies.kinds.shelf import bottom_corners
+    from csgc.strategies.geometry import bottom_corners
 
     c = bottom_corners(ctx.object)[corner]
     return (T_object @ np.array([c[0], c[1], 0.0, 1.0]))[:3]

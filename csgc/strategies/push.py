@@ -46,6 +46,7 @@ import math
 import numpy as np
 
 from csgc.strategies.base import ManipulationStrategy, PhasePattern, StrategyNotImplemented
+from csgc.strategies.kinds.base import DEFAULT_TUMBLING_THRESHOLD_DEG  # noqa: F401
 from csgc.strategies.registry import register_strategy
 
 HOLD_BEFORE_S = 0.3
@@ -70,7 +71,6 @@ FORCE_VANISH_FRACTION = 0.15
 FORCE_VANISH_PERSIST_S = 1.0
 FORCE_REF_CUTOFF_HZ = 0.5
 """Low-pass of the estimated push force before it becomes the hands' reference (Hz)."""
-DEFAULT_TUMBLING_THRESHOLD_DEG = 5.0
 CONTACT_WATCH_AFTER_S = 1.5
 """The unexpected-contact watch starts this long into the cruise (s): the hands' force
 settles after the speed ramp (measured: up to 7.6 N above the estimate just after it)."""
@@ -130,7 +130,7 @@ class PushPull(ManipulationStrategy):
         from csgc.strategies.push_path import ObjectPath, T_planar
 
         self.kind = behaviour_for(ctx.object["kind"])
-        if getattr(self.kind, "relocalise_on_grasp", False):
+        if self.kind.relocalise_on_grasp:
             # the object is where the closed hands hold its handles (the shelf's bars)
             from csgc.strategies.pivot import relocalise_from_bars
 
@@ -151,9 +151,9 @@ class PushPull(ManipulationStrategy):
         self.tol_m = float(obj.tolerance_m)
         self.tol_rad = math.radians(float(obj.tolerance_deg))
         self.path = ObjectPath(ctx.t, tuple(self.start_pose)).hold(HOLD_BEFORE_S)
-        amp = math.radians(float(getattr(self.kind, "identification_yaw_deg", 0.0)))
+        amp = math.radians(float(self.kind.identification_yaw_deg))
         if amp > 0 and not ctx.memory.get("turning_identified"):
-            self.path.wiggle(amp, float(getattr(self.kind, "identification_s", 4.0)))
+            self.path.wiggle(amp, float(self.kind.identification_s))
             self.path.hold(0.3)
         self.goal = self._goal(ctx)
         self.world_heading_drift_rad = 0.0
@@ -269,13 +269,12 @@ class PushPull(ManipulationStrategy):
         self.resistance = ctx.estimator("resistance", moment_model="steady")
         if "turning_estimator" not in ctx.memory:
             ctx.memory["turning_estimator"] = estimators.create(
-                "resistance", moment_model=getattr(self.kind, "moment_model", "auto"))
+                "resistance", moment_model=self.kind.moment_model)
         self.turning = ctx.memory["turning_estimator"]
         self.inclination = ctx.estimator(
             "inclination",
-            threshold_deg=float(getattr(self.kind, "tumbling_threshold_deg",
-                                        DEFAULT_TUMBLING_THRESHOLD_DEG)),
-            release_deg=float(getattr(self.kind, "tumbling_release_deg", 3.0)))
+            threshold_deg=float(self.kind.tumbling_threshold_deg),
+            release_deg=float(self.kind.tumbling_release_deg))
         self.inclination.reset()
         self.inclination.set_reference(
             np.array([motion.measured_hand(ctx, h)[:3, :3] for h in self.hands]))
@@ -299,7 +298,7 @@ class PushPull(ManipulationStrategy):
             return self.delegate.tick(ctx)
         lost = self._check_contact(ctx)
         self._update_belief(ctx)
-        if getattr(self.kind, "tracks_objective_heading", False):
+        if self.kind.tracks_objective_heading:
             # a later primitive (the shelf's pivot) goes on to the same world pose: the
             # heading drift of this walk is followed while it happens
             from csgc.strategies.pivot import track_objective
@@ -404,15 +403,14 @@ class PushPull(ManipulationStrategy):
             n.append(-n_on_hand)
             R.append(motion.measured_hand(ctx, h)[:3, :3])
         belief = ctx.beliefs[ctx.object_name]
-        axis = getattr(self.kind, "turning_axis_world", None)
-        ref = axis(ctx.object, belief) if axis is not None else np.array([belief.x, belief.y, 0.0])
+        ref = self.kind.turning_axis_world(ctx.object, belief)
         p, f, n = np.array(p), np.array(f), np.array(n)
         # while the object touches something unexpected the hands feel both: no samples
         learning = not self.contact_watch.in_contact
         if learning and self._plan_turns(ctx.t):
             self.turning.update(ctx.t, p, f, n, p_world_ref=ref)
         ref_force = ref
-        if getattr(self.kind, "rolls_along_x", False):
+        if self.kind.rolls_along_x:
             # wheels: the rolling resistance acts along the object's forward axis. The
             # force estimator gets the wheels' odometry (the turning axis' motion along
             # that axis only), so it weighs the hands' force along the rolling direction:

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from csgc.control.smallmath import wrap_angle
+from csgc.strategies.geometry import T_planar  # noqa: F401  (also imported from here)
 
 SAMPLE_DT_S = 0.01
 """Sampling period of the planned path (s)."""
@@ -193,14 +194,6 @@ class ObjectPath:
         return float(np.linalg.norm(np.diff(P[:, :2], axis=0), axis=1).sum())
 
 
-def T_planar(pose) -> np.ndarray:
-    """4x4 transform of a planar pose (x, y, yaw), z = 0."""
-    x, y, yaw = (float(v) for v in pose[:3])
-    c, s = math.cos(yaw), math.sin(yaw)
-    T = np.eye(4)
-    T[:2, :2] = [[c, -s], [s, c]]
-    T[:2, 3] = (x, y)
-    return T
 
 
 def planar_of(T: np.ndarray) -> np.ndarray:

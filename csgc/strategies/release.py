@@ -18,13 +18,13 @@ import math
 import numpy as np
 
 from csgc.strategies.base import ManipulationStrategy, PhasePattern
+from csgc.strategies.kinds.base import DEFAULT_RETREAT_M as RETREAT_M
 from csgc.strategies.registry import register_strategy
 
 OPEN_WAIT_S = 0.5
 EASE_MIN_S = 0.5
 EASE_SPEED_MPS = 0.25
 """Shortest time the references take to come back to the measured hands (s)."""
-RETREAT_M = 0.10
 RAISED_M = 0.15
 """A hand this much above its standing pose (m) withdraws horizontally before lowering."""
 WITHDRAW_FRACTION = 0.75
@@ -127,7 +127,7 @@ class Release(ManipulationStrategy):
                 measured = {h: motion.measured_hand(ctx, h) for h in self.held}
                 belief = ctx.beliefs[ctx.object_name]
                 kind.belief_from_hands(ctx.object, belief, measured, self.held)
-                if getattr(kind, "relocalise_heading", False):
+                if kind.relocalise_heading:
                     # measured in the present odometry frame: the IMU's heading drift
                     # from here on is what a later re-location corrects
                     belief.heading_drift_rad = motion.heading_drift(ctx)
@@ -169,29 +169,20 @@ def _closed_on_nothing(ctx) -> bool:
 def _kind_of(ctx):
     from csgc.strategies.kinds import behaviour_for
 
-    try:
-        return behaviour_for(ctx.object["kind"])
-    except (KeyError, TypeError):
-        return None
+    return behaviour_for(ctx.object["kind"])
 
 
 def _kind_back_off(ctx, T_hand) -> tuple:
     """(unit direction (3,), distance (m)) the released hand draws back along (world):
-    its approach axis by ``RETREAT_M``, unless the object kind gives its own
-    ``release_back_off(model, belief, T_hand) -> (direction, distance)`` (e.g. the
-    shelf, whose bars are gripped turned inwards: along the approach, the open outer
-    jaw dragged the side panel outwards)."""
-    kind = _kind_of(ctx)
-    fn = getattr(kind, "release_back_off", None)
-    if fn is None:
-        return T_hand[:3, 0], RETREAT_M
-    return fn(ctx.object, ctx.beliefs[ctx.object_name], T_hand)
+    the object kind's ``release_back_off`` (by default its approach axis, by
+    ``RETREAT_M``)."""
+    return _kind_of(ctx).release_back_off(ctx.object, ctx.beliefs[ctx.object_name], T_hand)
 
 
 def _eases_to_measured(ctx) -> bool:
     """Whether the hands' references come back to the measured hands before they open
     (the object kind's ``release_eases_to_measured``, default False)."""
-    return bool(getattr(_kind_of(ctx), "release_eases_to_measured", False))
+    return bool(_kind_of(ctx).release_eases_to_measured)
 
 
 def _lands_on(model, belief, xy: np.ndarray, z: float, z_from: float) -> bool:
@@ -268,8 +259,7 @@ def _withdraws_raised_hands(ctx) -> bool:
     solve moved the trunk for the hands until the COM error passed 3 cm (measured, the
     retreat after the tumbling release). Such hands go straight to the standing pose,
     position and orientation together."""
-    kind = _kind_of(ctx)
-    return bool(getattr(kind, "retreat_withdraws_raised_hands", True))
+    return bool(_kind_of(ctx).retreat_withdraws_raised_hands)
 
 
 @register_strategy

@@ -161,7 +161,7 @@ def door_leaf(name: str, model: Mapping[str, Any], belief: Any) -> Obstacle:
     hinge angle: ``width_m`` long from the hinge at y = +-width/2 of the door frame
     (``hinge_side``), ``thickness_m`` thick, turned about the hinge towards ``opens``."""
     w, t, side, sign = _door_local(model)
-    a = sign * float(getattr(belief, "hinge_rad", 0.0) or 0.0)
+    a = sign * float(belief.hinge_rad)
     # in the door frame: hinge at (0, side w/2), the leaf towards -side, turned by a
     hx, hy = 0.0, side * w / 2.0
     ux, uy = -math.sin(a) * (-side), math.cos(a) * (-side)  # hinge -> free edge, unit
@@ -230,18 +230,18 @@ def world_obstacles(ctx: Any) -> list[Obstacle]:
     """Every obstacle the reach's walk avoids, from the context's beliefs, robot-visible
     models and ``room`` (see the module docstring): the walls, every door's jambs and
     leaf, every object's footprint (the task's own included)."""
+    from csgc.strategies.kinds import behaviour_for
+
     out: list[Obstacle] = []
     doors = []
     for name, model in (ctx.objects or {}).items():
         belief = (ctx.beliefs or {}).get(name)
         if not isinstance(model, Mapping) or belief is None:
             continue
-        if model.get("kind") == "door":
+        kind = behaviour_for(model["kind"])
+        if kind.cuts_doorway:
             doors.append((model, belief))
-            out.extend(door_jambs(name, model, belief))
-            out.append(door_leaf(name, model, belief))
-        elif model.get("size_m") is not None:
-            out.append(footprint_obstacle(name, model, belief))
+        out.extend(kind.walk_obstacles(name, model, belief))
     return walls_in_odometry(ctx, doors) + out
 
 

@@ -55,16 +55,14 @@ tasks:
 # ------------------------------------------------------------------ isolation
 @pytest.fixture
 def registries(monkeypatch):
-    """Copies of the four process-wide registries for the test; the originals come back
+    """Copies of the three process-wide registries for the test; the originals come back
     afterwards (registrations made by an example do not leak into other tests)."""
+    from csgc import object_kinds
     from csgc.estimators import registry as estimator_registry
-    from csgc.sim.objects import registry as kind_registry
     from csgc.strategies import REGISTRY
-    from csgc.strategies.kinds import base as behaviour_registry
 
     monkeypatch.setattr(estimator_registry, "_REGISTRY", dict(estimator_registry._REGISTRY))
-    monkeypatch.setattr(kind_registry, "_KINDS", dict(kind_registry._KINDS))
-    monkeypatch.setattr(behaviour_registry, "_KINDS", dict(behaviour_registry._KINDS))
+    monkeypatch.setattr(object_kinds, "_KINDS", dict(object_kinds._KINDS))
     monkeypatch.setattr(REGISTRY, "_by_name", dict(REGISTRY._by_name))
 
 
@@ -212,7 +210,8 @@ def crate_model():
 
 
 @pytest.fixture
-def example_kind(registries):
+def example_kind(registries, crate_model):
+    Crate = crate_model
     # --8<-- [start:sim-kind]
     import math
     from dataclasses import dataclass
@@ -224,7 +223,6 @@ def example_kind(registries):
         BuiltObject, Handle, ObjectKind, add_box, add_cylinder, body_pose_xyz_yaw,
         box_inertia, grasp_frame_quat, yaw_quat,
     )
-    from csgc.sim.objects.registry import register_object_kind
 
     CRATE_BAR_STANDOFF_M = 0.05  # the bar's axis, behind the box's -x face (m)
     CRATE_GRIP_Y_M = 0.15  # each hand's grip point, off the centre line (m)
@@ -241,7 +239,6 @@ def example_kind(registries):
         friction: float
 
 
-    @register_object_kind
     class CrateKind(ObjectKind):
         """The ``crate`` kind: one free body, a box and its bar."""
 
@@ -282,31 +279,37 @@ def example_kind(registries):
     # --8<-- [end:sim-kind]
 
     # --8<-- [start:behaviour]
-    from csgc.strategies.kinds.base import ObjectBehaviour, register_behaviour
-    from csgc.strategies.object_frames import make_T, rotation_from_axes
+    from csgc.strategies.geometry import make_T, rotation_from_axes
+    from csgc.strategies.kinds.base import ObjectBehaviour
 
     CRATE_BAR_STANDOFF_M = 0.05  # as the simulator's crate (the robot's model of it)
     CRATE_GRIP_Y_M = 0.15
 
 
-    @register_behaviour
     class CrateBehaviour(ObjectBehaviour):
         kind = "crate"
         reach_m = 0.40
 
-        def grasp_frames(self, model, belief, hands):
-            """World pose (4x4) of each hand's grasp on the bar: x approach (the crate's
-            +x), y along the bar, z up. Overridden: csgc.strategies.object_frames has
-            no branch for this kind."""
+        def T_object_grasp(self, model, handle, hinge_rad=0.0):
+            """The grip on the bar, left or right of the centre line (object frame):
+            x approach (the crate's +x), y along the bar, z up."""
+            y = CRATE_GRIP_Y_M if handle == "left" else -CRATE_GRIP_Y_M
             x_bar = -model["size_m"][0] / 2 - CRATE_BAR_STANDOFF_M
-            R = rotation_from_axes([1, 0, 0], [0, 1, 0])
-            T_wo = belief.T_world_object()
-            out = {}
-            for h in hands:
-                y = CRATE_GRIP_Y_M if h.startswith("left") else -CRATE_GRIP_Y_M
-                out[h] = T_wo @ make_T(R, [x_bar, y, model["bar_height_m"]])
-            return out
+            return make_T(rotation_from_axes([1, 0, 0], [0, 1, 0]),
+                          [x_bar, y, model["bar_height_m"]])
     # --8<-- [end:behaviour]
+
+    # --8<-- [start:bundle]
+    from csgc import object_kinds
+
+    object_kinds.register(object_kinds.ObjectKindBundle(
+        name="crate",
+        spec_model=Crate,
+        sim_builder=CrateKind,
+        behaviour=CrateBehaviour,
+        truth_keys=frozenset({"mass_kg", "friction", "pose_xyz_yaw"}),
+    ))
+    # --8<-- [end:bundle]
     return CrateKind, CrateBehaviour
 
 
@@ -324,7 +327,8 @@ def _blocks(text: str, lang: str) -> list[str]:
 def test_the_doc_shows_the_tested_code_verbatim():
     doc = DOC.read_text()
     regions = _regions(Path(__file__).read_text())
-    assert set(regions) == {"estimator", "strategy", "spec-model", "sim-kind", "behaviour"}
+    assert set(regions) == {"estimator", "strategy", "spec-model", "sim-kind", "behaviour",
+                            "bundle"}
     python = _blocks(doc, "python")
     for name, code in regions.items():
         assert code in python, f"docs/extending.md lacks the '{name}' example as written here"
@@ -523,11 +527,14 @@ def test_the_crate_is_built_registered_and_its_grasps_meet_its_handles(crate_mod
     assert yaw == pytest.approx(np.radians(30.0))
     assert np.hypot(mid[0] - x, mid[1] - y) == pytest.approx(behaviour_cls.reach_m)
 
-    # what the doc lists as still to edit by hand: the if-chains on kind names
-    with pytest.raises(ValueError, match="no grasp frames for object kind 'crate'"):
-        ObjectBehaviour().grasp_frames(model, belief, HANDS)
-    with pytest.raises(ValueError, match="unknown object kind 'crate'"):
-        object_solid("crate", crate)
+    # no branch on kind names anywhere: a behaviour without grasp frames says so, and a
+    # kind without a solid is left out of the placement checks
+    with pytest.raises(NotImplementedError, match="object kind 'crate' defines no grasp"):
+        type("Bare", (ObjectBehaviour,), {"kind": "crate"})().grasp_frames(model, belief, HANDS)
+    assert object_solid("crate", crate) is None
+    from csgc.sim.truth import truth_keys
+
+    assert set(truth) == truth_keys("crate")
 
 
 # ------------------------------------------------------------------ robot

@@ -157,10 +157,10 @@ def _grasp_offset_in_object(runner, model) -> np.ndarray:
     import mujoco
 
     from csgc.sim.grasp import weld_name
-    from csgc.strategies.object_frames import T_object_grasp, handles_for
+    from csgc.strategies.kinds import behaviour_for
 
     m = runner.world.model
-    handles = handles_for(model, ("left_hand", "right_hand"))
+    kind = behaviour_for(model["kind"])
     offsets = []
     for h in ("left_hand", "right_hand"):
         eq = m.equality(weld_name(h, "basket")).id
@@ -170,7 +170,7 @@ def _grasp_offset_in_object(runner, model) -> np.ndarray:
         R_link_obj = R_link_obj.reshape(3, 3)
         p_grasp_in_link = np.array([0.0, 0.0, -0.113])  # robot.yaml grasp frame on the hand link
         p_true = R_link_obj.T @ (p_grasp_in_link - p_obj_in_link)
-        offsets.append(p_true - T_object_grasp(model, handles[h])[:3, 3])
+        offsets.append(p_true - kind.T_object_grasp(model, kind.handle_of(model, h))[:3, 3])
     return np.mean(offsets, axis=0)
 
 

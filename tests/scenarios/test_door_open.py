@@ -24,7 +24,6 @@ import pytest
 
 from csgc.runtime.timeseries import read_timeseries
 from csgc.strategies.kinds import ObjectBelief, behaviour_for
-from csgc.strategies.object_frames import T_object_grasp
 
 DOOR = {
     "kind": "door", "pose": {"xyz": [1.5, 0.0, 0.0], "yaw_deg": 0.0}, "width_m": 0.9,
@@ -39,7 +38,7 @@ def test_hinge_angle_from_the_hand_inverts_the_knob_frame():
         T = kind.knob_frame(DOOR, belief, math.radians(deg))
         assert math.degrees(kind.hinge_angle_from_hand(DOOR, belief, T)) == pytest.approx(deg, abs=1e-9)
         # the same frame as the generic grasp frames of the door kind
-        assert np.allclose(T, belief.T_world_object() @ T_object_grasp(DOOR, "front", math.radians(deg)))
+        assert np.allclose(T, belief.T_world_object() @ kind.T_object_grasp(DOOR, "front", math.radians(deg)))
 
 
 def test_knob_tangent_is_the_knob_velocity_direction():

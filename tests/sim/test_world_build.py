@@ -8,13 +8,9 @@ import pytest
 import csgc.sim.truth as truth_module
 from csgc.paths import tasks_dir
 from csgc.sim.objects.base import ObjectKind
-from csgc.sim.objects.registry import (
-    UnknownObjectKind,
-    known_object_kinds,
-    object_kind,
-    register_object_kind,
-)
-from csgc.sim.truth import TRUTH_KEYS
+from csgc import object_kinds
+from csgc.sim.objects.registry import UnknownObjectKind, known_object_kinds, object_kind
+from csgc.sim.truth import truth_keys
 from csgc.sim.world import build_world
 from csgc.spec.loader import load_task_file
 
@@ -30,7 +26,7 @@ def test_truth_keys_are_the_documented_ones():
     truth = world.truth()
     documented = set(re.findall(r"^``(\w+)``", truth_module.__doc__, flags=re.MULTILINE))
     for name, built in world.objects.items():
-        assert set(truth[name]) == TRUTH_KEYS[built.kind]
+        assert set(truth[name]) == truth_keys(built.kind)
         assert set(truth[name]) <= documented
     # the estimators' names are among them
     assert {"mass_kg", "com_m", "resistance_force_n", "resistance_moment_nm"} <= documented
@@ -105,7 +101,7 @@ def test_kind_registry_refuses_duplicates_and_names_the_known_kinds():
         def truth(self, model, data, built): ...
 
     with pytest.raises(ValueError, match="already registered"):
-        register_object_kind(AnotherCart)
+        object_kinds.register(object_kinds.ObjectKindBundle(name="cart", sim_builder=AnotherCart))
     assert type(object_kind("cart")).__name__ == "CartKind"
     with pytest.raises(UnknownObjectKind, match="known: basket, cart"):
         object_kind("crate")

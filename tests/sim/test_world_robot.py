@@ -10,7 +10,8 @@ from csgc.paths import tasks_dir
 from csgc.sim import faults
 from csgc.sim.grasp import weld_name
 from csgc.sim.objects.base import BuiltObject, Handle, ObjectKind, add_cylinder
-from csgc.sim.objects.registry import known_object_kinds, register_object_kind
+from csgc import object_kinds
+from csgc.sim.objects.registry import known_object_kinds
 from csgc.sim.world import build_world
 from csgc.spec.loader import load_task_file
 
@@ -38,7 +39,7 @@ class _TestBar(ObjectKind):
 
 
 if "test-bar" not in known_object_kinds():
-    register_object_kind(_TestBar)
+    object_kinds.register(object_kinds.ObjectKindBundle(name="test-bar", sim_builder=_TestBar))
 
 
 @pytest.fixture(scope="module")

@@ -11,12 +11,13 @@ import pytest
 
 from csgc.sim.world import build_world
 from csgc.spec import load_task_file
-from csgc.strategies.object_frames import (
-    T_object_grasp,
-    T_world_object,
-    hinge_angle_from_knob,
-    handles_for,
-)
+from csgc.strategies.geometry import T_world_object
+from csgc.strategies.kinds import behaviour_for
+from csgc.strategies.kinds.door import hinge_angle_from_knob
+
+
+def T_object_grasp(known, handle, hinge_rad=0.0):
+    return behaviour_for(known["kind"]).T_object_grasp(known, handle, hinge_rad)
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -78,6 +79,6 @@ def test_door_knob_follows_the_hinge(paper):
 
 
 def test_hands_take_their_own_side():
-    assert handles_for({"kind": "cart"}, ("left_hand", "right_hand")) == {
-        "left_hand": "left", "right_hand": "right"}
-    assert handles_for({"kind": "door"}, ("right_hand",)) == {"right_hand": "front"}
+    cart, door = behaviour_for("cart"), behaviour_for("door")
+    assert [cart.handle_of({}, h) for h in ("left_hand", "right_hand")] == ["left", "right"]
+    assert door.handle_of({}, "right_hand") == "front"

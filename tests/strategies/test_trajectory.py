@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from csgc.control.smallmath import rot_z
-from csgc.strategies.object_frames import make_T
+from csgc.strategies.geometry import make_T
 from csgc.strategies.trajectory import PoseTrajectory, duration_for, min_jerk
 
 

@@ -1,11 +1,8 @@
-"""Simulated object kinds (one file each), registered by the task file's ``kind:`` name.
+"""Simulated object kinds (one file each): builders named by the bundles of
+:mod:`csgc.object_kinds` and looked up by the task file's ``kind:`` name."""
 
-Importing this package registers the built-in kinds: cart, basket, shelf, door.
-"""
-
-from csgc.sim.objects import basket, cart, door, shelf  # noqa: F401  (registers the kinds)
 from csgc.sim.objects.base import BuiltObject, Handle, ObjectKind, WallOpening
-from csgc.sim.objects.registry import known_object_kinds, object_kind, register_object_kind
+from csgc.sim.objects.registry import known_object_kinds, object_kind
 
 __all__ = [
     "BuiltObject",
@@ -14,5 +11,4 @@ __all__ = [
     "WallOpening",
     "known_object_kinds",
     "object_kind",
-    "register_object_kind",
 ]

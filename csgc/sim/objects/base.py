@@ -90,8 +90,8 @@ class BuiltObject:
 class ObjectKind(abc.ABC):
     """Builds one kind of object and reads its ground truth.
 
-    Subclasses set :attr:`kind` and register themselves with
-    :func:`csgc.sim.objects.registry.register_object_kind`.
+    Subclasses set :attr:`kind`; the kind's bundle in :mod:`csgc.object_kinds` names
+    the subclass (``sim_builder``).
     """
 
     kind: ClassVar[str]
@@ -110,6 +110,10 @@ class ObjectKind(abc.ABC):
 
     def settle(self, model: mujoco.MjModel, data: mujoco.MjData, built: BuiltObject) -> None:
         """Hook run once after compilation (e.g. to set solver parameters). Default: nothing."""
+
+    unrest_hint: ClassVar[str] = ""
+    """The likely cause when the object moves before the first task (``csgc.sim.rest_check``);
+    empty: told from how it moved."""
 
     #: Whether :meth:`before_step` must run before every physics step.
     needs_before_step: ClassVar[bool] = False

@@ -36,7 +36,6 @@ from csgc.sim.objects.base import (
     grasp_frame_quat,
     yaw_quat,
 )
-from csgc.sim.objects.registry import register_object_kind
 
 
 @dataclass(frozen=True)
@@ -65,7 +64,6 @@ class BasketParams:
                              f"the {self.width_m} m wide basket")
 
 
-@register_object_kind
 class BasketKind(ObjectKind):
     """The ``basket`` kind."""
 

@@ -48,7 +48,6 @@ from csgc.sim.objects.base import (
     tight_friction_loss,
     yaw_quat,
 )
-from csgc.sim.objects.registry import register_object_kind
 
 LOAD_FILTER_S = 0.2
 """Time constant (s) of the low-pass on the deck's normal load: contact forces chatter
@@ -75,7 +74,6 @@ class CartParams:
     resistance_scales_with_load: bool = False
 
 
-@register_object_kind
 class CartKind(ObjectKind):
     """The ``cart`` kind."""
 

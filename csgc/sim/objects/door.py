@@ -48,7 +48,6 @@ from csgc.sim.objects.base import (
     tight_friction_loss,
     yaw_quat,
 )
-from csgc.sim.objects.registry import register_object_kind
 
 
 MOVING_RAD_S = float(np.radians(2.0))
@@ -91,11 +90,12 @@ class DoorParams:
         return side * (1.0 if self.opens == "push" else -1.0)
 
 
-@register_object_kind
 class DoorKind(ObjectKind):
     """The ``door`` kind."""
 
     kind = "door"
+    unrest_hint = ("its leaf swung on its own: check the hinge's sim values (a door closer "
+                   "pulls it shut) and that nothing overlaps the leaf")
 
     def params_from_spec(self, name: str, obj: Any) -> DoorParams:
         """From a ``csgc.spec.models.Door``."""

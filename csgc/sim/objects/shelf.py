@@ -51,7 +51,6 @@ from csgc.sim.objects.base import (
     grasp_frame_quat,
     yaw_quat,
 )
-from csgc.sim.objects.registry import register_object_kind
 
 #: Contact priority of shelf geoms: above the floor's (0), so their friction is used.
 SHELF_CONTACT_PRIORITY = 1
@@ -78,7 +77,6 @@ class ShelfParams:
     handle_inset_m: float = 0.06
 
 
-@register_object_kind
 class ShelfKind(ObjectKind):
     """The ``shelf`` kind."""
 

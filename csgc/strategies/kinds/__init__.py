@@ -1,6 +1,10 @@
-"""Object-kind behaviours (stance, grasp frames, belief updates), one file per kind."""
+"""Object-kind behaviours (stance, grasp frames, belief updates), one file per kind.
 
-from csgc.strategies.kinds.base import ObjectBehaviour, ObjectBelief, behaviour_for, register_behaviour
-from csgc.strategies.kinds import basket, cart, door, shelf  # noqa: F401,E402  (registration)
+The behaviours are named by the kinds' bundles in :mod:`csgc.object_kinds`;
+:func:`behaviour_for` gives one by kind name. The capability protocols (hinged,
+pivotable, ...) are in :mod:`csgc.strategies.kinds.capabilities`.
+"""
 
-__all__ = ["ObjectBehaviour", "ObjectBelief", "behaviour_for", "register_behaviour"]
+from csgc.strategies.kinds.base import ObjectBehaviour, ObjectBelief, behaviour_for
+
+__all__ = ["ObjectBehaviour", "ObjectBelief", "behaviour_for"]

@@ -1,7 +1,11 @@
 """Object-kind knowledge the Motion Generators use: where to stand, where the hands go.
 
 One :class:`ObjectBehaviour` per object kind (``cart``, ``basket``, ``shelf``, ``door``),
-registered by kind name, so a new kind is a new file. Everything is computed from the
+named by the kind's bundle in :mod:`csgc.object_kinds` and found with
+:func:`behaviour_for`. Every hook a strategy reads is declared on the base class below,
+with its default, so a new kind overrides what differs and nothing is probed. Hooks only
+some kinds can serve (a hinge, pivoting, a place to put the object) are the capability
+protocols of :mod:`csgc.strategies.kinds.capabilities`. Everything is computed from the
 robot-visible object model (the task file without ``sim``) and the robot's *belief* of
 the object's pose (:class:`ObjectBelief`, initialised from the task file and updated
 from the hands while they hold the object, i.e. dead reckoning through the robot's own
@@ -18,7 +22,13 @@ from typing import Any, ClassVar, Mapping
 
 import numpy as np
 
-from csgc.strategies.object_frames import T_object_grasp, T_world_object, handles_for
+from csgc import object_kinds
+from csgc.strategies.geometry import T_world_object
+
+DEFAULT_TUMBLING_THRESHOLD_DEG = 5.0
+"""The push-pull's tumbling detector fires beyond this inclination (deg) by default."""
+DEFAULT_RETREAT_M = 0.10
+"""How far the opened hands draw back along their approach by default (m)."""
 
 
 @dataclass
@@ -61,26 +71,105 @@ class ObjectBelief:
 class ObjectBehaviour:
     """Default behaviour of an object kind; subclasses override what differs.
 
-    Attributes:
-        kind: the object kind served.
-        reach_m: horizontal distance from the mid-feet point to the grasp points'
-            midpoint along the approach direction when reaching (m).
-        pre_grasp_m: how far the hands wait behind the grasp frames along the approach
-            before the grasp (m).
+    Every attribute and method here is a hook some strategy reads; the defaults are those
+    of a rigid object grasped on its handles with nothing to search for. Lengths in m,
+    angles in the unit their name says, frames: the controller's world (odometry) frame.
     """
 
     kind: ClassVar[str] = ""
+    """The object kind served (the bundle's name)."""
+
+    # ---------------------------------------------------------------- reach (reach.py)
     reach_m: ClassVar[float] = 0.40
+    """Horizontal distance from the mid-feet point to the grasp points' midpoint along the
+    approach direction when reaching (m)."""
     pre_grasp_m: ClassVar[float] = 0.08
+    """How far the hands wait behind the grasp frames along the approach (m)."""
     relocalise_heading: ClassVar[bool] = False
-    """Reach re-expresses the belief after the walk for the IMU-measured heading drift."""
+    """The reach (and the release, while the hands still hold) re-expresses the belief for
+    the IMU-measured heading drift (``motion.relocalise_by_heading``)."""
+
+    # ---------------------------------------------------------------- grasp (grasp.py)
+    approach_search_m: ClassVar[float] = 0.0
+    """The approach goes on past the believed grasp by up to this until a hand touches
+    (m); 0: no search."""
+    touch_backoff_m: ClassVar[float] = 0.0
+    """Hand travel back after that touch (m)."""
+    grasp_servo_s: ClassVar[float] = 0.0
+    """Before closing, the command is corrected by the measured hands' error for up to
+    this long (s); 0: no correction."""
+    bar_search_m: ClassVar[float] = 0.0
+    """Before closing, the open hands slide along the bars by up to this until a finger
+    touches (m); 0: no search."""
+    bar_search_dir: ClassVar[tuple[float, float, float]] = (1.0, 0.0, 0.0)
+    """Direction of that slide in the object frame (unit vector)."""
+    bar_search_speed_mps: ClassVar[float] = 0.02
+    """Speed of that slide (m/s)."""
+    bar_touch_m: ClassVar[float] = 0.0
+    """Where the touch of that slide is expected, past a centred grasp (m)."""
+    depth_search_m: ClassVar[float] = 0.0
+    """Before closing, the open hands go on along their approach by up to this until the
+    bar meets the palm (m); 0: no search."""
+    depth_search_speed_mps: ClassVar[float] = 0.02
+    """Speed of that search (m/s)."""
+    relocalise_on_failed_grasp: ClassVar[bool] = False
+    """A failed grasp re-locates the object from the hands that did close
+    (``grasp.relocalise_from_closed_hands``)."""
+
+    # ---------------------------------------------------------------- push-pull (push.py)
+    relocalise_on_grasp: ClassVar[bool] = False
+    """The push re-locates the object from the closed hands' bars first
+    (``pivot.relocalise_from_bars``; the behaviour must be :class:`BarLocated`)."""
+    identification_yaw_deg: ClassVar[float] = 0.0
+    """Amplitude of the push's identification wiggle about the turning axis (deg); 0: none."""
+    identification_s: ClassVar[float] = 4.0
+    """Duration of that wiggle (s)."""
+    moment_model: ClassVar[str] = "auto"
+    """Moment model of the turning-resistance estimator (``csgc.estimators.resistance``)."""
+    tumbling_threshold_deg: ClassVar[float] = DEFAULT_TUMBLING_THRESHOLD_DEG
+    """Inclination beyond which the push reports ``tumbling`` (deg)."""
+    tumbling_release_deg: ClassVar[float] = 3.0
+    """Inclination below which the tumbling detector re-arms (deg)."""
+    tracks_objective_heading: ClassVar[bool] = False
+    """The push follows the IMU's heading drift of the objective pose
+    (``pivot.track_objective``), for a later primitive going on to the same pose."""
+    rolls_along_x: ClassVar[bool] = False
+    """Wheels: the rolling resistance acts along the object's +x only, and the force
+    estimator weighs the hands' force along that axis."""
+
+    # ---------------------------------------------------------------- release (release.py)
+    release_eases_to_measured: ClassVar[bool] = False
+    """Before opening, the hands' references come back to the measured hands."""
+    retreat_withdraws_raised_hands: ClassVar[bool] = True
+    """After the release, raised hands draw back at their height first (False: straight
+    to the standing pose)."""
+    release_back_off_m: ClassVar[float] = DEFAULT_RETREAT_M
+    """How far the opened hands draw back (m), see :meth:`release_back_off`."""
+
+    # ---------------------------------------------------------------- walking (walk_path.py)
+    cuts_doorway: ClassVar[bool] = False
+    """The object stands in a room wall (a door): the reach's walk gets a doorway through
+    that wall and avoids the object by :meth:`walk_obstacles`."""
+
+    # ---------------------------------------------------------------- grasp geometry
+    def handle_of(self, model: Mapping[str, Any], hand: str) -> str:
+        """The handle ``hand`` grasps: ``left_hand`` -> ``left``, ``right_hand`` -> ``right``."""
+        return hand.split("_")[0]
+
+    def T_object_grasp(self, model: Mapping[str, Any], handle: str,
+                       hinge_rad: float = 0.0) -> np.ndarray:
+        """Pose (4x4, object frame) of the hand frame of a good grasp on ``handle``
+        (robot.yaml's hand convention: x approach, y along the bar, z = x cross y);
+        ``hinge_rad``: the object's joint angle, for handles that ride on a moving part.
+        Every kind whose :meth:`grasp_frames` is not its own defines it."""
+        raise NotImplementedError(f"object kind '{self.kind}' defines no grasp frames")
 
     def grasp_frames(self, model: Mapping[str, Any], belief: ObjectBelief,
                      hands: tuple[str, ...]) -> dict[str, np.ndarray]:
         """World pose (4x4) of each hand's good grasp."""
         T_wo = belief.T_world_object()
-        handles = handles_for(model, hands)
-        return {h: T_wo @ T_object_grasp(model, handles[h], belief.hinge_rad) for h in hands}
+        return {h: T_wo @ self.T_object_grasp(model, self.handle_of(model, h), belief.hinge_rad)
+                for h in hands}
 
     def pre_grasp_frames(self, model: Mapping[str, Any], belief: ObjectBelief,
                          hands: tuple[str, ...]) -> dict[str, np.ndarray]:
@@ -127,21 +216,50 @@ class ObjectBehaviour:
         belief.yaw = math.atan2(float(np.mean(ss)), float(np.mean(cs)))
 
 
-_KINDS: dict[str, ObjectBehaviour] = {}
+    # ---------------------------------------------------------------- push-pull hooks
+    def turning_axis_world(self, model: Mapping[str, Any], belief: ObjectBelief) -> np.ndarray:
+        """A point (3,) of the vertical axis the object turns about when pushed (world):
+        by default its frame origin, on the floor."""
+        return np.array([belief.x, belief.y, 0.0])
 
+    # ---------------------------------------------------------------- release hooks
+    def release_back_off(self, model: Mapping[str, Any], belief: ObjectBelief,
+                         T_hand: np.ndarray) -> tuple[np.ndarray, float]:
+        """(unit direction (3,), distance (m)) an opened hand at ``T_hand`` (4x4, world)
+        draws back along: its approach axis, by ``release_back_off_m``."""
+        return T_hand[:3, 0], self.release_back_off_m
 
-def register_behaviour(cls: type[ObjectBehaviour]) -> type[ObjectBehaviour]:
-    """Class decorator: register an object kind's behaviour (duplicates refused)."""
-    if cls.kind in _KINDS:
-        raise ValueError(f"object kind behaviour '{cls.kind}' is already registered")
-    _KINDS[cls.kind] = cls()
-    return cls
+    # ---------------------------------------------------------------- lift hooks
+    def reach_for(self, model: Mapping[str, Any]) -> float | None:
+        """Mid-feet to grasp-points distance (m) a lifted object is held at while carried;
+        None: the carry keeps the reach the grasp found."""
+        return None
+
+    def place_pose(self, support: Mapping[str, Any], support_belief: ObjectBelief,
+                   offset_xyz=(0.0, 0.0, 0.0), yaw_deg: float = 0.0) -> ObjectBelief | None:
+        """The object's pose (world) when a ``place_on`` objective puts it on ``support``
+        (its robot-visible model and belief; ``offset_xyz`` (m) in the support's frame,
+        ``yaw_deg`` relative to it); None: the kind is put back where it was lifted from."""
+        return None
+
+    # ---------------------------------------------------------------- walking hooks
+    def walk_obstacles(self, name: str, model: Mapping[str, Any], belief: ObjectBelief) -> list:
+        """What the reach's walk avoids of this object
+        (:class:`csgc.strategies.walk_path.Obstacle` list, world): its ``size_m``
+        footprint, or nothing without one."""
+        from csgc.strategies.walk_path import footprint_obstacle
+
+        if model.get("size_m") is None:
+            return []
+        return [footprint_obstacle(name, model, belief)]
 
 
 def behaviour_for(kind: str) -> ObjectBehaviour:
-    """The registered behaviour of ``kind``; the error lists the known kinds."""
+    """The behaviour of ``kind`` (one shared instance); :class:`KeyError` lists the known
+    kinds."""
     try:
-        return _KINDS[kind]
-    except KeyError:
+        return object_kinds.get(kind).behaviour_instance()
+    except (object_kinds.UnknownObjectKind, LookupError):
         raise KeyError(f"no behaviour for object kind '{kind}'; known: "
-                       f"{', '.join(sorted(_KINDS))}") from None
+                       f"{', '.join(b.name for b in object_kinds.bundles() if b.behaviour)}"
+                       ) from None

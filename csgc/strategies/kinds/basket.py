@@ -16,17 +16,12 @@ from typing import Any
 
 import numpy as np
 
-from csgc.strategies.kinds.base import ObjectBehaviour, ObjectBelief, register_behaviour
+from csgc.strategies.geometry import make_T, rotation_from_axes, support_top_height
+from csgc.strategies.kinds.base import ObjectBehaviour, ObjectBelief
 
 
-def support_top_height(support: Mapping[str, Any]) -> float:
-    """Height of the supporting surface above the support's frame origin (m)."""
-    if support.get("deck_height_m") is not None:
-        return float(support["deck_height_m"])
-    return float(support["size_m"][2])
 
 
-@register_behaviour
 class BasketBehaviour(ObjectBehaviour):
     kind = "basket"
     reach_m = 0.24
@@ -34,6 +29,14 @@ class BasketBehaviour(ObjectBehaviour):
     # apart at handle heights of about 0.85-1.05 m only from close (whole-body IK hand
     # errors <= 6 mm at 0.28 m, 10 mm at 0.33 m); the pre-grasp poses 0.08 m out on both
     # sides (0.61 m apart) are out of reach (2-4 cm hand errors).
+
+    def T_object_grasp(self, model: Mapping[str, Any], handle: str,
+                       hinge_rad: float = 0.0) -> np.ndarray:
+        """The grip on the side bar at +y (``left``) or -y (``right``), approaching
+        inwards, the bar along the basket's x."""
+        side = {"left": 1.0, "right": -1.0}[handle]
+        p = [0.0, side * model["handles"]["spacing_m"] / 2.0, model["handles"]["height_m"]]
+        return make_T(rotation_from_axes([0, -side, 0], [side, 0, 0]), p)
 
     def heading(self, model: Mapping[str, Any], belief: ObjectBelief,
                 grasps: Mapping[str, np.ndarray]) -> float:

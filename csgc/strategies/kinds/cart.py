@@ -19,10 +19,16 @@ from typing import Any
 
 import numpy as np
 
-from csgc.strategies.kinds.base import ObjectBehaviour, ObjectBelief, register_behaviour
+from csgc.strategies.geometry import make_T, rotation_from_axes
+from csgc.strategies.kinds.base import ObjectBehaviour
+
+BAR_STANDOFF_CART_M = 0.05
+"""The cart's push bar axis lies this far behind the deck's -x end (m)."""
+GRIP_INSET_M = 0.2
+"""Cart grips sit (handle_width - inset)/2 off the centre line (m): the hands keep clear
+of the posts at the bar's ends."""
 
 
-@register_behaviour
 class CartBehaviour(ObjectBehaviour):
     kind = "cart"
     identification_yaw_deg = 5.0
@@ -47,6 +53,11 @@ class CartBehaviour(ObjectBehaviour):
     depth_search_m = 0.07
     depth_search_speed_mps = 0.04
 
-    def turning_axis_world(self, model: Mapping[str, Any], belief: ObjectBelief) -> np.ndarray:
-        """Point (3,) of the cart's turning axis (deck centre, at the floor), world."""
-        return np.array([belief.x, belief.y, 0.0])
+    def T_object_grasp(self, model: Mapping[str, Any], handle: str,
+                       hinge_rad: float = 0.0) -> np.ndarray:
+        """The grip on the push bar behind the deck, left or right of the centre line."""
+        side = {"left": 1.0, "right": -1.0}[handle]
+        L = model["size_m"][0]
+        y = side * (model["handle_width_m"] - GRIP_INSET_M) / 2.0
+        p = [-L / 2.0 - BAR_STANDOFF_CART_M, y, model["handle_height_m"]]
+        return make_T(rotation_from_axes([1, 0, 0], [0, 1, 0]), p)

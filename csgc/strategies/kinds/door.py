@@ -27,18 +27,52 @@ from typing import Any
 
 import numpy as np
 
-from csgc.control.smallmath import rot_z
-from csgc.strategies.kinds.base import ObjectBehaviour, ObjectBelief, register_behaviour
-from csgc.strategies.object_frames import (
-    T_hinge_knob,
-    T_object_hinge,
-    hinge_angle_from_knob,
-    hinge_direction,
-    make_T,
-)
+from csgc.control.smallmath import rot_z, wrap_angle
+from csgc.strategies.geometry import make_T, rotation_from_axes
+from csgc.strategies.kinds.base import ObjectBehaviour, ObjectBelief
+
+KNOB_STANDOFF_M = 0.06
+"""The door knob bars stand this far off the leaf's faces (m)."""
 
 
-@register_behaviour
+def T_object_hinge(model: Mapping[str, Any]) -> np.ndarray:
+    """The door's hinge frame in the object frame: on the hinge axis, z up, axes of the
+    object frame (x through the doorway)."""
+    sign = 1.0 if model["hinge_side"] == "left" else -1.0
+    return make_T(np.eye(3), [0.0, sign * model["width_m"] / 2.0, 0.0])
+
+
+def hinge_direction(model: Mapping[str, Any]) -> float:
+    """+1 if a positive hinge angle turns the leaf counter-clockwise about z (seen from
+    above), else -1. Opening ``push`` moves the free edge to +x."""
+    left = model["hinge_side"] == "left"
+    push = model["opens"] == "push"
+    # hinge left: the free edge is at -y of the hinge; turning it towards +x is a
+    # counter-clockwise turn about z.
+    return (1.0 if left else -1.0) * (1.0 if push else -1.0)
+
+
+def T_hinge_knob(model: Mapping[str, Any], hinge_rad: float) -> np.ndarray:
+    """The front (robot-side) knob's grasp frame in the hinge frame at ``hinge_rad``."""
+    sign = 1.0 if model["hinge_side"] == "left" else -1.0
+    closed = make_T(
+        rotation_from_axes([1, 0, 0], [0, 1, 0]),
+        [-(model["thickness_m"] / 2.0 + KNOB_STANDOFF_M),
+         -sign * model["width_m"] + sign * model["knob_offset_m"], model["knob_height_m"]])
+    return make_T(rot_z(hinge_direction(model) * hinge_rad), [0, 0, 0]) @ closed
+
+
+def hinge_angle_from_knob(model: Mapping[str, Any], p_object_knob: np.ndarray) -> float:
+    """Hinge angle (rad) that puts the front knob at ``p_object_knob`` (object frame)."""
+    hinge = T_object_hinge(model)[:3, 3]
+    closed = T_hinge_knob(model, 0.0)[:3, 3]
+    a0 = math.atan2(closed[1], closed[0])
+    d = np.asarray(p_object_knob, dtype=float)[:2] - hinge[:2]
+    a = math.atan2(d[1], d[0])
+    return hinge_direction(model) * wrap_angle(a - a0)
+
+
+
 class DoorBehaviour(ObjectBehaviour):
     """Stance and hinge geometry of a door (see the module docstring).
 
@@ -64,6 +98,22 @@ class DoorBehaviour(ObjectBehaviour):
     turn_start_deg = 25.0
     turn_gain = 1.1
     max_turn_deg = 60.0
+    cuts_doorway = True
+
+    def handle_of(self, model: Mapping[str, Any], hand: str) -> str:
+        """Every hand takes the front (robot-side) knob."""
+        return "front"
+
+    def T_object_grasp(self, model: Mapping[str, Any], handle: str,
+                       hinge_rad: float = 0.0) -> np.ndarray:
+        """The front knob's grasp frame, riding on the leaf at ``hinge_rad``."""
+        return T_object_hinge(model) @ T_hinge_knob(model, hinge_rad)
+
+    def walk_obstacles(self, name: str, model: Mapping[str, Any], belief: ObjectBelief) -> list:
+        """The door's jambs and its leaf at the believed hinge angle."""
+        from csgc.strategies.walk_path import door_jambs, door_leaf
+
+        return [*door_jambs(name, model, belief), door_leaf(name, model, belief)]
 
     # ---------------------------------------------------------------- leaf geometry
     @staticmethod

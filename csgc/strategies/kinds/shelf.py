@@ -19,7 +19,16 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from csgc.control.smallmath import rot2
-from csgc.strategies.kinds.base import ObjectBehaviour, register_behaviour
+from csgc.strategies.geometry import (  # noqa: F401  (also imported from here)
+    axis_angle, bottom_corners, handle_in_hand, make_T, pose_error, rotate_about,
+    rotation_from_axes,
+)
+from csgc.strategies.kinds.base import ObjectBehaviour
+
+SHELF_BAR_STANDOFF_M = 0.06
+"""The shelf's vertical grip bars stand this far in front of its front face (m)."""
+SHELF_BAR_INSET_M = 0.06
+"""...and this far in from its side edges (m)."""
 
 TILT_AXIS_SKEW_RAD = math.radians(28.0)
 """The tilt axis is a bottom edge through the pivot corner turned by this much, so that the
@@ -33,57 +42,10 @@ and 6.6 cm of the planned 6.2, 2.8 and 6.2 (from the re-locations; 2.9, 1.7, 1.1
 3.3 cm of 6.2, 4.0, 2.8, 6.2 before); the turns still fall 0.7-1.6 deg short."""
 
 
-def bottom_corners(model: Mapping[str, Any]) -> np.ndarray:
-    """(4, 2) bottom corners in the object frame, order: back-left, back-right,
-    front-right, front-left (back = +x, left = +y) (m)."""
-    L, W, _ = (float(v) for v in model["size_m"])
-    return np.array([[L / 2, W / 2], [L / 2, -W / 2], [-L / 2, -W / 2], [-L / 2, W / 2]])
 
 
-def axis_angle(axis: np.ndarray, angle: float) -> np.ndarray:
-    """3x3 rotation by ``angle`` (rad) about the unit ``axis`` (Rodrigues)."""
-    a = np.asarray(axis, float) / np.linalg.norm(axis)
-    K = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
-    return np.eye(3) + math.sin(angle) * K + (1 - math.cos(angle)) * K @ K
 
 
-def rotate_about(T: np.ndarray, point: np.ndarray, axis: np.ndarray, angle: float) -> np.ndarray:
-    """The pose ``T`` (4x4, world) rotated by ``angle`` about the world line
-    (``point``, ``axis``)."""
-    R = axis_angle(axis, angle)
-    out = np.eye(4)
-    out[:3, :3] = R @ T[:3, :3]
-    out[:3, 3] = point + R @ (T[:3, 3] - point)
-    return out
-
-
-def handle_in_hand(geometry: Any, handle_radius_m: float, theta_thumb: float,
-                   theta_fingers: float, max_offset_m: float = 0.045) -> tuple[float, float] | None:
-    """Where a closed hand holds a round handle, from its two jaw encoders: the handle
-    centre's offset from the grasp point in the hand frame, (along the approach x, along
-    the closing axis z) (m), or None when the angles fit no two-jaw contact.
-
-    The planar jaw model of :func:`csgc.robots.jaw_contact_angle`: a jaw hinged at
-    lateral ``d`` touches a handle centred at depth ``a`` beyond the hinge line and
-    lateral ``c`` when ``(d - c) cos t - a sin t = r + rho``; the thumb's hinge is on +z,
-    the fingers' on -z. Both jaws on the handle give two linear equations in (a, c).
-    Checked against the simulator (bar 1.3 cm beyond the grasp point: 1.28 cm from the
-    encoders; 2.2 cm and 0.5 cm: 2.1 and 0.46 cm)."""
-    d = float(geometry.hinge_offset_m)
-    rho = float(handle_radius_m) + float(geometry.finger_radius_m)
-    s1, c1 = math.sin(theta_thumb), math.cos(theta_thumb)
-    s2, c2 = math.sin(theta_fingers), math.cos(theta_fingers)
-    # thumb: a s1 + c c1 = d c1 - rho ; fingers: a s2 - c c2 = d c2 - rho
-    det = -s1 * c2 - c1 * s2
-    if abs(det) < 1e-6:
-        return None
-    b1, b2 = d * c1 - rho, d * c2 - rho
-    a = (-b1 * c2 - c1 * b2) / det
-    c = (s1 * b2 - s2 * b1) / det
-    dx, dz = a - float(geometry.hinge_to_grasp_m), c
-    if not (math.isfinite(dx) and math.isfinite(dz)) or abs(dx) > max_offset_m or abs(dz) > max_offset_m:
-        return None
-    return dx, dz
 
 
 @dataclass(frozen=True)
@@ -135,13 +97,8 @@ def pose_after_turn(pose: Sequence[float], corner_object: np.ndarray,
     return float(p[0]), float(p[1]), float(yaw + turn_rad)
 
 
-def pose_error(pose: Sequence[float], goal: Sequence[float]) -> tuple[float, float]:
-    """(position error (m), |yaw error| (rad)) of a planar pose against the goal."""
-    return (math.hypot(goal[0] - pose[0], goal[1] - pose[1]),
-            abs(math.remainder(goal[2] - pose[2], math.tau)))
 
 
-@register_behaviour
 class ShelfBehaviour(ObjectBehaviour):
     """The shelf: grasped on its two front bars; pivoted on its back corners.
 
@@ -213,6 +170,16 @@ class ShelfBehaviour(ObjectBehaviour):
     min_turn_rad: float = math.radians(3.0)
     backward_weight: float = 1.0
     turn_weight_m: float = 0.45
+
+    def T_object_grasp(self, model: Mapping[str, Any], handle: str,
+                       hinge_rad: float = 0.0) -> np.ndarray:
+        """On the vertical bar in front of the front face, left or right; the approach
+        along the shelf's +x, the bar along z."""
+        side = {"left": 1.0, "right": -1.0}[handle]
+        L, W, _ = model["size_m"]
+        p = [-L / 2.0 - SHELF_BAR_STANDOFF_M, side * (W / 2.0 - SHELF_BAR_INSET_M),
+             model["grasp_height_m"]]
+        return make_T(rotation_from_axes([1, 0, 0], [0, 0, 1]), p)
 
     def grasp_frames(self, model: Mapping[str, Any], belief: Any,
                      hands: tuple[str, ...]) -> dict[str, np.ndarray]:

@@ -1,0 +1,106 @@
+"""The object-kind contract: one bundle per kind, every behaviour hook declared."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+import typing
+from pathlib import Path
+
+import pytest
+
+from csgc import object_kinds
+from csgc.strategies.kinds import ObjectBehaviour, behaviour_for
+from csgc.strategies.kinds import capabilities
+
+ROOT = Path(__file__).resolve().parents[2]
+STRATEGIES = ROOT / "csgc" / "strategies"
+BUILT_IN = {"cart", "basket", "shelf", "door"}
+
+
+def test_every_task_file_model_has_its_bundle_and_back():
+    from csgc.spec.models import OBJECT_KINDS, TaskObject
+
+    union = typing.get_args(typing.get_args(TaskObject)[0])
+    by_kind = {typing.get_args(m.model_fields["kind"].annotation)[0]: m for m in union}
+    assert set(by_kind) == set(OBJECT_KINDS) == BUILT_IN <= set(object_kinds.known())
+    for name in BUILT_IN:
+        bundle = object_kinds.get(name)
+        assert bundle.spec_class() is by_kind[name]
+        assert type(bundle.sim()).kind == name
+        assert behaviour_for(name).kind == name
+        assert bundle.solid_function() is not None
+
+
+def test_a_second_bundle_of_a_name_is_refused_and_an_unknown_name_lists_the_known():
+    with pytest.raises(ValueError, match="already registered"):
+        object_kinds.register(object_kinds.ObjectKindBundle(name="cart"))
+    with pytest.raises(ValueError, match="unknown objectives"):
+        object_kinds.register(object_kinds.ObjectKindBundle(name="x", objectives={"fly"}))
+    assert "x" not in object_kinds.known()
+    with pytest.raises(object_kinds.UnknownObjectKind, match="known: basket, cart, door"):
+        object_kinds.get("crate")
+    with pytest.raises(KeyError, match="no behaviour for object kind 'crate'"):
+        behaviour_for("crate")
+
+
+def test_a_run_without_its_plan_tells_the_kind_from_its_truths():
+    assert object_kinds.kind_from_truth({"hinge_deg": 3, "mass_kg": 1}) == "door"
+    assert object_kinds.kind_from_truth({"tilt_deg": 1, "resistance_force_n": 2}) == "shelf"
+    assert object_kinds.kind_from_truth({"com_world_m": 0, "mass_kg": 1}) == "basket"
+    assert object_kinds.kind_from_truth({"resistance_force_n": 2}) == "cart"
+    assert object_kinds.kind_from_truth({"mass_kg": 1}) is None
+
+
+def _sources():
+    return {p: p.read_text() for p in STRATEGIES.rglob("*.py")}
+
+
+def test_no_strategy_probes_a_behaviour_or_branches_on_a_kind_name():
+    names = "|".join(sorted(BUILT_IN))
+    for path, text in _sources().items():
+        rel = path.relative_to(ROOT)
+        assert not re.search(r"(getattr|hasattr)\((self\.)?kind\b", text), rel
+        assert not re.search(rf"""\[["']kind["']\]\s*(==|!=|in)\s*\(?["']({names})""", text), rel
+        assert not re.search(rf"""\.get\(["']kind["']\)\s*(==|!=)""", text), rel
+
+
+def _declared() -> set[str]:
+    out = set(dir(ObjectBehaviour))
+    for proto in (capabilities.Hinged, capabilities.BarLocated, capabilities.Pivotable):
+        out |= set(vars(proto)) | set(getattr(proto, "__annotations__", {}))
+    return out
+
+
+def test_every_hook_a_strategy_reads_is_declared():
+    declared = _declared()
+    used = set()
+    for path, text in _sources().items():
+        if path.parent.name == "kinds":
+            continue  # the behaviours themselves
+        used |= set(re.findall(r"\bself\.kind\.(\w+)", text))
+        used |= set(re.findall(r"\bkind\.(\w+)\(", text))
+    assert used, "the scan found no hooks: the pattern is out of date"
+    assert used - declared == set()
+
+
+def test_defaults_of_the_base_behaviour_are_those_the_strategies_assumed():
+    base = ObjectBehaviour()
+    assert (base.approach_search_m, base.grasp_servo_s, base.bar_search_m,
+            base.depth_search_m, base.touch_backoff_m) == (0.0, 0.0, 0.0, 0.0, 0.0)
+    assert (base.tumbling_threshold_deg, base.tumbling_release_deg) == (5.0, 3.0)
+    assert base.moment_model == "auto" and base.identification_s == 4.0
+    assert base.retreat_withdraws_raised_hands and not base.release_eases_to_measured
+    assert base.reach_for({}) is None and base.place_pose({}, None) is None
+    assert base.handle_of({}, "left_hand") == "left"
+
+
+def test_validate_imports_no_simulator():
+    code = ("import sys; from csgc.spec import load_task_file; from csgc import object_kinds;"
+            "load_task_file('tasks/paper-experiment.yaml');"
+            "[object_kinds.get(k).solid_function() for k in object_kinds.known()];"
+            "print('mujoco' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
+                         text=True, check=True)
+    assert out.stdout.strip() == "False"
