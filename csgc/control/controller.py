@@ -41,9 +41,11 @@ from csgc.control.footsteps import (
 from csgc.control.hand_impedance import HandAdmittance, ImpedanceGains
 from csgc.control.inputs import ControllerInputs, HandTarget, WalkCommand
 from csgc.control.payload import Payload, PayloadAttachment, T_world_hands_frame
+from csgc.control.port import ControllerPort
 from csgc.control.stabilizer import FootDampingControl, StabilizerGains, TiltDamper, WalkingStabilizer
 from csgc.control.smallmath import rot_z, wrap_angle
-from csgc.control.state_estimation import KinematicStateEstimator, quat_wxyz_to_matrix, yaw_of
+from csgc.control.state_estimation import (EstimatedState, KinematicStateEstimator,
+                                           quat_wxyz_to_matrix, yaw_of)
 from csgc.control.walking_schedule import GaitTiming, WalkingSchedule
 from csgc.control.whole_body import WholeBodySolver, WholeBodyTargets, WholeBodyWeights
 from csgc.control.wrist_offsets import WristOffsets
@@ -169,6 +171,10 @@ class ContactForceController:
         self.modifier = FootstepModifier()
         self.inputs = ControllerInputs()
         self.status = ControllerStatus()
+        #: the last tick's state estimate (None before the first tick); strategies read
+        #: it through :attr:`port`
+        self.estimated: EstimatedState | None = None
+        self.port = ControllerPort(self)
         self._gains = None
         self._reset_done = False
 
@@ -341,7 +347,7 @@ class ContactForceController:
         """The head camera frame's pose (4x4, odometry frame) in the last tick's measured
         configuration (robot.yaml ``sensors.camera``), or None without a camera or before
         the first tick."""
-        est = getattr(self, "estimated", None)
+        est = self.estimated
         if self.camera is None or est is None:
             return None
         T = np.array(est.frames[self.camera.body], dtype=float)

@@ -3,7 +3,9 @@
 (1) trace the CSG from ``start``; (2) on entering a phase, switch to the phase's
 Manipulation Strategy (``enter``); (3) every control tick run the strategy (``tick``:
 estimators, Motion Generator, Transition Condition); an outcome label selects the arc
-to the next phase. ``final`` ends the task with success.
+to the next phase. ``final`` ends the task with success. Whenever a phase ends (its
+outcome, a failure, an interruption), its strategy's ``exit(ctx, outcome)`` runs once,
+before anything else happens (see :mod:`csgc.strategies.base`).
 
 The executor never hangs: every phase has a time limit, the task has one too, the
 ``retry``/``switch`` arcs share a retry budget, and a fall check runs every tick. Any of
@@ -21,14 +23,21 @@ from dataclasses import dataclass, field
 from typing import Any, Callable, Protocol
 
 from csgc.plan import PhasePlan, TaskPlan
+from csgc.strategies.base import EXIT_FAILED, EXIT_INTERRUPTED
 
 RECOVERY_OUTCOMES = frozenset({"retry", "switch"})
 
 
 class RunnableStrategy(Protocol):
+    """What the executor needs of a strategy (:class:`csgc.strategies.base.ManipulationStrategy`)."""
+
+    failure_reason: str | None
+
     def enter(self, ctx: Any) -> None: ...
 
     def tick(self, ctx: Any) -> str | None: ...
+
+    def exit(self, ctx: Any, outcome: str) -> None: ...
 
 
 @dataclass(frozen=True)
@@ -152,6 +161,16 @@ class TaskExecutor:
             return self.result
         return self._finish(t, False, reason)
 
+    def interrupt(self, t: float) -> None:
+        """The run is being stopped: the current phase's strategy exits
+        (:data:`~csgc.strategies.base.EXIT_INTERRUPTED`); the task gets no result."""
+        self._exit(t, EXIT_INTERRUPTED)
+
+    def _exit(self, t: float, outcome: str) -> None:
+        strategy, self._strategy = self._strategy, None
+        if strategy is not None:
+            strategy.exit(self._ctx, outcome)
+
     def _follow(self, t: float, outcome: str) -> TaskResult | None:
         source = self._current.name
         target = self.task.next_phase(source, outcome)
@@ -159,9 +178,10 @@ class TaskExecutor:
         record.t_end, record.outcome = t, outcome
         self._emit(t, "phase_left", task=self.task.name, phase=source, outcome=outcome,
                    next=target)
+        # a strategy may say why it ended that way (``failure_reason``, a sentence)
+        why = self._strategy.failure_reason
+        self._exit(t, outcome)
         if target is None:
-            # a strategy may say why it ended that way (``failure_reason``, a sentence)
-            why = getattr(self._strategy, "failure_reason", None)
             return self._finish(t, False, f"phase '{source}' returned '{outcome}', which has "
                                 "no arc in the graph" + (f": {why}" if why else ""))
         if outcome in RECOVERY_OUTCOMES:
@@ -188,6 +208,7 @@ class TaskExecutor:
         self._strategy.enter(self._ctx)
 
     def _finish(self, t: float, success: bool, reason: str) -> TaskResult:
+        self._exit(t, EXIT_FAILED)  # a phase still running ends with the task
         if self.records and self.records[-1].t_end is None:
             self.records[-1].t_end = t
         self.result = TaskResult(self.task.name, success, reason, list(self.records),

@@ -286,10 +286,47 @@ class Runner:
         self.log.event(self.world.time, "wrist_zeroed", task=None, offsets=zeroed)
         self.replay.maybe_record(self.world.time)
 
+    def _tick_until_done(self, ctx: PhaseContext, task: TaskPlan,
+                         executor: TaskExecutor) -> TaskResult:
+        """The control loop of one task: sensors, faults, the executor's tick, the
+        controller, the physics, the log, until the task has a result. A stop request
+        (:class:`Interrupted`) lets the running phase exit, then propagates."""
+        result = None
+        try:
+            while result is None:
+                ctx.t, ctx.frame = self.world.time, self.controller.wrist_offsets.correct(
+                    self.world.sensors())  # zeroed wrists (csgc.control.wrist_offsets)
+                self.faults.tick(ctx.t, task.name, executor.current_phase)
+                result = executor.tick(ctx.t)
+                try:
+                    q = self.controller.step(ctx.frame)
+                except ControllerError as exc:
+                    # the robot cannot be driven on: end the task (and the run) with the evidence
+                    self._emit(ctx.t, "controller_failed", task=task.name,
+                               phase=executor.current_phase, error=str(exc))
+                    self.controller_failed = True
+                    result = executor.abort(ctx.t, f"controller failed in phase "
+                                            f"'{executor.current_phase}': {exc}")
+                    break
+                self._record_sightings(ctx.t)
+                self._update_odometry_map(ctx, task, executor.current_phase)
+                events = self.world.step(q, self.controller.finger_targets(), self.substeps)
+                for ev in events:  # simulator-side firm-grasp switches, for the log only
+                    info = ev.as_dict()
+                    self._emit(info.pop("t"), "sim_grasp", **info)
+                self._log_sample(ctx, task)
+                self.replay.maybe_record(self.world.time)
+                self._report_progress(executor.current_phase or "")
+                self._sync_viewer()
+        except Interrupted:
+            executor.interrupt(self.world.time)  # the phase running exits
+            raise
+        return result
+
     def _run_task(self, task: TaskPlan) -> TaskResult:
         objects = {name: self.model.objects[name].known_model() for name in self.model.objects}
         objective = next(t for t in self.model.tasks if t.name == task.name).objective
-        ctx = PhaseContext(task=task, robot=self.robot, controller=self.controller,
+        ctx = PhaseContext(task=task, robot=self.robot, port=self.controller.port,
                            objects=objects, objective=objective, emit=self._emit,
                            beliefs=self.beliefs, room=self.model.room,
                            sightings=self.sightings, odometry_map=self.odometry_map)
@@ -317,32 +354,7 @@ class Runner:
         self.progress.to_go, self.progress.task_fraction = "", None
         self.progress.estimates, self.progress.phase = {}, ""
         executor.start(ctx.t)
-        result = None
-        while result is None:
-            ctx.t, ctx.frame = self.world.time, self.controller.wrist_offsets.correct(
-                self.world.sensors())  # zeroed wrists (csgc.control.wrist_offsets)
-            self.faults.tick(ctx.t, task.name, executor.current_phase)
-            result = executor.tick(ctx.t)
-            try:
-                q = self.controller.step(ctx.frame)
-            except ControllerError as exc:
-                # the robot cannot be driven on: end the task (and the run) with the evidence
-                self._emit(ctx.t, "controller_failed", task=task.name,
-                           phase=executor.current_phase, error=str(exc))
-                self.controller_failed = True
-                result = executor.abort(ctx.t, f"controller failed in phase "
-                                        f"'{executor.current_phase}': {exc}")
-                break
-            self._record_sightings(ctx.t)
-            self._update_odometry_map(ctx, task, executor.current_phase)
-            events = self.world.step(q, self.controller.finger_targets(), self.substeps)
-            for ev in events:  # simulator-side firm-grasp switches, for the log only
-                info = ev.as_dict()
-                self._emit(info.pop("t"), "sim_grasp", **info)
-            self._log_sample(ctx, task)
-            self.replay.maybe_record(self.world.time)
-            self._report_progress(executor.current_phase or "")
-            self._sync_viewer()
+        result = self._tick_until_done(ctx, task, executor)
         self.task_estimates[task.name] = dict(ctx.estimates)
         truth_end = self.world.truth()
         self.task_truth[task.name] = truth_end.get(task.object, {})

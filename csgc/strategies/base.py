@@ -11,15 +11,27 @@ Contact States Graph. Here a strategy class *declares*:
   checks that each arc leaving a phase carries one of these);
 - ``estimators``: the Manip. Info it needs (names in :mod:`csgc.estimators`).
 
-Behaviour (``enter`` / ``tick``) is implemented by the runtime's strategy
-implementations; a declaration whose behaviour is not implemented says so with
-``implemented = False`` and raises :class:`StrategyNotImplemented` when run.
+Behaviour is a life cycle of three hooks, called by the runtime's executor:
+``enter(ctx)`` when the phase starts, ``tick(ctx)`` every control tick until it returns
+an outcome label, and ``exit(ctx, outcome)`` exactly once when the phase ends: with the
+label ``tick`` returned, or with :data:`EXIT_FAILED` (a time limit, a fall, the
+controller failing) or :data:`EXIT_INTERRUPTED` (the run was stopped). A declaration
+whose behaviour is not implemented says so with ``implemented = False`` and raises
+:class:`StrategyNotImplemented` when run.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from typing import Any, ClassVar, Mapping
+
+
+EXIT_FAILED = "failed"
+"""The ``outcome`` of :meth:`ManipulationStrategy.exit` when the task failed in the phase
+(a time limit, a fall, the controller failing, an abort)."""
+EXIT_INTERRUPTED = "interrupted"
+"""The ``outcome`` of :meth:`ManipulationStrategy.exit` when the run was stopped
+(SIGINT/SIGTERM) in the phase."""
 
 
 class StrategyNotImplemented(NotImplementedError):
@@ -94,6 +106,16 @@ class ManipulationStrategy:
         raise StrategyNotImplemented(
             f"strategy '{self.name}' is declared but its behaviour is not implemented yet"
         )
+
+    def exit(self, ctx: Any, outcome: str) -> None:
+        """The phase ends (called once, after the last ``tick``): ``outcome`` is the label
+        ``tick`` returned, :data:`EXIT_FAILED` or :data:`EXIT_INTERRUPTED`. Stop what the
+        phase started and the next phase must not inherit. Default: nothing (the next
+        phase's ``enter`` sets every input it depends on)."""
+
+    failure_reason: str | None = None
+    """Why the last outcome was returned, a sentence for the task's failure reason when
+    that outcome has no arc in the graph; None: nothing to add."""
 
     @classmethod
     def describe(cls) -> dict[str, Any]:

@@ -1,7 +1,7 @@
 """Door opening: the Motion Generator of push-pull's ``dbl-f-manip`` for a hinge objective.
 
 The hand holds the knob (the grasp strategy closed it and stored the hand's pose in the
-door frame, ``ctx.memory["grasp"]``). Opening is a loop over three stages:
+door frame, ``ctx.memory.grasp``). Opening is a loop over three stages:
 
 ``push``
     The hand's target moves along the knob's circle about the hinge (the door model of
@@ -52,6 +52,8 @@ from typing import Any
 
 import numpy as np
 
+from csgc.strategies.stages import Stages
+
 ANGULAR_SPEED_RAD_S = math.radians(6.0)
 """Speed of the reference hinge angle (rad/s)."""
 MAX_LEAD_RAD = math.radians(3.0)
@@ -93,6 +95,9 @@ class HingeOpening:
     until it returns ``"done"`` or ``"contact-lost"``.
     """
 
+    def __init__(self) -> None:
+        self.stage = Stages(("push", "walk", "settle", "hold"))
+
     def enter(self, ctx: Any) -> None:
         from csgc.estimators import GraspStateEstimator
         from csgc.strategies import motion
@@ -103,9 +108,9 @@ class HingeOpening:
         self.kind: Hinged = behaviour_for(ctx.object["kind"])
         self.model = ctx.object
         self.belief = ctx.beliefs[ctx.object_name]
-        grasp = ctx.memory.get("grasp", {})
+        grasp = (ctx.memory.grasp or {})
         if self.hand not in grasp:
-            raise RuntimeError("door opening entered without a grasp in ctx.memory['grasp']")
+            raise RuntimeError("door opening entered without a grasp in ctx.memory.grasp")
         # The hand is on the knob now: that locates the door better than odometry did.
         # Its believed angle is kept and the door frame is moved (in the floor plane) so
         # that the model's knob is where the hand is.
@@ -118,7 +123,7 @@ class HingeOpening:
             ctx.emit(ctx.t, "belief_relocalised", task=ctx.task.name, by="knob-touch",
                      shift_m=[float(v) for v in shift])
         T_object_hand = np.linalg.inv(self.belief.T_world_object()) @ T_wh
-        ctx.memory["grasp"] = {**grasp, self.hand: T_object_hand}
+        ctx.memory.grasp = {**grasp, self.hand: T_object_hand}
         # the hinge angle where the hand closed, and the hand in the leaf frame (fixed
         # while the grasp holds)
         self.hinge_at_grasp = self._measure(ctx)
@@ -139,7 +144,7 @@ class HingeOpening:
         self._p_prev = motion.measured_hand(ctx, self.hand)[:3, 3].copy()
         self._t_prev = ctx.t
         self.velocity = np.zeros(3)
-        self.stage, self.t_stage = "push", ctx.t
+        self.stage.go("push", ctx.t)
         self._held: list[float] = []
         self._push_time = self._push_ref_sum = self._push_meas_sum = 0.0
         self.resistance = ctx.estimator("hinge_resistance")
@@ -220,37 +225,37 @@ class HingeOpening:
         self.theta = theta = self._measure(ctx)
         v = self._hand_velocity(ctx)
         if self._grasp_lost(ctx):
-            ctx.memory["release_reason"] = "contact-lost"
+            ctx.memory.release_reason = "contact-lost"
             ctx.emit(ctx.t, "door_grasp_lost", task=ctx.task.name, hinge_deg=math.degrees(theta))
             return "contact-lost"
         tangent = self.kind.knob_tangent(self.model, self.belief, theta)
         remaining = self.target - theta
-        pushing = self.stage == "push" and remaining > 0.0
+        pushing = self.stage.is_("push") and remaining > 0.0
         desired_speed = ANGULAR_SPEED_RAD_S * self.radius if pushing else 0.0
         torque = self._hinge_torque(ctx)
         self.force.update(ctx.t, (torque / self.radius) * tangent, tangent, v, desired_speed)
         push_n = self.force.reference_force_n
         motion.update_inputs(ctx, hand_forces_ref={self.hand: -push_n * tangent})
-        dt = ctx.controller.dt
+        dt = ctx.port.dt
         if pushing:
             self._push_time += dt
             self._push_ref_sum += push_n * dt
             self._push_meas_sum += self.force.measured_force_n * dt
         self.resistance.update(ctx.t, theta, torque)
 
-        if self.stage == "walk":
-            if ctx.controller.walking or ctx.t - self.t_stage < 0.05:
+        if self.stage.is_("walk"):
+            if ctx.port.walking or self.stage.elapsed(ctx.t) < 0.05:
                 return None
-            self.stage, self.t_stage = "settle", ctx.t
+            self.stage.go("settle", ctx.t)
             return None
-        if self.stage == "settle":
-            if ctx.t - self.t_stage >= SETTLE_S:
+        if self.stage.is_("settle"):
+            if self.stage.elapsed(ctx.t) >= SETTLE_S:
                 # the walk may have twisted the real heading away from the odometry's
                 change = motion.relocalise_by_heading(ctx, self.belief)
                 self.theta = theta = self._measure(ctx)
                 ctx.emit(ctx.t, "belief_relocalised", task=ctx.task.name,
                          heading_change_deg=math.degrees(change), hinge_deg=math.degrees(theta))
-                self.stage, self.t_stage = "push", ctx.t
+                self.stage.go("push", ctx.t)
                 self.theta_ref = theta
             return None
 
@@ -264,12 +269,12 @@ class HingeOpening:
             self.walks += 1
             ctx.emit(ctx.t, "walk_planned", task=ctx.task.name, target=list(stance),
                      hinge_deg=math.degrees(theta))
-            self.stage, self.t_stage = "walk", ctx.t
+            self.stage.go("walk", ctx.t)
             return None
 
-        if self.stage == "hold":
+        if self.stage.is_("hold"):
             return self._hold(ctx, theta)
-        dt = ctx.controller.dt
+        dt = ctx.port.dt
         step = ANGULAR_SPEED_RAD_S * dt
         self.theta_ref = min(self.theta_ref + step, theta + MAX_LEAD_RAD, self.target)
         motion.set_hand_targets(ctx, {self.hand: self._hand_goal(ctx, self.theta_ref)})
@@ -277,19 +282,20 @@ class HingeOpening:
             # close enough: stop steering on the measurement and hold the hand still
             motion.set_hand_targets(ctx, {self.hand: self._hand_goal(ctx, theta)})
             self._set_gains(ctx, HOLD_VIRTUAL_MASS_KG)
-            self.stage, self.t_stage, self._held = "hold", ctx.t, []
+            self.stage.go("hold", ctx.t)
+            self._held = []
         return None
 
     def _hold(self, ctx: Any, theta: float) -> str | None:
         """Hand held still: ``done`` if the angle, averaged over ``DONE_HOLD_S``, is within
         half the tolerance; else back to pushing (or pulling) towards the target."""
         self._held.append(theta)
-        if ctx.t - self.t_stage < DONE_HOLD_S:
+        if self.stage.elapsed(ctx.t) < DONE_HOLD_S:
             return None
         mean = float(np.mean(self._held))
         if abs(self.target - mean) >= self.tolerance / 2.0:
             self._set_gains(ctx, PUSH_VIRTUAL_MASS_KG)
-            self.stage, self.t_stage = "push", ctx.t
+            self.stage.go("push", ctx.t)
             self.theta_ref = theta
             return None
         T = max(self._push_time, 1e-9)

@@ -7,7 +7,7 @@ classifies each hand as the nearest reference posture (``success``, ``fail1``,
 ``fail2``); ``contact`` when every hand is ``success``, else ``grasp-failed`` (the
 recovery arc releases and re-grasps).
 
-On success the hands' poses in the object frame are remembered (``memory["grasp"]``),
+On success the hands' poses in the object frame are remembered (``memory.grasp``),
 so later phases can track the object through the hands. Every grasp, whatever its
 outcome, is recorded with what its searches found (:mod:`csgc.strategies.grasp_attempts`):
 the evidence of "object not found where believed". Before the hands move on, their wrist
@@ -47,6 +47,7 @@ import numpy as np
 from csgc.strategies.base import ManipulationStrategy, PhasePattern
 from csgc.strategies.grasp_attempts import GraspAttempt, Search, attempts
 from csgc.strategies.registry import register_strategy
+from csgc.strategies.stages import Stages
 
 CLOSE_TIMEOUT_S = 2.0
 """Longest wait for the fingers to stop after closing (s)."""
@@ -76,6 +77,9 @@ class Grasp(ManipulationStrategy):
     outcomes = frozenset({"contact", "grasp-failed"})
     estimators = ("grasp_state",)
     implemented = True
+
+    def __init__(self) -> None:
+        self.stage = Stages(("approach", "bar-search", "depth-search", "close"))
 
     def enter(self, ctx) -> None:
         from csgc.estimators import GraspStateEstimator
@@ -111,53 +115,53 @@ class Grasp(ManipulationStrategy):
         self.classifiers = {
             h: GraspStateEstimator.for_hand(ctx.robot.grasp_references, h,
                                             ctx.robot.hands[h].joints) for h in self.hands}
-        self.stage, self.t_stage = "approach", ctx.t
+        self.stage.go("approach", ctx.t)
 
     def tick(self, ctx) -> str | None:
         from csgc.strategies import motion
 
         self.motion.tick(ctx)
-        if self.stage == "bar-search":
+        if self.stage.is_("bar-search"):
             if self.search.tick(ctx):
                 self._end_bar_search(ctx)
             return None
-        if self.stage == "depth-search":
+        if self.stage.is_("depth-search"):
             if self.search.tick(ctx):
                 self._end_depth_search(ctx)
             return None
-        if self.stage == "approach":
+        if self.stage.is_("approach"):
             if self.search_m > 0.0:
                 self._guard(ctx)
             # across the bars first: a hand 2.8 cm out of its bar had its fingertips
             # short of the notch, and its slide along the bar met nothing (measured)
-            if self.motion.done(ctx) and ctx.t - self.t_stage > 0.2 and \
+            if self.motion.done(ctx) and self.stage.elapsed(ctx.t) > 0.2 and \
                     self.depth_search_m > 0.0 and not self.depth_searched:
                 self._start_depth_search(ctx)
                 return None
-            if self.motion.done(ctx) and ctx.t - self.t_stage > 0.2 and \
+            if self.motion.done(ctx) and self.stage.elapsed(ctx.t) > 0.2 and \
                     self.bar_search_m > 0.0 and not self.bar_searched:
                 self._start_bar_search(ctx)
                 return None
-            if self.motion.done(ctx) and ctx.t - self.t_stage > 0.2 and \
+            if self.motion.done(ctx) and self.stage.elapsed(ctx.t) > 0.2 and \
                     self.servo_s > 0.0 and self.servo_t0 is None:
                 self.servo_t0 = ctx.t
                 self.correction = {h: np.zeros(3) for h in self.hands}
                 self.servo_f0 = {h: motion.hand_force_world(ctx, h) for h in self.hands}
             if self.servo_t0 is not None and not self._servo(ctx):
                 return None
-            if self.motion.done(ctx) and ctx.t - self.t_stage > 0.2:
+            if self.motion.done(ctx) and self.stage.elapsed(ctx.t) > 0.2:
                 errors = {h: motion.position_error(motion.measured_hand(ctx, h), self.grasps[h])
                           for h in self.hands}
                 ctx.emit(ctx.t, "grasp_closing", task=ctx.task.name, hand_error_m=errors)
                 self.attempt.hand_error_m = dict(errors)
                 motion.set_fingers(ctx, self.hands, closed=True)
                 motion.hold_grounded_object(ctx, self.hands)
-                self.stage, self.t_stage = "close", ctx.t
+                self.stage.go("close", ctx.t)
             return None
         for h, est in self.classifiers.items():
             est.update(ctx.t, np.asarray(ctx.frame.hand_q[h], dtype=float))
         settled = all(e.ready for e in self.classifiers.values())
-        if not settled and ctx.t - self.t_stage < CLOSE_TIMEOUT_S:
+        if not settled and self.stage.elapsed(ctx.t) < CLOSE_TIMEOUT_S:
             return None
         states = {h: e.estimate() for h, e in self.classifiers.items()}
         labels = {h: s["grasp_state"] for h, s in states.items()}
@@ -167,7 +171,7 @@ class Grasp(ManipulationStrategy):
                     grasp_distances={h: s["grasp_distances"] for h, s in states.items()})
         # for the report (Fig. 9 gamma/delta): what the classifier compared, per hand
         ctx.emit(ctx.t, "grasp_classified", task=ctx.task.name, phase=ctx.phase.name,
-                 t_close=self.t_stage, hands={
+                 t_close=self.stage.t0, hands={
                      h: {"label": s["grasp_state"], "distances_rad": s["grasp_distances"],
                          "stable": s["grasp_stable"],
                          "q_rad": [float(v) for v in ctx.frame.hand_q[h]],
@@ -177,12 +181,12 @@ class Grasp(ManipulationStrategy):
                      for h, s in states.items()})
         if all(label == "success" for label in labels.values()):
             T_wo = ctx.beliefs[ctx.object_name].T_world_object()
-            ctx.memory["grasp"] = {
+            ctx.memory.grasp = {
                 h: np.linalg.inv(T_wo) @ motion.measured_hand(ctx, h) for h in self.hands}
-            ctx.memory["grasp_hands"] = self.hands
+            ctx.memory.grasp_hands = self.hands
             return "contact"
-        ctx.memory["release_reason"] = "grasp-failed"
-        ctx.memory["grasp_failures"] = ctx.memory.get("grasp_failures", 0) + 1
+        ctx.memory.release_reason = "grasp-failed"
+        ctx.memory.grasp_failures = ctx.memory.grasp_failures + 1
         if self.kind.relocalise_on_failed_grasp:
             relocalise_from_closed_hands(ctx, self.kind, self.hands, labels)
         return "grasp-failed"
@@ -247,7 +251,7 @@ class Grasp(ManipulationStrategy):
         speed = float(self.kind.bar_search_speed_mps)
         self.search = TouchSearch(ctx, self.motion, self.grasps, {h: d for h in self.hands},
                                   self.bar_search_m, speed)
-        self.stage, self.t_stage = "bar-search", ctx.t
+        self.stage.go("bar-search", ctx.t)
 
     def _end_bar_search(self, ctx) -> None:
         """All hands touched (or the slide is over): move the belief along the bars by
@@ -273,7 +277,7 @@ class Grasp(ManipulationStrategy):
         (m/s) and the approach goes on from there."""
         self.grasps = self.kind.grasp_frames(ctx.object, belief, self.hands)
         self.motion.move(ctx, self.grasps, speed_mps=speed_mps, min_s=0.5)
-        self.stage, self.t_stage = "approach", ctx.t
+        self.stage.go("approach", ctx.t)
 
     # ------------------------------------------------------------ search across the bars
     def _start_depth_search(self, ctx) -> None:
@@ -285,7 +289,7 @@ class Grasp(ManipulationStrategy):
         speed = float(self.kind.depth_search_speed_mps)
         self.search = TouchSearch(ctx, self.motion, self.grasps, dirs, self.depth_search_m,
                                   speed)
-        self.stage, self.t_stage = "depth-search", ctx.t
+        self.stage.go("depth-search", ctx.t)
 
     def _end_depth_search(self, ctx) -> None:
         """Each touching hand found its bar ``touched - depth_touch_m`` further along its

@@ -1,7 +1,7 @@
 """The record of a task's grasp attempts, and what it says when they keep failing.
 
 Every grasp (:class:`csgc.strategies.grasp.Grasp`) appends one :class:`GraspAttempt` to
-the task's memory (``ctx.memory["grasp_attempts"]``): where the robot believed the object
+the task's memory (``ctx.memory.grasp_attempts``): where the robot believed the object
 and its handles were, what each touch search found, how far each hand was from its grasp
 frame when the fingers closed, and how the grasp was classified. When the recovery arcs
 run out, :func:`not_found_explanation` turns a run of grasps whose fingers closed on air
@@ -19,7 +19,6 @@ from typing import Any
 
 CLOSED_ON_AIR = "fail1"
 """The grasp-state label of a hand whose fingers closed on nothing (robot.yaml)."""
-MEMORY_KEY = "grasp_attempts"
 MIN_ATTEMPTS = 2
 """Fewer grasps closing on air than this is bad luck (an early close), not a missing object."""
 SHORT_OF_GRASP_M = 0.03
@@ -95,12 +94,13 @@ class GraspAttempt:
         return "; ".join(parts)
 
 
-def attempts(memory: dict[str, Any]) -> list[GraspAttempt]:
-    """The task's grasp attempts so far (oldest first)."""
-    return memory.setdefault(MEMORY_KEY, [])
+def attempts(memory: Any) -> list[GraspAttempt]:
+    """The task's grasp attempts so far (oldest first), from its
+    :class:`~csgc.strategies.context.TaskMemory`."""
+    return memory.grasp_attempts
 
 
-def not_found_explanation(memory: dict[str, Any], object_name: str) -> str | None:
+def not_found_explanation(memory: Any, object_name: str) -> str | None:
     """The failure reason when the last grasps (at least :data:`MIN_ATTEMPTS`, none since
     a success or a grasp that held something) all closed on air: the handle was not
     between the fingers where the belief put it. The evidence: the believed pose and

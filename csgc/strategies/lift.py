@@ -30,7 +30,7 @@ z up; forces are the hands' forces ON the object, from the wrist F/T sensors):
   restore the hands' default gains, ``done`` (then the generic release).
 
 Every phase keeps ``ctx.beliefs[object]`` on the object as the hands carry it (through
-``ctx.memory["grasp"]``, the hands' poses in the object frame at the grasp) and returns
+``ctx.memory.grasp``, the hands' poses in the object frame at the grasp) and returns
 ``contact-lost`` if a hand's fingers close past the handle (the grasp slipped off) or
 open back from it (the hand let go), read from the hand encoders.
 """
@@ -45,6 +45,7 @@ import numpy as np
 from csgc.strategies.base import ManipulationStrategy, PhasePattern
 from csgc.strategies.geometry import rotate_about_line
 from csgc.strategies.registry import register_strategy
+from csgc.strategies.stages import Stages
 
 GRAVITY_M_S2 = 9.81
 VERTICAL_STIFFNESS_N_M = 3000.0
@@ -134,7 +135,7 @@ def object_frame_from_hands(ctx, hands) -> np.ndarray:
     from csgc.estimators.filtering import mean_rotation
     from csgc.strategies import motion
 
-    grasp = ctx.memory["grasp"]
+    grasp = ctx.memory.grasp
     Ts = [motion.measured_hand(ctx, h) @ np.linalg.inv(grasp[h]) for h in hands]
     T = np.eye(4)
     T[:3, 3] = np.mean([X[:3, 3] for X in Ts], axis=0)
@@ -146,7 +147,7 @@ def update_belief(ctx, hands, kind) -> None:
     """Dead-reckon the object's belief through the measured hands (rigid grasp)."""
     from csgc.strategies import motion
 
-    grasp = ctx.memory.get("grasp")
+    grasp = ctx.memory.grasp
     if not grasp:
         return
     kind.belief_from_hands(ctx.object, ctx.beliefs[ctx.object_name],
@@ -180,14 +181,14 @@ def set_holding_gains(ctx, hands, holding: bool) -> None:
 
     from csgc.strategies import motion
 
-    default = ctx.controller.cfg.hand_gains
+    default = ctx.port.config.hand_gains
     if not holding:
         gains = default
     else:  # keep the damping the grasp chose for a held object
-        base = (ctx.controller.inputs.hand_gains or {}).get(hands[0], default)
+        base = (ctx.port.inputs.hand_gains or {}).get(hands[0], default)
         k_xy = HORIZONTAL_STIFFNESS_N_M
         gains = dataclasses.replace(base, stiffness_n_per_m=(k_xy, k_xy, VERTICAL_STIFFNESS_N_M))
-    current = dict(ctx.controller.inputs.hand_gains or {})
+    current = dict(ctx.port.inputs.hand_gains or {})
     current.update({h: gains for h in hands})
     motion.update_inputs(ctx, hand_gains=current)
 
@@ -196,9 +197,8 @@ def world_hand_targets(ctx, hands) -> dict[str, np.ndarray]:
     """The hands' current nominal targets (4x4, world), without the admittance offsets."""
     from csgc.strategies import motion
 
-    ctl = ctx.controller
     out = {}
-    targets = ctl.inputs.hand_targets or {}
+    targets = ctx.port.inputs.hand_targets or {}
     frame = None
     for h in hands:
         ht = targets.get(h)
@@ -214,7 +214,7 @@ def world_hand_targets(ctx, hands) -> dict[str, np.ndarray]:
 
 def carrying_frame(ctx) -> np.ndarray:
     """The frame the controller's ``"walk"`` hand targets ride on now (4x4, world)."""
-    return np.asarray(ctx.controller.walk_hand_frame())
+    return np.asarray(ctx.port.walk_hand_frame())
 
 
 
@@ -259,7 +259,7 @@ def place_target(ctx, kind) -> Any:
                                place.offset_xyz, place.yaw_deg)
         if pose is not None:
             return pose
-    lifted = ctx.memory.get("lifted_from")
+    lifted = ctx.memory.lifted_from
     b = ctx.beliefs[ctx.object_name]
     return lifted or ObjectBelief(b.x, b.y, b.yaw, b.z)
 
@@ -289,14 +289,14 @@ class _LiftPhase(ManipulationStrategy):
 
     def _setup(self, ctx) -> None:
         self.hands, self.kind = _hands_and_kind(ctx)
-        fingers = ctx.memory.get("lift_fingers")
+        fingers = ctx.memory.lift_fingers
         if fingers is None:
-            fingers = ctx.memory["lift_fingers"] = finger_angles(ctx, self.hands)
+            fingers = ctx.memory.lift_fingers = finger_angles(ctx, self.hands)
         self.fingers = fingers
 
     def _lost(self, ctx) -> str | None:
         if grip_lost(ctx, self.hands, self.fingers):
-            ctx.memory["release_reason"] = "contact-lost"
+            ctx.memory.release_reason = "contact-lost"
             ctx.emit(ctx.t, "contact_lost", task=ctx.task.name, phase=ctx.phase.name)
             return "contact-lost"
         return None
@@ -319,7 +319,7 @@ class HoldForLift(_LiftPhase):
         # the hold before releasing (dbl-f2) follows a landing; the one before rising does not
         self.after_landing = nxt is not None and ctx.task.phase(nxt).key.endswith("->sep")
         if not self.after_landing:
-            ctx.memory.pop("lift_fingers", None)  # a new grasp: its finger angles
+            ctx.memory.lift_fingers = None  # a new grasp: its finger angles
         self._setup(ctx)
         self.t0 = ctx.t
         if self.after_landing:
@@ -333,7 +333,7 @@ class HoldForLift(_LiftPhase):
             self.oe = ctx.estimator("oe_reaction")
             b = ctx.beliefs[ctx.object_name]
             # expressed now in the odometry frame (from the hands): the heading drift so far
-            ctx.memory["lifted_from"] = ObjectBelief(b.x, b.y, b.yaw, b.z,
+            ctx.memory.lifted_from = ObjectBelief(b.x, b.y, b.yaw, b.z,
                                                      heading_drift_rad=motion.heading_drift(ctx))
 
     def tick(self, ctx) -> str | None:
@@ -373,10 +373,10 @@ class Rise(_LiftPhase):
         if self.oe.rising:
             est = self.oe.estimate()
             ctx.publish(rising_time_s=est["rising_time_s"], lifting_force_n=est["lifting_force_n"])
-            ctx.memory["rise_m"] = rise
+            ctx.memory.rise_m = rise
             return "rising"
         if rise >= RISE_MAX_M and ctx.t - self.t0 > RISE_MAX_M / RISE_SPEED_M_S + 1.0:
-            ctx.memory["release_reason"] = "contact-lost"
+            ctx.memory.release_reason = "contact-lost"
             ctx.emit(ctx.t, "rising_not_detected", task=ctx.task.name,
                      lifting_force_n=self.oe.estimate()["lifting_force_n"])
             return "contact-lost"
@@ -391,6 +391,10 @@ class Carry(_LiftPhase):
     outcomes = frozenset({"done", "contact-lost"})
     estimators = ("mass_com",)
 
+    def __init__(self) -> None:
+        self.stage = Stages(("lift", "settle", "level", "tilt", "tilt-hold", "untilt", "model", "walk",
+                             "place-shift", "arrive"))
+
     def enter(self, ctx) -> None:
         from csgc.control.payload import Payload
         from csgc.strategies import motion
@@ -404,7 +408,7 @@ class Carry(_LiftPhase):
             motion.update_inputs(ctx, payload=Payload(weight / GRAVITY_M_S2))
         self.goal = place_target(ctx, self.kind)
         belief = ctx.beliefs[ctx.object_name]
-        support_z = ctx.memory["lifted_from"].z if "lifted_from" in ctx.memory else belief.z
+        support_z = ctx.memory.lifted_from.z if ctx.memory.lifted_from is not None else belief.z
         self.carry_z_gain = max(support_z, self.goal.z) + CLEARANCE_M - belief.z
         lifted = shifted_up(world_hand_targets(ctx, self.hands), max(self.carry_z_gain, 0.0))
         self.motion.move(ctx, shifted_forward(lifted, self._reach_correction(ctx)), speed_mps=0.05)
@@ -457,7 +461,7 @@ class Carry(_LiftPhase):
         return d
 
     def _stage(self, ctx, stage: str) -> None:
-        self.stage, self.t_stage = stage, ctx.t
+        self.stage.go(stage, ctx.t)
         ctx.emit(ctx.t, "carry_stage", task=ctx.task.name, stage=stage)
 
     def _feed_mass(self, ctx) -> None:
@@ -497,7 +501,7 @@ class Carry(_LiftPhase):
         # hands ride on the walking frame, where they are now
         F = carrying_frame(ctx)
         targets = world_hand_targets(ctx, self.hands)
-        current = dict(ctx.controller.inputs.hand_targets or {})
+        current = dict(ctx.port.inputs.hand_targets or {})
         for h, T in targets.items():
             current[h] = HandTarget(np.linalg.inv(F) @ T, "walk")
         motion.update_inputs(ctx, hand_targets=current)
@@ -512,7 +516,7 @@ class Carry(_LiftPhase):
         from csgc.strategies import motion
 
         place = ctx.objective.place_on
-        ref = ctx.beliefs.get(place.object) if place is not None else ctx.memory.get("lifted_from")
+        ref = ctx.beliefs.get(place.object) if place is not None else ctx.memory.lifted_from
         if ref is not None:
             change = motion.relocalise_by_heading(ctx, ref)
             if abs(change) > 1e-4:
@@ -564,59 +568,59 @@ class Carry(_LiftPhase):
             return lost
         self.motion.tick(ctx)
         update_belief(ctx, self.hands, self.kind)
-        dt_stage = ctx.t - self.t_stage
-        if self.stage in ("lift", "settle"):
+        dt_stage = self.stage.elapsed(ctx.t)
+        if self.stage.is_("lift", "settle"):
             feed_oe(ctx, self.hands, self.oe)  # finishes the weight measurement after rising
-        if self.stage in ("level", "tilt", "tilt-hold", "untilt"):
+        if self.stage.is_("level", "tilt", "tilt-hold", "untilt"):
             self._feed_mass(ctx)
-        if self.stage == "lift":
+        if self.stage.is_("lift"):
             if self.motion.done(ctx):
                 self._stage(ctx, "settle")
-        elif self.stage == "settle":
+        elif self.stage.is_("settle"):
             if dt_stage >= SETTLE_S:
                 self._stage(ctx, "level")
-        elif self.stage == "level":
+        elif self.stage.is_("level"):
             if dt_stage >= ESTIMATION_HOLD_S:
                 self.motion.move(ctx, self._tilted(ctx, TILT_RAD), min_s=1.0)
                 self._stage(ctx, "tilt")
-        elif self.stage == "tilt":
+        elif self.stage.is_("tilt"):
             if self.motion.done(ctx):
                 self._stage(ctx, "tilt-hold")
-        elif self.stage == "tilt-hold":
+        elif self.stage.is_("tilt-hold"):
             if dt_stage >= ESTIMATION_HOLD_S + 0.3:
                 self.motion.move(ctx, self._tilted(ctx, -TILT_RAD), min_s=1.0)
                 self._stage(ctx, "untilt")
-        elif self.stage == "untilt":
+        elif self.stage.is_("untilt"):
             if self.motion.done(ctx) and dt_stage >= 1.3:
                 self._publish_and_model(ctx)
                 self._stage(ctx, "model")
-        elif self.stage == "model":
+        elif self.stage.is_("model"):
             if dt_stage >= PAYLOAD_RAMP_WAIT_S:
                 self._start_walk(ctx)
                 self._stage(ctx, "walk")
-        elif self.stage == "walk":
-            if ctx.controller.walking or dt_stage < 0.05:
+        elif self.stage.is_("walk"):
+            if ctx.port.walking or dt_stage < 0.05:
                 return None
             if self._walk_leg(ctx):  # standing between two legs: re-plan the rest
-                self.t_stage = ctx.t
+                self.stage.restart(ctx.t)
                 return None
             # stop riding on the walking frame: the hands stay where they are
             held = world_hand_targets(ctx, self.hands)
             motion.set_hand_targets(ctx, held)
             here = motion.mid_feet_pose(ctx)
-            ctx.memory["carried_m"] = math.hypot(here[0] - self.walk_from[0], here[1] - self.walk_from[1])
+            ctx.memory.carried_m = math.hypot(here[0] - self.walk_from[0], here[1] - self.walk_from[1])
             shift = self._place_correction(ctx)
             if shift is not None:
                 self.motion.move(ctx, shifted_forward(held, shift), speed_mps=0.02, min_s=0.8)
                 self._stage(ctx, "place-shift")
             else:
                 self._stage(ctx, "arrive")
-        elif self.stage == "place-shift":
+        elif self.stage.is_("place-shift"):
             if self.motion.done(ctx) and dt_stage >= 1.0:
                 self._stage(ctx, "arrive")
-        elif self.stage == "arrive":
+        elif self.stage.is_("arrive"):
             if dt_stage >= 0.5:
-                ctx.publish(carried_m=ctx.memory["carried_m"])
+                ctx.publish(carried_m=ctx.memory.carried_m)
                 return "done"
         return None
 
@@ -656,7 +660,7 @@ class Land(_LiftPhase):
             ctx.publish(landing_time_s=est["landing_time_s"])
             return "landing"
         if drop >= self.max_drop and ctx.t - self.t0 > self.max_drop / LAND_SPEED_M_S + 1.0:
-            ctx.memory["release_reason"] = "contact-lost"
+            ctx.memory.release_reason = "contact-lost"
             ctx.emit(ctx.t, "landing_not_detected", task=ctx.task.name)
             return "contact-lost"
         return None

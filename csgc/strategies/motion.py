@@ -1,7 +1,9 @@
 """Helpers the strategies share to drive the Contact-force Controller.
 
-The controller (``ctx.controller``) takes :class:`csgc.control.inputs.ControllerInputs`;
-strategies change only the fields they own with :func:`update_inputs`. Control modules
+The strategies reach the controller only through its port (``ctx.port``, a
+:class:`csgc.control.port.ControllerPort`); it takes
+:class:`csgc.control.inputs.ControllerInputs`, of which strategies change only the fields
+they own with :func:`update_inputs`. Control modules
 are imported lazily so that importing the strategies (the compiler does) never pulls in
 PlaCo or pinocchio.
 
@@ -30,8 +32,7 @@ def hands_of(ctx: Any) -> tuple[str, ...]:
 
 def update_inputs(ctx: Any, **changes: Any) -> None:
     """Replace some fields of the controller's current inputs (others are kept)."""
-    ctl = ctx.controller
-    ctl.set_inputs(dataclasses.replace(ctl.inputs, **changes))
+    ctx.port.update_inputs(**changes)
 
 
 def hand_target(T: np.ndarray) -> Any:
@@ -42,14 +43,14 @@ def hand_target(T: np.ndarray) -> Any:
 
 def set_hand_targets(ctx: Any, targets: dict[str, np.ndarray]) -> None:
     """Put the given hands at world poses; the other hands keep their current target."""
-    current = dict(ctx.controller.inputs.hand_targets or {})
+    current = dict(ctx.port.inputs.hand_targets or {})
     current.update({h: hand_target(T) for h, T in targets.items()})
     update_inputs(ctx, hand_targets=current)
 
 
 def release_hand_targets(ctx: Any, hands: tuple[str, ...]) -> None:
     """The given hands go back to the standing (walk-frame) poses."""
-    current = dict(ctx.controller.inputs.hand_targets or {})
+    current = dict(ctx.port.inputs.hand_targets or {})
     for h in hands:
         current.pop(h, None)
     update_inputs(ctx, hand_targets=current or None)
@@ -58,7 +59,7 @@ def release_hand_targets(ctx: Any, hands: tuple[str, ...]) -> None:
 def set_fingers(ctx: Any, hands: tuple[str, ...], closed: bool) -> None:
     """Command the fingers of ``hands`` fully closed (they stop on a handle) or open."""
     desc = ctx.robot
-    current = dict(ctx.controller.inputs.finger_targets or {})
+    current = dict(ctx.port.inputs.finger_targets or {})
     for h in hands:
         current[h] = np.asarray(desc.hands[h].closed if closed else desc.hands[h].open, float)
     update_inputs(ctx, finger_targets=current)
@@ -74,28 +75,23 @@ def walk_to(ctx: Any, pose: tuple[float, float, float]) -> None:
 def measured_frame(ctx: Any, frame: str) -> np.ndarray:
     """A robot frame from the encoders, IMU and odometry (4x4, world): the controller's
     last state estimate; before its first tick, the pose the solver commands."""
-    ctl = ctx.controller
-    est = getattr(ctl, "estimated", None)
-    if est is not None and frame in est.frames:
-        return np.asarray(est.frames[frame])
-    return np.asarray(ctl.wb.T_world(frame))
+    return ctx.port.measured_frame(frame)
 
 
 def measured_hand(ctx: Any, hand: str) -> np.ndarray:
     """The hand (grasp) frame from the encoders, IMU and odometry (4x4, world)."""
-    return measured_frame(ctx, ctx.controller.frames[hand])
+    return ctx.port.measured_frame(ctx.port.hand_frame_name(hand))
 
 
 def reference_hand(ctx: Any, hand: str) -> np.ndarray:
     """The hand frame the whole-body solver commands (4x4, world)."""
-    ctl = ctx.controller
-    return np.asarray(ctl.wb.T_world(ctl.frames[hand]))
+    return ctx.port.reference_frame(ctx.port.hand_frame_name(hand))
 
 
 def mid_feet_pose(ctx: Any) -> tuple[float, float, float]:
     """Current mid-feet pose (x, y, yaw) where the controller placed the feet (world; while
     walking, the feet's latest placements)."""
-    feet = ctx.controller.placed_feet
+    feet = ctx.port.placed_feet()
     l, r = feet["left"], feet["right"]
     yl, yr = l.yaw, r.yaw
     yaw = yl + 0.5 * math.atan2(math.sin(yr - yl), math.cos(yr - yl))
@@ -107,10 +103,9 @@ def standing_hand(ctx: Any, hand: str) -> np.ndarray:
     phase sets no target for it."""
     from csgc.control.controller import walk_frame
 
-    ctl = ctx.controller
-    feet = ctl.placed_feet
+    feet = ctx.port.placed_feet()
     T_walk = walk_frame(feet["left"].T_world_sole(), feet["right"].T_world_sole())
-    return T_walk @ ctl.default_hands[hand]
+    return T_walk @ ctx.port.standing_hand_offset(hand)
 
 
 def heading_drift(ctx: Any) -> float:
@@ -120,15 +115,7 @@ def heading_drift(ctx: Any) -> float:
     floor turn the real robot away from it. The IMU (with the offset the controller set
     at its reset) measures the real heading in the same world frame.
     """
-    from csgc.control.state_estimation import quat_wxyz_to_matrix, yaw_of
-
-    ctl = ctx.controller
-    est = getattr(ctl, "estimated", None)
-    if est is None:
-        return 0.0
-    R_trunk_imu = quat_wxyz_to_matrix(ctx.frame.imu_quat_wxyz) @ ctl.est.R_imu_trunk
-    measured = yaw_of(R_trunk_imu) + ctl.est.yaw_offset
-    return math.remainder(measured - yaw_of(np.asarray(est.T_world_trunk)[:3, :3]), math.tau)
+    return ctx.port.heading_drift(ctx.frame.imu_quat_wxyz)
 
 
 def turn_about(x: float, y: float, cx: float, cy: float, a: float) -> tuple[float, float]:
@@ -165,7 +152,7 @@ def relocalise_by_vision(ctx: Any, name: str, since: float) -> dict[str, Any] | 
     (``shift_m`` (dx, dy), ``turn_deg``, ``n``, ``spread_m``) or None (too few images, or
     too scattered; the belief is kept). The belief is then consistent with the present
     odometry: its heading-drift stamp is set to the drift now."""
-    log = getattr(ctx, "sightings", None)
+    log = ctx.sightings
     if log is None:
         return None
     fix = log.fix(name, since, min_count=VISION_MIN_SIGHTINGS)
@@ -214,7 +201,7 @@ def hand_wrench_world(ctx: Any, hand: str) -> tuple[np.ndarray, np.ndarray, np.n
     """(p_sensor (3,), f (3,), n (3,)): the wrist wrench the environment applies on the
     hand, world axes, moment about the sensor point."""
     raw = np.asarray(ctx.frame.wrench[hand], dtype=float)
-    T = measured_frame(ctx, ctx.controller.sensor_frames[hand])
+    T = ctx.port.measured_frame(ctx.port.sensor_frame_name(hand))
     return T[:3, 3].copy(), T[:3, :3] @ raw[:3], T[:3, :3] @ raw[3:]
 
 
@@ -229,12 +216,12 @@ def zero_wrists(ctx: Any, hands: tuple[str, ...]) -> None:
     the offset subtracted from then on (:class:`csgc.control.wrist_offsets.WristOffsets`);
     ``ctx.frame`` is re-read with the new offsets. A hand whose reading is far from its
     last zero (:data:`MAX_ZERO_CHANGE_N`) keeps its offset. Logs ``wrist_zeroed``."""
-    offsets = ctx.controller.wrist_offsets
-    skipped = {h: round(offsets.change_if_zeroed(h), 3) for h in hands
-               if offsets.change_if_zeroed(h) > MAX_ZERO_CHANGE_N}
-    zeroed = offsets.zero([h for h in hands if h not in skipped], ctx.t)
-    if offsets.last_raw is not None:
-        ctx.frame = offsets.corrected_last()
+    port = ctx.port
+    skipped = {h: round(port.wrist_zero_change(h), 3) for h in hands
+               if port.wrist_zero_change(h) > MAX_ZERO_CHANGE_N}
+    zeroed, frame = port.zero_wrists([h for h in hands if h not in skipped], ctx.t)
+    if frame is not None:
+        ctx.frame = frame
     ctx.emit(ctx.t, "wrist_zeroed", task=ctx.task.name, offsets=zeroed,
              **({"skipped_change_n": skipped} if skipped else {}))
 
@@ -279,7 +266,7 @@ def corrected_hand_targets(ctx: Any, goals: dict[str, np.ndarray],
     (``gain_per_s`` times the error per second, norm at most ``max_correction_m``; updated
     in place). Returns the targets (4x4, world) and each hand's position error (m). The
     arms' tracking leaves the commanded hands 1-4 cm short of a far goal."""
-    dt = float(ctx.controller.dt)
+    dt = float(ctx.port.dt)
     targets, errors = {}, {}
     for h, goal in goals.items():
         e = goal[:3, 3] - measured_hand(ctx, h)[:3, 3]
@@ -306,16 +293,14 @@ def hold_grounded_object(ctx: Any, hands: tuple[str, ...]) -> None:
     hand impedance (stiffness and virtual mass of the configuration)."""
     import dataclasses as _dc
 
-    ctl = ctx.controller
-    gains = _dc.replace(ctl.cfg.hand_gains, damping_ratio=HOLD_DAMPING_RATIO)
-    current = dict(ctl.inputs.hand_gains or {})
+    gains = _dc.replace(ctx.port.config.hand_gains, damping_ratio=HOLD_DAMPING_RATIO)
+    current = dict(ctx.port.inputs.hand_gains or {})
     current.update({h: gains for h in hands})
     update_inputs(ctx, hand_force_in_zmp=False, hand_gains=current)
 
 
 def free_hands(ctx: Any, hands: tuple[str, ...]) -> None:
     """Undo :func:`hold_grounded_object` once the hands let go."""
-    ctl = ctx.controller
-    current = dict(ctl.inputs.hand_gains or {})
-    current.update({h: ctl.cfg.hand_gains for h in hands})
+    current = dict(ctx.port.inputs.hand_gains or {})
+    current.update({h: ctx.port.config.hand_gains for h in hands})
     update_inputs(ctx, hand_force_in_zmp=True, hand_gains=current)

@@ -62,7 +62,7 @@ class OdometryMap:
         update about the mid-feet point. Returns the turn (rad) applied."""
         from csgc.strategies import motion
 
-        if ctx.controller.walking:
+        if ctx.port.walking:
             # the trunk's heading swings with every step (compliant hips under the
             # swinging leg): integrated about the moving feet those swings add up to a
             # position error (measured: the paper experiment's shelf ended 8-12 cm short

@@ -8,7 +8,7 @@ tilting transition (paper Sec. VI-A). Manip. Info: inclination (from the hands'
 orientations) and the object's pose (the robot's belief, dead reckoning through the
 hands that hold the grip bars).
 
-Motion Generator: the hands hold the object rigidly (the grasp of ``memory["grasp"]``),
+Motion Generator: the hands hold the object rigidly (the grasp of ``memory.grasp``),
 so a wanted object pose ``T_world_object`` gives both hand targets
 ``T_world_object @ T_object_hand``; the phases move the object pose along rigid-body
 motions about the pivot corner (tilt about a horizontal axis through it, turn about the
@@ -116,7 +116,7 @@ MIN_GRIP_FORCE_N = 1.0
 
 
 def _pivot_memory(ctx: Any) -> dict[str, Any]:
-    return ctx.memory.setdefault("pivot", {"steps": 0, "last_corner": None})
+    return ctx.memory.pivot
 
 
 def _update_belief(ctx: Any) -> None:
@@ -125,7 +125,7 @@ def _update_belief(ctx: Any) -> None:
     from csgc.strategies import motion
     from csgc.strategies.kinds import behaviour_for
 
-    grasp = ctx.memory.get("grasp")
+    grasp = ctx.memory.grasp
     if not grasp:
         return
     kind = behaviour_for(ctx.object["kind"])
@@ -138,7 +138,7 @@ def _update_belief(ctx: Any) -> None:
 
 def _hands_for_object(ctx: Any, T_world_object: np.ndarray) -> dict[str, np.ndarray]:
     """Hand targets that put the rigidly held object at ``T_world_object``."""
-    return {h: T_world_object @ T_oh for h, T_oh in ctx.memory["grasp"].items()}
+    return {h: T_world_object @ T_oh for h, T_oh in ctx.memory.grasp.items()}
 
 
 def _stiff_hands(ctx: Any) -> None:
@@ -148,7 +148,7 @@ def _stiff_hands(ctx: Any) -> None:
     # hands welded to an object the floor holds: well damped, no hand-force ZMP term
     gains = ImpedanceGains.uniform(HAND_STIFFNESS_N_PER_M,
                                    damping_ratio=motion.HOLD_DAMPING_RATIO)
-    motion.update_inputs(ctx, hand_gains={h: gains for h in ctx.memory["grasp"]},
+    motion.update_inputs(ctx, hand_gains={h: gains for h in ctx.memory.grasp},
                          hand_forces_ref={}, follow_hands=False, payload=None,
                          hand_force_in_zmp=False)
 
@@ -160,7 +160,7 @@ def _soft_hands(ctx: Any) -> None:
 
     gains = ImpedanceGains.uniform(OPEN_HAND_STIFFNESS_N_PER_M,
                                    damping_ratio=OPEN_HAND_DAMPING_RATIO)
-    motion.update_inputs(ctx, hand_gains={h: gains for h in ctx.memory["grasp"]},
+    motion.update_inputs(ctx, hand_gains={h: gains for h in ctx.memory.grasp},
                          hand_forces_ref={}, follow_hands=False, payload=None,
                          hand_force_in_zmp=False)
 
@@ -170,10 +170,10 @@ def _hold_measured_hands(ctx: Any) -> None:
     them (no jump, no pre-load against the object)."""
     from csgc.strategies import motion
 
-    hands = tuple(ctx.memory["grasp"])
+    hands = tuple(ctx.memory.grasp)
     motion.set_hand_targets(ctx, {h: motion.measured_hand(ctx, h) for h in hands})
     for h in hands:
-        ctx.controller.admittance[h].reset()
+        ctx.port.reset_admittance(h)
 
 
 def _bar_offset(ctx: Any, hand: str) -> np.ndarray:
@@ -194,7 +194,7 @@ def _grip_force(ctx: Any) -> float:
     from csgc.strategies import motion
 
     return float(sum(np.linalg.norm(motion.hand_force_world(ctx, h))
-                     for h in ctx.memory["grasp"]))
+                     for h in ctx.memory.grasp))
 
 
 def track_objective(ctx: Any) -> Any:
@@ -202,16 +202,16 @@ def track_objective(ctx: Any) -> Any:
     the world pose mapped by ``ctx.odometry_map`` (:mod:`csgc.strategies.odometry_map`:
     the IMU-measured heading drift integrated about where the robot stood as it turned).
     Odometry position drift (slipping soles) is not observable here and stays
-    uncorrected. Kept in ``ctx.memory["objective_odometry"]`` (an ``ObjectBelief``)."""
+    uncorrected. Kept in ``ctx.memory.objective_odometry`` (an ``ObjectBelief``)."""
     from csgc.strategies.kinds import ObjectBelief
 
     pose = ctx.objective.pose
     world = (float(pose.xyz[0]), float(pose.xyz[1]), math.radians(float(pose.yaw_deg)))
-    omap = getattr(ctx, "odometry_map", None)
+    omap = ctx.odometry_map
     x, y, yaw = world if omap is None else omap.to_odometry(*world)
-    goal = ctx.memory.get("objective_odometry")
+    goal = ctx.memory.objective_odometry
     if goal is None:
-        goal = ctx.memory["objective_odometry"] = ObjectBelief(x, y, yaw)
+        goal = ctx.memory.objective_odometry = ObjectBelief(x, y, yaw)
     goal.x, goal.y, goal.yaw = x, y, yaw
     return goal
 
@@ -248,7 +248,7 @@ def _lift_corrected(ctx: Any, goals: dict[str, np.ndarray], correction: dict[str
     since the weight it made up for passes to the floor."""
     from csgc.strategies import motion
 
-    dt = float(ctx.controller.dt)
+    dt = float(ctx.port.dt)
     targets, errors = {}, {}
     start = correction.setdefault("_start", dict(correction)) if scale is not None else None
     for h, goal in goals.items():
@@ -310,7 +310,7 @@ class _RigidObjectPhase(ManipulationStrategy):
         from csgc.strategies import motion
 
         track_objective(ctx)
-        hands = tuple(ctx.memory["grasp"])
+        hands = tuple(ctx.memory.grasp)
         # the correction carries over from phase to phase of a step (tilt, turn, put
         # down): dropped at a phase change, the yielded hands would sag back at once
         correction = self.mem.setdefault("hand_correction", {h: 0.0 for h in hands})
@@ -339,7 +339,7 @@ class _RigidObjectPhase(ManipulationStrategy):
     def finish(self, ctx) -> str | None:
         """At the end of the motion: ``contact-lost`` if the hands no longer grip."""
         if _grip_force(ctx) < MIN_GRIP_FORCE_N:
-            ctx.memory["release_reason"] = "contact-lost"
+            ctx.memory.release_reason = "contact-lost"
             return "contact-lost"
         return "done"
 
@@ -378,7 +378,7 @@ class PivotCheck(ManipulationStrategy):
         if self._check(ctx):
             return
         belief = ctx.beliefs[ctx.object_name]
-        hands_now = tuple(ctx.memory["grasp"])
+        hands_now = tuple(ctx.memory.grasp)
         stance = self.kind.stance(ctx.object, belief, motion.hands_of(ctx))
         here = motion.mid_feet_pose(ctx)
         far = math.hypot(stance[0] - here[0], stance[1] - here[1]) > STANCE_TOLERANCE_M
@@ -445,7 +445,7 @@ class PivotCheck(ManipulationStrategy):
         if self.first or "inclination" not in self.mem:
             incl = create("inclination", threshold_deg=3 * TILT_DEG)
             incl.set_reference(np.array([motion.measured_hand(ctx, h)[:3, :3]
-                                         for h in ctx.memory["grasp"]]))
+                                         for h in ctx.memory.grasp]))
             self.mem["inclination"] = incl
         # the object stands on its face where the hands say it is (not where the plan
         # said it would be: the hands lag under load, by up to 3 cm measured)
@@ -490,7 +490,7 @@ class PivotCheck(ManipulationStrategy):
         if self.converged and not self.first:
             from csgc.strategies import motion
 
-            motion.hold_grounded_object(ctx, tuple(ctx.memory["grasp"]))
+            motion.hold_grounded_object(ctx, tuple(ctx.memory.grasp))
             return "done"
         _update_belief(ctx)
         belief = ctx.beliefs[ctx.object_name]
@@ -520,7 +520,7 @@ class PivotCheck(ManipulationStrategy):
         from csgc.estimators import GraspStateEstimator
         from csgc.strategies import motion
 
-        hands = tuple(ctx.memory["grasp"])
+        hands = tuple(ctx.memory.grasp)
         if self.stage == "open":
             if ctx.t - self.t_stage < REGRIP_OPEN_S:
                 return None
@@ -560,7 +560,7 @@ class PivotCheck(ManipulationStrategy):
             self._to(ctx, "walk")
             return None
         if self.stage == "walk":
-            if ctx.controller.walking or ctx.t - self.t_stage < 0.05:
+            if ctx.port.walking or ctx.t - self.t_stage < 0.05:
                 return None
             self._to(ctx, "walk-settle")
             return None
@@ -647,7 +647,7 @@ class PivotCheck(ManipulationStrategy):
                 # that closed round the bars (one hand fail2, the simulator welded both)
                 # open before the hands draw back (drawn back closed, they dragged the
                 # shelf: whole-body COM error past 3 cm, measured with the stiff legs)
-                ctx.memory["release_reason"] = "grasp-failed"
+                ctx.memory.release_reason = "grasp-failed"
                 return "contact-lost"
             # open again, back off and come in once more (a jaw that met the side panel
             # reads fail2; the release after it dragged the shelf, measured)
@@ -668,11 +668,11 @@ def relocalise_from_bars(ctx: Any, kind: Any) -> None:
     """After a grasp: the shelf is where the closed hands hold its bars (hand poses from
     the encoders and odometry, the bars in the jaws from the jaw encoders), not where the
     belief put it (dead reckoning through the odometry since the last hold); the
-    remembered grasp (``memory["grasp"]``) is re-expressed on the re-located shelf."""
+    remembered grasp (``memory.grasp``) is re-expressed on the re-located shelf."""
     from csgc.strategies import motion
 
     belief = ctx.beliefs[ctx.object_name]
-    hands = tuple(ctx.memory["grasp"])
+    hands = tuple(ctx.memory.grasp)
     measured = {h: motion.measured_hand(ctx, h) for h in hands}
     offsets = {h: _bar_offset(ctx, h) for h in hands}
     bars = {h: measured[h][:3, :3] @ offsets[h] + measured[h][:3, 3] for h in hands}
@@ -681,7 +681,7 @@ def relocalise_from_bars(ctx: Any, kind: Any) -> None:
     # measured now in the present odometry frame: no heading drift left to correct in it
     belief.heading_drift_rad = motion.heading_drift(ctx)
     T_ow = np.linalg.inv(belief.T_world_object())
-    ctx.memory["grasp"] = {h: T_ow @ measured[h] for h in hands}
+    ctx.memory.grasp = {h: T_ow @ measured[h] for h in hands}
     ctx.emit(ctx.t, "belief_relocalised", task=ctx.task.name, by="grasped-bars",
              before=[round(v, 4) for v in before], belief=[round(v, 4) for v in belief.as_list()],
              moved_m=round(moved, 4), turned_deg=round(math.degrees(turned), 2),

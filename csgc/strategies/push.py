@@ -27,7 +27,7 @@ How :class:`PushPull` moves a rolling/sliding object (paper Sec. IV-B, VI, ref [
    estimators: the force one (task estimator ``resistance``) with every sample (for a
    wheeled kind, ``rolls_along_x``, against the wheels' odometry: the motion of the
    turning axis along the object's forward axis), and a turning one (kept in
-   ``ctx.memory["turning_estimator"]``, the kind's ``moment_model``, moment about the
+   ``ctx.memory.turning_estimator``, the kind's ``moment_model``, moment about the
    kind's ``turning_axis_world``) only while the plan turns the object (the
    identification wiggle, a planned heading change): pushed straight, the small heading
    wobble of the gait comes with the forward push's own moment, not the turning
@@ -119,8 +119,8 @@ class PushPull(ManipulationStrategy):
             raise StrategyNotImplemented(
                 f"push-pull cannot follow a '{ctx.objective.kind}' objective; "
                 "known: move_by, pose, velocity, hinge_deg")
-        if "grasp" not in ctx.memory:
-            raise RuntimeError("push-pull entered without a grasp (memory['grasp'] is unset)")
+        if ctx.memory.grasp is None:
+            raise RuntimeError("push-pull entered without a grasp (memory.grasp is unset)")
         self._enter_motion(ctx)
         self._enter_estimators(ctx)
 
@@ -139,7 +139,7 @@ class PushPull(ManipulationStrategy):
         self.start_pose = np.array([belief.x, belief.y, belief.yaw])
         T_wo = T_planar(self.start_pose)
         T_ow = np.linalg.inv(T_wo)
-        targets = ctx.controller.inputs.hand_targets or {}
+        targets = ctx.port.inputs.hand_targets or {}
         self.T_object_hand = {}
         for h in self.hands:
             ht = targets.get(h)
@@ -152,7 +152,7 @@ class PushPull(ManipulationStrategy):
         self.tol_rad = math.radians(float(obj.tolerance_deg))
         self.path = ObjectPath(ctx.t, tuple(self.start_pose)).hold(HOLD_BEFORE_S)
         amp = math.radians(float(self.kind.identification_yaw_deg))
-        if amp > 0 and not ctx.memory.get("turning_identified"):
+        if amp > 0 and not ctx.memory.turning_identified:
             self.path.wiggle(amp, float(self.kind.identification_s))
             self.path.hold(0.3)
         self.goal = self._goal(ctx)
@@ -175,13 +175,15 @@ class PushPull(ManipulationStrategy):
         """The objective's goal pose (x, y, yaw) of the object, or None (velocity).
 
         ``move_by`` is relative to where the object was when the task's first push
-        started (remembered in ``ctx.memory["push_origin"]``): a push resumed after a
+        started (remembered in ``ctx.memory.push_origin``): a push resumed after a
         recovery (contact lost, re-grasp) goes on to the same goal, not a full move
         further.
         """
         obj = ctx.objective
-        x0, y0, yaw0 = ctx.memory.setdefault("push_origin", tuple(float(v) for v in self.start_pose))
-        omap = getattr(ctx, "odometry_map", None)
+        if ctx.memory.push_origin is None:
+            ctx.memory.push_origin = tuple(float(v) for v in self.start_pose)
+        x0, y0, yaw0 = ctx.memory.push_origin
+        omap = ctx.odometry_map
         if obj.kind == "pose":
             # a world pose, where the odometry frame has it now (the heading drift)
             pose = (float(obj.pose.xyz[0]), float(obj.pose.xyz[1]), math.radians(obj.pose.yaw_deg))
@@ -199,8 +201,7 @@ class PushPull(ManipulationStrategy):
     def _add_objective_motion(self, ctx) -> None:
         from csgc.strategies.push_path import travel_duration
 
-        ctl = ctx.controller
-        tm = ctl.cfg.timing
+        tm = ctx.port.config.timing
         period = tm.single_support_s + tm.double_support_s
         # the walk needs start_delay + start_shift before its first step
         lead_in = tm.start_delay_s + tm.start_shift_s
@@ -211,7 +212,7 @@ class PushPull(ManipulationStrategy):
         obj = ctx.objective
         if self.goal is not None:
             T = travel_duration(self.path.end, self.goal, self.speed, DEFAULT_TURN_RATE_RAD_S,
-                                ctl.cfg.limits, period, RAMP_S)
+                                ctx.port.config.limits, period, RAMP_S)
             self.path.travel(tuple(self.goal), T, RAMP_S)
         else:
             v = obj.velocity
@@ -228,7 +229,7 @@ class PushPull(ManipulationStrategy):
                 # direction, not the drifted odometry's
                 from csgc.strategies import motion
 
-                omap = getattr(ctx, "odometry_map", None)
+                omap = ctx.odometry_map
                 self.world_heading_drift_rad = (motion.heading_drift(ctx) if omap is None
                                                 else -omap.yaw)
                 c, s = math.cos(self.world_heading_drift_rad), math.sin(self.world_heading_drift_rad)
@@ -245,13 +246,14 @@ class PushPull(ManipulationStrategy):
         from csgc.strategies import motion
         from csgc.strategies.push_path import footsteps_following
 
-        ctl = ctx.controller
+        port = ctx.port
         self.walk_sent = True
-        if ctl.walking:
+        if port.walking:
             ctx.emit(ctx.t, "push_walk_skipped", task=ctx.task.name, reason="still walking")
             return
-        steps = footsteps_following(self.path, self.T_object_mid, ctl.feet, ctx.t + ctl.dt,
-                                    ctl.cfg.timing, ctl.cfg.limits.foot_spacing_m, FOOT_LEAD_S)
+        steps = footsteps_following(self.path, self.T_object_mid, port.placed_feet(),
+                                    ctx.t + port.dt, port.config.timing,
+                                    port.config.limits.foot_spacing_m, FOOT_LEAD_S)
         if steps:
             motion.update_inputs(ctx, walk=WalkCommand(footsteps=tuple(steps)))
         ctx.emit(ctx.t, "walk_planned", task=ctx.task.name, n_steps=len(steps),
@@ -267,10 +269,10 @@ class PushPull(ManipulationStrategy):
         # moment, not the turning resistance, and would bias the fit (measured: 0.57 N m
         # instead of 0.8 with a 15 N resistance)
         self.resistance = ctx.estimator("resistance", moment_model="steady")
-        if "turning_estimator" not in ctx.memory:
-            ctx.memory["turning_estimator"] = estimators.create(
+        if ctx.memory.turning_estimator is None:
+            ctx.memory.turning_estimator = estimators.create(
                 "resistance", moment_model=self.kind.moment_model)
-        self.turning = ctx.memory["turning_estimator"]
+        self.turning = ctx.memory.turning_estimator
         self.inclination = ctx.estimator(
             "inclination",
             threshold_deg=float(self.kind.tumbling_threshold_deg),
@@ -306,12 +308,12 @@ class PushPull(ManipulationStrategy):
             track_objective(ctx)
         self._update_estimators(ctx)
         if lost:
-            ctx.controller.stop_walk()  # the footsteps followed the object: it no longer follows
+            ctx.port.stop_walk()  # the footsteps followed the object: it no longer follows
             self._publish(ctx)
             return lost
         if self.can_tumble and self.inclination.tumbling:
-            ctx.controller.stop_walk()  # the footsteps followed the object's planned path
-            ctx.memory["release_reason"] = "tumbling"
+            ctx.port.stop_walk()  # the footsteps followed the object's planned path
+            ctx.memory.release_reason = "tumbling"
             ctx.publish(inclination_deg=self.inclination.inclination_deg,
                         tumbling_time_s=self.inclination.estimate()["tumbling_time_s"])
             self._publish(ctx)
@@ -319,8 +321,8 @@ class PushPull(ManipulationStrategy):
         self._schedule_walk(ctx)
         self._command_hands(ctx)
         if self._check_force_vanished(ctx):
-            ctx.controller.stop_walk()
-            ctx.memory["release_reason"] = "contact-lost"
+            ctx.port.stop_walk()
+            ctx.memory.release_reason = "contact-lost"
             self._publish(ctx)
             return "contact-lost"
         if ctx.t >= self._next_publish:
@@ -337,7 +339,7 @@ class PushPull(ManipulationStrategy):
             if self._not_success_since[h] is None:
                 self._not_success_since[h] = ctx.t
             if ctx.t - self._not_success_since[h] >= CONTACT_LOST_PERSIST_S:
-                ctx.memory["release_reason"] = "contact-lost"
+                ctx.memory.release_reason = "contact-lost"
                 ctx.emit(ctx.t, "contact_lost", task=ctx.task.name, hand=h, fingers=label)
                 return "contact-lost"
         return None
@@ -347,7 +349,7 @@ class PushPull(ManipulationStrategy):
 
         belief = ctx.beliefs[ctx.object_name]
         measured = {h: motion.measured_hand(ctx, h) for h in self.hands}
-        self.kind.belief_from_hands(ctx.object, belief, measured, ctx.memory["grasp"])
+        self.kind.belief_from_hands(ctx.object, belief, measured, ctx.memory.grasp)
         # travelled distance as a chain of >= 2 cm chords (the hands' jitter would add up)
         xy = np.array([belief.x, belief.y])
         step = float(np.linalg.norm(xy - self._last_belief_xy))
@@ -380,7 +382,7 @@ class PushPull(ManipulationStrategy):
         belief = ctx.beliefs[ctx.object_name]
         if change == "started":
             self._contact_started_t = ctx.t
-            ctx.memory["unexpected_contacts"] = ctx.memory.get("unexpected_contacts", 0) + 1
+            ctx.memory.unexpected_contacts = ctx.memory.unexpected_contacts + 1
             ctx.emit(ctx.t, "unexpected_contact", task=ctx.task.name,
                      push_force_n=watch.filtered_n, expected_n=self._expected_push_n,
                      excess_n=watch.excess_n(self._expected_push_n),
@@ -428,10 +430,10 @@ class PushPull(ManipulationStrategy):
         if self.resistance.force_ready:
             F = self.resistance.estimate()["resistance_force_n"]
             if F is not None and math.isfinite(F):
-                a = 1.0 - math.exp(-2 * math.pi * FORCE_REF_CUTOFF_HZ * float(ctx.controller.dt))
+                a = 1.0 - math.exp(-2 * math.pi * FORCE_REF_CUTOFF_HZ * float(ctx.port.dt))
                 self.push_force_n += a * (max(F, 0.0) - self.push_force_n)
         if self.turning.estimate()["n_turning_samples"] >= self.turning.min_samples:
-            ctx.memory["turning_identified"] = True
+            ctx.memory.turning_identified = True
 
     def _plan_turns(self, t: float) -> bool:
         """True while the plan turns the object: an identification wiggle, or a planned
@@ -463,7 +465,7 @@ class PushPull(ManipulationStrategy):
         """The force (N) the hands push the object with along the planned horizontal
         direction ``d`` (world, unit), from the controller's measured hand forces (the
         forces on the hands, hence the minus sign)."""
-        forces = ctx.controller.status.hand_forces_world
+        forces = ctx.port.hand_forces_world()
         return -sum(float(np.dot(forces[h][:2], d)) for h in self.hands if h in forces)
 
     def _check_force_vanished(self, ctx) -> bool:
@@ -490,7 +492,7 @@ class PushPull(ManipulationStrategy):
         return float(np.linalg.norm(e[:2])), abs(math.remainder(float(e[2]), math.tau))
 
     def _transition(self, ctx) -> str | None:
-        if ctx.t < self.path.t_end + SETTLE_AFTER_S or ctx.controller.walking:
+        if ctx.t < self.path.t_end + SETTLE_AFTER_S or ctx.port.walking:
             return None
         obj = ctx.objective
         err_m, err_rad = self._errors(ctx)
@@ -505,7 +507,7 @@ class PushPull(ManipulationStrategy):
             ctx.emit(ctx.t, "push_converged", task=ctx.task.name, error_m=err_m,
                      error_deg=math.degrees(err_rad), distance_m=self.distance_m,
                      belief=belief.as_list(), corrections=self.corrections,
-                     unexpected_contacts=ctx.memory.get("unexpected_contacts", 0),
+                     unexpected_contacts=ctx.memory.unexpected_contacts,
                      max_excess_without_contact_n=self.contact_watch.max_excess_n)
             return "done"
         if self.corrections < MAX_CORRECTIONS:
@@ -530,8 +532,7 @@ class PushPull(ManipulationStrategy):
         new_goal = self.path.end + err
         dist = float(np.linalg.norm(err[:2]))
         T = max(1.5, dist / self.speed + RAMP_S, abs(err[2]) / DEFAULT_TURN_RATE_RAD_S + RAMP_S)
-        ctl = ctx.controller
-        tm = ctl.cfg.timing
+        tm = ctx.port.config.timing
         lead_in = tm.start_delay_s + tm.start_shift_s
         self.path.hold(lead_in + 0.05 if dist > 0.05 else 0.05)
         self.path.travel(tuple(new_goal), T, min(RAMP_S, T / 3))

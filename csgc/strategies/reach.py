@@ -19,6 +19,7 @@ import math
 
 from csgc.strategies.base import ManipulationStrategy, PhasePattern
 from csgc.strategies.registry import register_strategy
+from csgc.strategies.stages import Stages
 
 STANCE_TOLERANCE_M = 0.03
 STANCE_TOLERANCE_RAD = math.radians(3.0)
@@ -74,6 +75,9 @@ class Reach(ManipulationStrategy):
     estimators = ()
     implemented = True
 
+    def __init__(self) -> None:
+        self.stage = Stages(("walk", "settle", "rise", "reach"))
+
     def enter(self, ctx) -> None:
         from csgc.strategies import motion
         from csgc.strategies.kinds import behaviour_for
@@ -94,7 +98,7 @@ class Reach(ManipulationStrategy):
         here = motion.mid_feet_pose(ctx)
         far = math.hypot(stance[0] - here[0], stance[1] - here[1]) > STANCE_TOLERANCE_M
         turned = abs(math.remainder(stance[2] - here[2], math.tau)) > STANCE_TOLERANCE_RAD
-        self.stage, self.t_stage = "walk", ctx.t
+        self.stage.go("walk", ctx.t)
         self.stance = stance
         self.walk_plan, self.walks_done = None, 0
         self.blocked = False
@@ -113,7 +117,7 @@ class Reach(ManipulationStrategy):
         False (and the refusal set up) when no path exists."""
         from csgc.strategies.walk_path import WALLS, plan_walk, world_obstacles
 
-        limits = getattr(getattr(ctx.controller, "cfg", None), "limits", None)
+        limits = ctx.port.config.limits
         plan = plan_walk(here, self.stance, world_obstacles(ctx), limits)
         if plan.blocked:
             objects = [f"'{n}'" for n in plan.blocked_by if n != WALLS]
@@ -145,7 +149,7 @@ class Reach(ManipulationStrategy):
                  **({} if self.walks_done == len(self.walk_plan.targets) - 1
                     else {"via_for": list(self.stance)}))
         self.walks_done += 1
-        self.t_stage = ctx.t
+        self.stage.restart(ctx.t)
 
     def _next_walk(self, ctx) -> str | None:
         """At a waypoint: re-check the rest of the path against the beliefs now (replan
@@ -167,44 +171,44 @@ class Reach(ManipulationStrategy):
 
         if self.blocked:
             return "way-blocked"
-        if self.stage == "walk":
+        if self.stage.is_("walk"):
             # the controller starts a queued walk at its next step
-            if ctx.controller.walking or (self.walk_started and ctx.t - self.t_stage < 0.05):
+            if ctx.port.walking or (self.walk_started and self.stage.elapsed(ctx.t) < 0.05):
                 return None
             if self.walk_plan is not None and self.walks_done < len(self.walk_plan.targets):
                 return self._next_walk(ctx)
-            self.stage, self.t_stage = "settle", ctx.t
+            self.stage.go("settle", ctx.t)
             return None
-        if self.stage == "settle":
-            if ctx.t - self.t_stage < SETTLE_S:
+        if self.stage.is_("settle"):
+            if self.stage.elapsed(ctx.t) < SETTLE_S:
                 return None
             belief = ctx.beliefs[ctx.object_name]
             # at the stance, standing still: look at the object (else the walk's heading
             # drift is corrected)
-            motion.relocalise(ctx, ctx.object_name, self.t_stage,
+            motion.relocalise(ctx, ctx.object_name, self.stage.t0,
                               heading_fallback=self.kind.relocalise_heading)
             self.goals = self.kind.pre_grasp_frames(ctx.object, belief, self.hands)
             vias = reach_vias(ctx, self.goals)
             if vias:
                 ctx.emit(ctx.t, "reach_via", task=ctx.task.name, hands=sorted(vias))
                 self.motion.move(ctx, {**self.goals, **vias})
-                self.stage, self.t_stage = "rise", ctx.t
+                self.stage.go("rise", ctx.t)
                 return None
             self.motion.move(ctx, self.goals)
-            self.stage, self.t_stage = "reach", ctx.t
+            self.stage.go("reach", ctx.t)
             return None
         self.motion.tick(ctx)
-        if self.stage == "rise":
+        if self.stage.is_("rise"):
             if self.motion.done(ctx):
                 self.motion.move(ctx, self.goals)
-                self.stage, self.t_stage = "reach", ctx.t
+                self.stage.go("reach", ctx.t)
             return None
         if not self.motion.done(ctx):
             return None
         errors = [motion.position_error(motion.measured_hand(ctx, h), self.motion.goal(h))
                   for h in self.hands]
-        if max(errors) < HAND_TOLERANCE_M or ctx.t - self.t_stage > 3.0 + self.motion_duration():
-            ctx.memory["reach_error_m"] = max(errors)
+        if max(errors) < HAND_TOLERANCE_M or self.stage.elapsed(ctx.t) > 3.0 + self.motion_duration():
+            ctx.memory.reach_error_m = max(errors)
             return "done"
         return None
 

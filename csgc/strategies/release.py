@@ -20,6 +20,7 @@ import numpy as np
 from csgc.strategies.base import ManipulationStrategy, PhasePattern
 from csgc.strategies.kinds.base import DEFAULT_RETREAT_M as RETREAT_M
 from csgc.strategies.registry import register_strategy
+from csgc.strategies.stages import Stages
 
 OPEN_WAIT_S = 0.5
 EASE_MIN_S = 0.5
@@ -66,6 +67,9 @@ class Release(ManipulationStrategy):
     estimators = ()
     implemented = True
 
+    def __init__(self) -> None:
+        self.stage = Stages(("ease", "back-first", "open", "open-last", "back"))
+
     def enter(self, ctx) -> None:
         from csgc.strategies import motion
 
@@ -78,9 +82,9 @@ class Release(ManipulationStrategy):
         # (the impedance's displacement is part of the measured pose: zero it with them)
         motion.set_hand_targets(ctx, {h: motion.reference_hand(ctx, h) for h in self.hands})
         for h in self.hands:
-            ctx.controller.admittance[h].reset()
+            ctx.port.reset_admittance(h)
         self.motion = motion.HandMotion()
-        self.held = ctx.memory.pop("grasp", None)
+        self.held = ctx.memory.take_grasp()
         empty = _closed_on_nothing(ctx)
         if _eases_to_measured(ctx) and not empty:
             # the hands' references ran ahead of the hands (10-13 cm after pushing a
@@ -90,17 +94,17 @@ class Release(ManipulationStrategy):
             # opening hands do not spring forward
             self.motion.move(ctx, {h: motion.measured_hand(ctx, h) for h in self.hands},
                              speed_mps=EASE_SPEED_MPS, min_s=EASE_MIN_S)
-            self.stage, self.t_stage = "ease", ctx.t
+            self.stage.go("ease", ctx.t)
             return
         motion.free_hands(ctx, self.hands)
         if empty:
             # the hands hold nothing: draw them back first, so that jaws that closed in
             # front of a handle do not strike it (and move it) as they open
             self.motion.move(ctx, self._backed_off(ctx), speed_mps=0.1)
-            self.stage, self.t_stage = "back-first", ctx.t
+            self.stage.go("back-first", ctx.t)
             return
         motion.set_fingers(ctx, self.hands, closed=False)
-        self.stage, self.t_stage = "open", ctx.t
+        self.stage.go("open", ctx.t)
 
     def _backed_off(self, ctx) -> dict:
         """The hands' commanded poses drawn back by ``RETREAT_M`` along their approach
@@ -119,7 +123,7 @@ class Release(ManipulationStrategy):
         from csgc.strategies import motion
 
         self.motion.tick(ctx)
-        if self.stage == "ease":
+        if self.stage.is_("ease"):
             if self.held:
                 # still holding: the belief follows the hands (the object moves as the
                 # push force fades: 2.5 cm for a pushed shelf, measured)
@@ -134,20 +138,20 @@ class Release(ManipulationStrategy):
             if self.motion.done(ctx):
                 motion.free_hands(ctx, self.hands)
                 motion.set_fingers(ctx, self.hands, closed=False)
-                self.stage, self.t_stage = "open", ctx.t
+                self.stage.go("open", ctx.t)
             return None
-        if self.stage == "back-first":
+        if self.stage.is_("back-first"):
             if self.motion.done(ctx):
                 motion.set_fingers(ctx, self.hands, closed=False)
-                self.stage, self.t_stage = "open-last", ctx.t
+                self.stage.go("open-last", ctx.t)
             return None
-        if self.stage == "open-last":
-            return "released" if ctx.t - self.t_stage >= OPEN_WAIT_S else None
-        if self.stage == "open":
-            if ctx.t - self.t_stage < OPEN_WAIT_S:
+        if self.stage.is_("open-last"):
+            return "released" if self.stage.elapsed(ctx.t) >= OPEN_WAIT_S else None
+        if self.stage.is_("open"):
+            if self.stage.elapsed(ctx.t) < OPEN_WAIT_S:
                 return None
             self.motion.move(ctx, self._backed_off(ctx), speed_mps=0.1)
-            self.stage = "back"
+            self.stage.go("back")
             return None
         return "released" if self.motion.done(ctx) else None
 
@@ -160,9 +164,9 @@ def _closed_on_nothing(ctx) -> bool:
     hands open first, as after any other release."""
     from csgc.strategies import motion
 
-    if ctx.memory.get("release_reason") != "grasp-failed":
+    if ctx.memory.release_reason != "grasp-failed":
         return False
-    labels = (getattr(ctx, "estimates", None) or {}).get("grasp_state") or {}
+    labels = (ctx.estimates or {}).get("grasp_state") or {}
     return all(labels.get(h, "fail1") == "fail1" for h in motion.hands_of(ctx))
 
 
@@ -211,8 +215,8 @@ def step_back_distance(ctx, standing: dict[str, np.ndarray],
 
     _, _, yaw = motion.mid_feet_pose(ctx)
     back = -np.array([math.cos(yaw), math.sin(yaw)])
-    objects = getattr(ctx, "objects", None) or {}
-    beliefs = getattr(ctx, "beliefs", None) or {}
+    objects = ctx.objects or {}
+    beliefs = ctx.beliefs or {}
     d = 0.0
     while d <= MAX_STEP_BACK_M + 1e-9:
         if not any(_lands_on(model, beliefs.get(name), T[:2, 3] + d * back,
@@ -234,8 +238,8 @@ def way_down_step_back(ctx, raised: dict[str, np.ndarray],
 
     _, _, yaw = motion.mid_feet_pose(ctx)
     back = -np.array([math.cos(yaw), math.sin(yaw)])
-    objects = getattr(ctx, "objects", None) or {}
-    beliefs = getattr(ctx, "beliefs", None) or {}
+    objects = ctx.objects or {}
+    beliefs = ctx.beliefs or {}
     ways = [(np.asarray(raised[h])[:3, 3], np.asarray(standing[h])[:3, 3]) for h in raised]
     s = np.linspace(0.0, 1.0, samples)
     d = 0.0
@@ -272,6 +276,9 @@ class Retreat(ManipulationStrategy):
     estimators = ()
     implemented = True
 
+    def __init__(self) -> None:
+        self.stage = Stages(("wait-walk", "raise", "step-back", "withdraw", "lower"))
+
     def enter(self, ctx) -> None:
         from csgc.strategies import motion
 
@@ -279,7 +286,7 @@ class Retreat(ManipulationStrategy):
         motion.update_inputs(ctx, payload=None)
         self.motion = motion.HandMotion()
         self.t0 = ctx.t
-        if ctx.controller.walking:
+        if ctx.port.walking:
             # a phase that ended early (tumbling) left its walk finishing its steps in
             # place: the standing poses are on the feet where that walk ends, which the
             # controller knows only once it has ended (standing poses taken now were on
@@ -287,7 +294,7 @@ class Retreat(ManipulationStrategy):
             # ones after a pushed shelf turned the stance, measured; the hands pulled to
             # them strained the arms, and the jump back at the next phase failed the
             # whole-body solve). The hands hold their poses until the walk ends.
-            self.stage = "wait-walk"
+            self.stage.go("wait-walk")
             return
         self._start(ctx)
 
@@ -309,7 +316,7 @@ class Retreat(ManipulationStrategy):
                 raised[h] = T
             self.back_m = max(self.back_m, way_down_step_back(ctx, raised, self.standing))
             self.motion.move(ctx, raised)
-            self.stage = "raise"
+            self.stage.go("raise")
             return
         self._lower(ctx)
 
@@ -324,8 +331,8 @@ class Retreat(ManipulationStrategy):
         from csgc.strategies import motion
 
         self.motion = motion.HandMotion()
-        F_inv = np.linalg.inv(np.asarray(ctx.controller.walk_hand_frame()))
-        current = dict(ctx.controller.inputs.hand_targets or {})
+        F_inv = np.linalg.inv(np.asarray(ctx.port.walk_hand_frame()))
+        current = dict(ctx.port.inputs.hand_targets or {})
         for h in self.hands:
             current[h] = HandTarget(F_inv @ motion.reference_hand(ctx, h), "walk")
         motion.update_inputs(ctx, hand_targets=current)
@@ -333,7 +340,8 @@ class Retreat(ManipulationStrategy):
         back = self.back_m
         motion.walk_to(ctx, (x - back * math.cos(yaw), y - back * math.sin(yaw), yaw))
         ctx.emit(ctx.t, "retreat_step_back", task=ctx.task.name, distance_m=back)
-        self.stage, self.t_walk = "step-back", ctx.t
+        self.stage.go("step-back")
+        self.t_walk = ctx.t
 
     def _lower(self, ctx, withdraw: bool = True) -> None:
         from csgc.strategies import motion
@@ -350,35 +358,35 @@ class Retreat(ManipulationStrategy):
                 if T[2, 3] - self.standing[h][2, 3] > RAISED_M:
                     T[:2, 3] += WITHDRAW_FRACTION * (self.standing[h][:2, 3] - T[:2, 3])
                     vias[h] = T
-        self.stage = "withdraw" if vias else "lower"
+        self.stage.go("withdraw" if vias else "lower")
         self.motion.move(ctx, vias or self.standing)
         self.t0 = ctx.t
 
     def tick(self, ctx) -> str | None:
         from csgc.strategies import motion
 
-        if self.stage == "wait-walk":
-            if not ctx.controller.walking:
+        if self.stage.is_("wait-walk"):
+            if not ctx.port.walking:
                 self._start(ctx)
             return None
-        if self.stage == "raise":
+        if self.stage.is_("raise"):
             self.motion.tick(ctx)
             if self.motion.done(ctx):
                 self._step_back(ctx)
             return None
-        if self.stage == "step-back":
-            if ctx.t - self.t_walk > 0.1 and not ctx.controller.walking:
+        if self.stage.is_("step-back"):
+            if ctx.t - self.t_walk > 0.1 and not ctx.port.walking:
                 self._lower(ctx, withdraw=False)
             return None
         self.motion.tick(ctx)
-        if self.stage == "withdraw" and self.motion.done(ctx):
-            self.stage = "lower"
+        if self.stage.is_("withdraw") and self.motion.done(ctx):
+            self.stage.go("lower")
             self.motion.move(ctx, self.standing)
             return None
-        if self.stage != "lower" or not self.motion.done(ctx) or ctx.t - self.t0 < 0.5:
+        if not self.stage.is_("lower") or not self.motion.done(ctx) or ctx.t - self.t0 < 0.5:
             return None
         motion.release_hand_targets(ctx, self.hands)
-        reason = ctx.memory.pop("release_reason", None)
+        reason = ctx.memory.take_release_reason()
         if reason is None:
             return "done"
         ctx.emit(ctx.t, "recovery", task=ctx.task.name, phase=ctx.phase.name, reason=reason)

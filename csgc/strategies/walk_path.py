@@ -187,7 +187,7 @@ def room_walls(room: Any, doors: Sequence[tuple[Mapping[str, Any], Any]] = ()) -
     ``wall_height_m``) as obstacles, a doorway cut for every door (model, belief) whose
     centre lies on a wall's centre line and whose plane is parallel to it; [] without
     a room or with walls of no height."""
-    if room is None or float(getattr(room, "wall_height_m", 1.0)) <= 0.0:
+    if room is None or float(room.wall_height_m) <= 0.0:
         return []
     (x0, y0), (x1, y1) = room.min_xy_m, room.max_xy_m
     t = WALL_THICKNESS_M
@@ -249,8 +249,8 @@ def walls_in_odometry(ctx: Any, doors: Sequence[tuple[Mapping[str, Any], Any]]) 
     """The room's walls (the task file's ``room:``, world frame) where the odometry frame
     has them now (``ctx.odometry_map``, :mod:`csgc.strategies.odometry_map`), the doorways
     cut where the doors (model, belief in the odometry frame) stand in the world."""
-    omap = getattr(ctx, "odometry_map", None)
-    room = getattr(ctx, "room", None)
+    omap = ctx.odometry_map
+    room = ctx.room
     if omap is None:
         return room_walls(room, doors)
     doors_world = [(m, replace(b, **dict(zip(("x", "y", "yaw"), omap.to_world(b.x, b.y, b.yaw)))))

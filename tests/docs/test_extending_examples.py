@@ -22,6 +22,7 @@ import pytest
 from csgc.compiler import compile_file
 from csgc.paths import PROJECT_ROOT, primitives_dir
 from csgc.spec import SpecError
+from csgc.strategies.base import ManipulationStrategy
 
 DOC = PROJECT_ROOT / "docs" / "extending.md"
 HANDS = ("left_hand", "right_hand")
@@ -166,7 +167,7 @@ def example_strategy(example_estimator):
             for h in self.hands:
                 label, _ = self.grasp[h].classify(ctx.frame.hand_q[h])
                 if label != "success":
-                    ctx.memory["release_reason"] = "contact-lost"  # retreat: retry, not done
+                    ctx.memory.release_reason = "contact-lost"  # retreat: retry, not done
                     return "contact-lost"
             # The F/T sensors read the object's force on the hands: the hands' force on
             # the object is its opposite.
@@ -374,7 +375,7 @@ def test_a_new_primitive_compiles_only_once_a_strategy_serves_its_steady_phase(
     assert len(messages) == 1 and "no strategy serves phase 'dbl-f-manip'" in messages[0]
 
 
-class _Scripted:
+class _Scripted(ManipulationStrategy):
     """Stands in for a built-in strategy whose phase needs physics: answers ``outcome``."""
 
     def __init__(self, outcome: str) -> None:
@@ -388,7 +389,7 @@ class _Scripted:
 
 
 class _ControllerDouble:
-    """What the example strategy touches on the controller (there is no typed port yet):
+    """What the controller's port (csgc.control.port) reads for the example strategy:
     ``inputs``/``set_inputs``, ``frames`` and ``sensor_frames`` (robot.yaml frame names)
     and the last state estimate ``estimated.frames`` (4x4 poses, odometry world)."""
 
@@ -413,6 +414,7 @@ class _ControllerDouble:
 def _run_task(plan, fingers_rad: float):
     """Trace the task's graph with the real ``slide`` strategy on dbl-f-manip and scripted
     doubles elsewhere; the hands pull 5 N each along -x (sensor frames = world)."""
+    from csgc.control.port import ControllerPort
     from csgc.robots import load_robot
     from csgc.runtime.context import PhaseContext
     from csgc.runtime.executor import TaskExecutor
@@ -421,7 +423,8 @@ def _run_task(plan, fingers_rad: float):
 
     task = plan.task("slide-cart")
     events = []
-    ctx = PhaseContext(task=task, robot=load_robot(plan.robot), controller=_ControllerDouble(),
+    ctx = PhaseContext(task=task, robot=load_robot(plan.robot),
+                       port=ControllerPort(_ControllerDouble()),
                        objects=dict(plan.objects), objective=None,
                        emit=lambda t, type_, **f: events.append((t, type_, f)))
     ctx.beliefs = {n: ObjectBelief.from_model(m) for n, m in plan.objects.items()}
@@ -462,7 +465,7 @@ def test_the_strategy_is_bound_to_the_new_primitive_and_runs(example_strategy, s
     published = [f for _, type_, f in events if type_ == "estimate"]
     assert published == [{"task": "slide-cart", "phase": "dbl-f-manip",
                           "pull_force_n": pytest.approx(10.0)}]
-    held = ctx.controller.inputs.hand_targets
+    held = ctx.port.inputs.hand_targets
     assert set(held) == set(HANDS) and np.allclose(held["left_hand"].T[:3, 3], (0.55, 0.2, 0.9))
 
 
@@ -474,7 +477,7 @@ def test_the_strategy_reports_contact_lost_and_the_graph_recovers(example_strate
     assert outcomes[2] == ("dbl-f-manip", "contact-lost")
     assert outcomes[3][0] == "dbl-f->sep2"  # the recovery arc: release, then reach again
     assert "pull_force_n" not in ctx.estimates
-    assert ctx.memory["release_reason"] == "contact-lost"  # what the real retreat reads
+    assert ctx.memory.release_reason == "contact-lost"  # what the real retreat reads
 
 
 # ------------------------------------------------------------------ object kind

@@ -6,6 +6,7 @@ import pytest
 
 from csgc.plan import ArcPlan, PhasePlan, TaskPlan
 from csgc.runtime.executor import ExecutorLimits, TaskExecutor
+from csgc.strategies.base import EXIT_FAILED, EXIT_INTERRUPTED, ManipulationStrategy
 
 DT = 0.01
 
@@ -25,14 +26,17 @@ def _push_pull_plan() -> TaskPlan:
         arcs=tuple(ArcPlan(source=s, target=d, outcome=o) for s, d, o in arcs))
 
 
-class Scripted:
-    """Returns ``outcome`` after ``after`` ticks (None = never)."""
+class Scripted(ManipulationStrategy):
+    """Returns ``outcome`` after ``after`` ticks (None = never); logs its exits."""
 
     def __init__(self, outcome, after=3):
         self.outcome, self.after, self.n = outcome, after, 0
 
     def enter(self, ctx):
         ctx.entered.append(ctx.phase.name)
+
+    def exit(self, ctx, outcome):
+        ctx.exited.append((ctx.phase.name, outcome))
 
     def tick(self, ctx):
         self.n += 1
@@ -41,7 +45,7 @@ class Scripted:
 
 def _run(plan, script, limits=ExecutorLimits(), fell=lambda: False, max_ticks=10_000):
     events = []
-    ctx = SimpleNamespace(entered=[], phase=None)
+    ctx = SimpleNamespace(entered=[], exited=[], phase=None)
     visits = {}
 
     def make(phase):
@@ -107,7 +111,7 @@ def test_an_exhausted_budget_ends_with_what_the_attempts_showed():
 
     def run(explain):
         ex = TaskExecutor(_push_pull_plan(), lambda phase: Scripted(script(phase.name, 1)),
-                          SimpleNamespace(entered=[], phase=None), lambda *a, **f: None,
+                          SimpleNamespace(entered=[], exited=[], phase=None), lambda *a, **f: None,
                           ExecutorLimits(retry_budget=1), explain=explain)
         ex.start(0.0)
         for k in range(1, 1000):
@@ -163,3 +167,52 @@ def test_an_outcome_without_arc_carries_the_strategys_reason():
     result, _, _ = _run(_push_pull_plan(), script)
     assert not result.success
     assert result.reason.endswith("which has no arc in the graph: the walk would run into 'shelf'")
+
+
+def test_every_phase_exits_once_with_its_outcome():
+    plan, exited = _push_pull_plan(), []
+    ctx = SimpleNamespace(entered=[], exited=exited, phase=None)
+    ex = TaskExecutor(plan, lambda p: Scripted(_happy(p.name, 1)), ctx, lambda *a, **k: None)
+    ex.start(0.0)
+    t = 0.0
+    while ex.tick(t) is None:
+        t += DT
+    assert exited == [(n, o) for n, o in zip(ctx.entered, ["done", "contact", "done",
+                                                          "released", "done"])]
+
+
+def _held(plan, make, fell=lambda: False, limits=ExecutorLimits()):
+    ctx = SimpleNamespace(entered=[], exited=[], phase=None)
+    ex = TaskExecutor(plan, make, ctx, lambda *a, **k: None, limits, fell)
+    ex.start(0.0)
+    return ex, ctx
+
+
+def test_a_failure_or_an_interruption_exits_the_running_phase():
+    plan = _push_pull_plan()
+    ex, ctx = _held(plan, lambda p: Scripted(None), limits=ExecutorLimits(steady_time_limit_s=0.05))
+    t = 0.0
+    while ex.tick(t) is None:
+        t += DT
+    assert ctx.exited == [("sep1-manip", EXIT_FAILED)]
+    fallen = []
+    ex, ctx = _held(plan, lambda p: Scripted(None), fell=lambda: bool(fallen))
+    ex.tick(0.01)
+    fallen.append(True)
+    assert not ex.tick(0.02).success and ctx.exited == [("sep1-manip", EXIT_FAILED)]
+    ex, ctx = _held(plan, lambda p: Scripted(None))
+    ex.abort(0.01, "controller failed")
+    ex.abort(0.02, "again")  # the task has ended: no second exit
+    assert ctx.exited == [("sep1-manip", EXIT_FAILED)]
+    ex, ctx = _held(plan, lambda p: Scripted(None))
+    ex.tick(0.01)
+    ex.interrupt(0.02)
+    ex.interrupt(0.03)
+    assert ctx.exited == [("sep1-manip", EXIT_INTERRUPTED)]
+
+
+def test_an_outcome_without_an_arc_exits_with_it_and_fails():
+    plan = _push_pull_plan()
+    ex, ctx = _held(plan, lambda p: Scripted("nowhere", after=1))
+    result = ex.tick(0.01)
+    assert not result.success and ctx.exited == [("sep1-manip", "nowhere")]

@@ -10,6 +10,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
+from csgc.control.port import ControllerPort
 from csgc.robots import load_robot
 from csgc.strategies import motion
 from csgc.strategies.grasp import relocalise_from_closed_hands
@@ -55,7 +56,7 @@ def _ctx(belief: ObjectBelief, true_pose: tuple[float, float, float], monkeypatc
         estimated=SimpleNamespace(frames={frames[h]: measured[h] for h in HANDS}))
     monkeypatch.setattr(motion, "heading_drift", lambda ctx: 0.004)
     return SimpleNamespace(object=SHELF, object_name="shelf", beliefs={"shelf": belief},
-                           robot=robot, controller=controller, t=1.0,
+                           robot=robot, port=ControllerPort(controller), t=1.0,
                            frame=SimpleNamespace(hand_q=hand_q),
                            task=SimpleNamespace(name="t"),
                            emit=lambda t, type_, **f: events.append((type_, f))), kind, events

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from csgc.strategies.context import TaskMemory
 from csgc.strategies.grasp_attempts import GraspAttempt, Search, attempts, not_found_explanation
 
 
@@ -15,7 +16,7 @@ def _attempt(t: float, label: str, touched: dict[str, float] | None = None,
 
 
 def test_grasps_closing_on_air_with_nothing_touched_mean_the_object_is_not_there():
-    memory: dict = {}
+    memory = TaskMemory()
     attempts(memory).extend([_attempt(10.0, "fail1"), _attempt(20.0, "fail1")])
     why = not_found_explanation(memory, "door")
     assert why.startswith("object not found where believed: 'door' believed at x=1.50 m")
@@ -27,7 +28,7 @@ def test_grasps_closing_on_air_with_nothing_touched_mean_the_object_is_not_there
 
 
 def test_a_touch_short_of_the_grasp_point_and_far_hands_are_in_the_evidence():
-    memory: dict = {}
+    memory = TaskMemory()
     attempts(memory).extend([_attempt(t, "fail1", {"right_hand": -0.088}, error_m=0.088)
                              for t in (10.0, 20.0, 30.0)])
     why = not_found_explanation(memory, "door")
@@ -37,7 +38,7 @@ def test_a_touch_short_of_the_grasp_point_and_far_hands_are_in_the_evidence():
 
 
 def test_no_explanation_for_one_early_close_or_after_a_grasp_that_held():
-    memory: dict = {}
+    memory = TaskMemory()
     assert not_found_explanation(memory, "door") is None
     attempts(memory).append(_attempt(10.0, "fail1"))
     assert not_found_explanation(memory, "door") is None  # once is an early close

@@ -39,7 +39,7 @@ def _end_search(belief: ObjectBelief, touched: dict[str, float]) -> tuple[Grasp,
                                dirs={h: grasps[h][:3, 0].copy() for h in HANDS})
     g.attempt = GraspAttempt(t=1.0, believed=belief.as_list(), handles_m={})
     g._end_depth_search(ctx)
-    assert g.depth_searched and g.stage == "approach"
+    assert g.depth_searched and g.stage.is_("approach")
     # the search is part of the grasp's record (the evidence if the grasps keep failing)
     assert g.attempt.searches[-1].name == "across-bars"
     assert g.attempt.searches[-1].touched_m == touched

@@ -25,7 +25,7 @@ def test_drift_acquired_at_one_stance_turns_the_world_about_that_stance(robot):
     shelf = ObjectBelief(5.0, 0.35, math.pi / 2)
     door = ObjectBelief(7.0, 0.0, 0.0)
     ctx = SimpleNamespace(beliefs={"shelf": shelf, "door": door},
-                          controller=robot)
+                          port=robot)
     robot.feet = (5.0, -0.3, math.pi / 2)
     for k in range(1, 41):  # the feet twist 8 deg in small steps while pushing the shelf
         robot.drift = math.radians(0.2 * k)
@@ -47,7 +47,7 @@ def test_drift_acquired_at_one_stance_turns_the_world_about_that_stance(robot):
 
 def test_world_and_odometry_round_trip(robot):
     omap = OdometryMap()
-    ctx = SimpleNamespace(beliefs={}, controller=robot)
+    ctx = SimpleNamespace(beliefs={}, port=robot)
     robot.feet, robot.drift = (1.0, 2.0, 0.0), 0.3
     omap.update(ctx)
     p = (3.0, -1.0, 0.5)
@@ -71,7 +71,7 @@ def test_walls_follow_the_map_and_keep_the_doorway(robot):
     omap = OdometryMap()
     door = ObjectBelief(7.0, 0.0, 0.0)
     ctx = SimpleNamespace(beliefs={"door": door}, odometry_map=omap, room=room,
-                          controller=robot)
+                          port=robot)
     robot.feet, robot.drift = (5.0, 0.0, 0.0), math.radians(8.0)
     omap.update(ctx)
     walls = walls_in_odometry(ctx, [(door_model, door)])
@@ -86,7 +86,7 @@ def test_walls_follow_the_map_and_keep_the_doorway(robot):
 def test_a_walk_turns_the_world_once_where_it_stops(robot):
     omap = OdometryMap()
     door = ObjectBelief(7.0, 0.0, 0.0)
-    ctx = SimpleNamespace(beliefs={"door": door}, controller=robot)
+    ctx = SimpleNamespace(beliefs={"door": door}, port=robot)
     robot.walking = True
     for k in range(50):  # the trunk swings +-2 deg with each step on the way
         robot.feet = (1.0 + 0.04 * k, 0.05 * (-1) ** k, 0.0)

@@ -13,6 +13,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
+from csgc.control.port import ControllerPort
 from csgc.strategies import pivot
 from csgc.strategies.kinds.shelf import bottom_corners, rotate_about, tilt_axis
 
@@ -41,6 +42,7 @@ class _Hands:
         est = SimpleNamespace(frames={})
         self.controller = SimpleNamespace(dt=0.002, estimated=est,
                                           frames={h: h for h in self.commanded})
+        self.port = ControllerPort(self.controller)
         self._refresh()
 
     def _refresh(self) -> None:

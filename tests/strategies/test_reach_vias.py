@@ -7,6 +7,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
+from csgc.control.port import ControllerPort
 from csgc.strategies.kinds import ObjectBelief
 from csgc.strategies.reach import REACH_VIA_FRACTION, reach_vias
 
@@ -22,8 +23,8 @@ def _T(x: float, y: float, z: float) -> np.ndarray:
 
 def _ctx(hands: dict, stand_x: float):
     wb = SimpleNamespace(T_world=lambda frame: hands[frame])
-    ctl = SimpleNamespace(wb=wb, frames={h: h for h in hands})
-    return SimpleNamespace(controller=ctl, object_name="basket",
+    ctl = SimpleNamespace(wb=wb, frames={h: h for h in hands}, estimated=None)
+    return SimpleNamespace(port=ControllerPort(ctl), object_name="basket",
                            objects={"basket": BASKET, "stand": STAND},
                            beliefs={"basket": ObjectBelief(stand_x, 0.0, 0.0, 0.8),
                                     "stand": ObjectBelief(stand_x, 0.0, 0.0)})

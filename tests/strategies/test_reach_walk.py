@@ -35,12 +35,12 @@ def walked(monkeypatch):
 def _ctx():
     events = []
     ctx = SimpleNamespace(
-        t=0.0, task=SimpleNamespace(name="carry"), object_name="basket", room=ROOM,
+        t=0.0, task=SimpleNamespace(name="carry"), object_name="basket", room=ROOM, odometry_map=None,
         objects={"basket": BASKET, "cart": CART, "stand": STAND, "shelf": SHELF},
         beliefs={"basket": ObjectBelief(2.5, -1.5, -math.pi / 2, 0.8),
                  "cart": ObjectBelief(2.5, 0.0, 0.0), "stand": ObjectBelief(2.5, -1.73, math.pi),
                  "shelf": ObjectBelief(5.0, 0.35, math.pi / 2)},
-        controller=SimpleNamespace(), emit=lambda t, type_, **f: events.append((type_, f)))
+        port=SimpleNamespace(config=SimpleNamespace(limits=None)), emit=lambda t, type_, **f: events.append((type_, f)))
     return ctx, events
 
 

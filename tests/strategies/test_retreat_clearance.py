@@ -8,6 +8,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
+from csgc.strategies.context import TaskMemory
 from csgc.strategies.kinds import ObjectBelief
 from csgc.strategies.release import step_back_distance as _step_back_distance
 
@@ -16,7 +17,7 @@ CART = {"kind": "cart", "size_m": [0.8, 0.5, 0.75], "deck_height_m": 0.75}
 
 def _ctx(feet_y: float, yaw: float, objects: dict, beliefs: dict):
     foot = SimpleNamespace(x=2.48, y=feet_y, yaw=yaw)
-    return SimpleNamespace(controller=SimpleNamespace(placed_feet={"left": foot, "right": foot}),
+    return SimpleNamespace(port=SimpleNamespace(placed_feet=lambda: {"left": foot, "right": foot}),
                            objects=objects, beliefs=beliefs)
 
 
@@ -69,7 +70,7 @@ def test_a_failed_grasp_draws_back_closed_only_when_every_hand_closed_on_air():
     from csgc.strategies.release import _closed_on_nothing
 
     def ctx(reason, labels):
-        return SimpleNamespace(memory={"release_reason": reason} if reason else {},
+        return SimpleNamespace(memory=TaskMemory(release_reason=reason),
                                estimates={"grasp_state": labels},
                                phase=SimpleNamespace(arms="dual"))
 

@@ -197,7 +197,7 @@ def _door_ctx(hinge_deg, own="cart"):
     bel = {"door": ObjectBelief(7.0, 0.0, 0.0, hinge_rad=math.radians(hinge_deg)),
            "cart": ObjectBelief(1.0, 0.0, 0.0)}
     return SimpleNamespace(objects={"door": DOOR, "cart": CART}, beliefs=bel, object_name=own,
-                           room=ROOM)
+                           room=ROOM, odometry_map=None)
 
 
 def test_the_doorway_is_cut_in_its_wall_and_closed_by_the_leaf():
@@ -251,7 +251,7 @@ def test_every_known_object_is_an_obstacle_the_tasks_own_too():
     ctx = SimpleNamespace(objects={"basket": BASKET, "cart": CART, "door": DOOR},
                           beliefs={"basket": ObjectBelief(0, 0, 0), "cart": ObjectBelief(1, 0, 0),
                                    "door": ObjectBelief(7, 0, 0)},
-                          object_name="basket", room=None)
+                          object_name="basket", room=None, odometry_map=None)
     names = [o.name for o in world_obstacles(ctx)]
     assert sorted(names) == ["basket", "cart", "door", "door frame", "door frame"]
     # named_obstacles (footprints but the task's own) is unchanged

@@ -7,6 +7,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
+from csgc.control.port import ControllerPort
 from csgc.control.wrist_offsets import WristOffsets
 from csgc.sim.sensors import SensorFrame
 from csgc.strategies.motion import MAX_ZERO_CHANGE_N, zero_wrists
@@ -28,7 +29,7 @@ def test_free_hands_are_zeroed_and_the_context_reads_the_new_zero():
     # the left wrist reads a 1.5 N offset (free); the right one 12 N: it presses on something
     for i in range(60):
         frame = offsets.correct(_frame(i * 0.002, 1.5, -12.0))
-    ctx = SimpleNamespace(controller=SimpleNamespace(wrist_offsets=offsets), frame=frame,
+    ctx = SimpleNamespace(port=ControllerPort(SimpleNamespace(wrist_offsets=offsets)), frame=frame,
                           t=0.12, task=SimpleNamespace(name="t"),
                           emit=lambda t, type_, **f: events.append((type_, f)))
     assert 12.0 > MAX_ZERO_CHANGE_N
