@@ -82,6 +82,10 @@ class Pivotable(BarLocated, Protocol):
                         last_corner: int | None = None) -> Any:
         """The next pivoting step (corner, turn) from ``pose`` along ``path``."""
 
+    def plan_pivot_steps(self, model: Mapping[str, Any], pose: Sequence[float], path: Any,
+                         last_corner: int | None = None) -> list:
+        """The planned sequence of the next steps (the first is :meth:`plan_pivot_step`'s)."""
+
     def best_cost_toward(self, model: Mapping[str, Any], pose: Sequence[float],
                          goal: Sequence[float]) -> float:
         """The smallest cost (m; yaw weighted by ``turn_weight_m``) one step can reach."""
