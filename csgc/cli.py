@@ -55,9 +55,14 @@ PluginsOption = typer.Option(
 
 
 def _load_plugins(enabled: bool) -> None:
+    """With ``--plugins``: the object kinds (entry point group ``csgc.object_kinds``) and
+    the strategies (``csgc.strategies``) of installed plug-in packages."""
     if enabled:
+        from csgc.object_kinds import load_plugin_kinds
         from csgc.strategies import load_entry_point_strategies
 
+        for name in load_plugin_kinds():
+            err.print(f"loaded object-kind plug-in '{name}'", markup=False)
         for name in load_entry_point_strategies():
             err.print(f"loaded strategy plug-in '{name}'", markup=False)
 
@@ -345,6 +350,58 @@ def strategies(
     _guarded(body)
 
 
+NoiseOption = typer.Option(
+    False, "--noise",
+    help="Add the datasheet sensor noise model (F/T noise and drifting offsets, encoder "
+         "quantisation, IMU noise, bias and attitude error; docs/noise.md). Default: "
+         "exact sensors.")
+KeepGoingOption = typer.Option(
+    False, "--keep-going/--stop-on-failure",
+    help="After a failed task, go on with the next one (default: stop; the world "
+         "carries over, so later tasks would start from the failed one's mess).")
+RerunOption = typer.Option(
+    False, "--rerun",
+    help="Stream the run live to a rerun viewer window (needs the viz extra and a "
+         "display; csgc view DIR replays it afterwards).")
+RerunSaveOption = typer.Option(
+    None, "--rerun-save", metavar="OUT.rrd",
+    help="Stream the run live into this rerun recording file instead of a window "
+         "(no display needed; open it with: rerun OUT.rrd).")
+VideoOption = typer.Option(
+    None, "--video", metavar="OUT.mp4",
+    help="After the run, render it to this video (as csgc render DIR -o OUT.mp4: "
+         "1280x720, 30 fps).")
+
+
+def _require_display() -> None:
+    """``--viewer`` without a display is a usage error (exit 2) with a hint."""
+    import os
+
+    if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        _usage_error("--viewer needs a display, and none was found (DISPLAY and "
+                     "WAYLAND_DISPLAY are unset)",
+                     "run without --viewer (the run directory has everything), or "
+                     "under a virtual display: xvfb-run csgc run ... --viewer")
+
+
+def _after_run(summary: dict, target: Path, plots: bool, video: Optional[Path],
+               as_json: bool, n_tasks: int) -> int:
+    """The plots and the video of a finished run, and its exit code: 130 interrupted,
+    0 when all ``n_tasks`` tasks ran and succeeded, else 3."""
+    if plots:
+        from csgc.runtime.plots import plot_run
+
+        for path in plot_run(target):
+            err.print(f"plot: {path}", markup=False)
+    if summary["interrupted"]:
+        return 130
+    if video is not None:
+        _render_video(target, video, show_progress=not as_json)
+    ok = summary["tasks"] and all(t["success"] for t in summary["tasks"]) \
+        and len(summary["tasks"]) == n_tasks
+    return EXIT_OK if ok else EXIT_TASK_FAILED
+
+
 @app.command()
 def run(
     file: Path = typer.Argument(..., help="Task file."),
@@ -359,36 +416,18 @@ def run(
     viewer: bool = typer.Option(False, "--viewer", help="Open MuJoCo's interactive viewer."),
     as_json: bool = typer.Option(False, "--json",
                                  help="Machine output: progress and summary as JSON lines."),
-    noise: bool = typer.Option(
-        False, "--noise",
-        help="Add the datasheet sensor noise model (F/T noise and drifting offsets, encoder "
-             "quantisation, IMU noise, bias and attitude error; docs/noise.md). Default: "
-             "exact sensors."),
+    noise: bool = NoiseOption,
     plots: bool = typer.Option(True, "--plots/--no-plots",
                                help="Write phase, force and estimate plots into DIR/plots."),
-    keep_going: bool = typer.Option(
-        False, "--keep-going/--stop-on-failure",
-        help="After a failed task, go on with the next one (default: stop; the world "
-             "carries over, so later tasks would start from the failed one's mess)."),
-    rerun: bool = typer.Option(
-        False, "--rerun",
-        help="Stream the run live to a rerun viewer window (needs the viz extra and a "
-             "display; csgc view DIR replays it afterwards)."),
-    rerun_save: Optional[Path] = typer.Option(
-        None, "--rerun-save", metavar="OUT.rrd",
-        help="Stream the run live into this rerun recording file instead of a window "
-             "(no display needed; open it with: rerun OUT.rrd)."),
-    video: Optional[Path] = typer.Option(
-        None, "--video", metavar="OUT.mp4",
-        help="After the run, render it to this video (as csgc render DIR -o OUT.mp4: "
-             "1280x720, 30 fps)."),
+    keep_going: bool = KeepGoingOption,
+    rerun: bool = RerunOption,
+    rerun_save: Optional[Path] = RerunSaveOption,
+    video: Optional[Path] = VideoOption,
     plugins: bool = PluginsOption,
 ) -> None:
     """Execute the task file on the simulated humanoid (MuJoCo + PlaCo)."""
 
     def body() -> int:
-        import os
-
         from csgc.compiler import CompileContext, compile_loaded, load_checked
 
         _load_plugins(plugins)
@@ -397,11 +436,8 @@ def run(
         plan = compile_loaded(loaded, ctx)
         names = [t.name for t in plan.tasks]
         _require_tasks(plan, task or (), file)
-        if viewer and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
-            _usage_error("--viewer needs a display, and none was found (DISPLAY and "
-                         "WAYLAND_DISPLAY are unset)",
-                         "run without --viewer (the run directory has everything), or "
-                         "under a virtual display: xvfb-run csgc run ... --viewer")
+        if viewer:
+            _require_display()
         if video is not None:  # before the run: a missing tool must not cost a run
             _check_video_tools(video)
         live = _open_live_view(file, rerun, rerun_save)
@@ -439,18 +475,7 @@ def run(
                                                    message(m, exc.settle_s), m.hint())
                                  for m in exc.motions]) from None
         display.finish(summary, target, {t.name: len(t.phases) for t in plan.tasks})
-        if plots:
-            from csgc.runtime.plots import plot_run
-
-            for path in plot_run(target):
-                err.print(f"plot: {path}", markup=False)
-        if summary["interrupted"]:
-            return 130
-        if video is not None:
-            _render_video(target, video, show_progress=not as_json)
-        ok = summary["tasks"] and all(t["success"] for t in summary["tasks"]) \
-            and len(summary["tasks"]) == len(task or names)
-        return EXIT_OK if ok else EXIT_TASK_FAILED
+        return _after_run(summary, target, plots, video, as_json, len(task or names))
 
     code = _guarded(body)
     raise typer.Exit(code)

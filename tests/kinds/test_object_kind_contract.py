@@ -104,3 +104,38 @@ def test_validate_imports_no_simulator():
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
                          text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+KIND_PLUGIN = '''
+from csgc.object_kinds import ObjectKindBundle
+from csgc.strategies.kinds.base import ObjectBehaviour
+
+
+class CrateBehaviour(ObjectBehaviour):
+    kind = "crate"
+    reach_m = 0.35
+
+
+CRATE = ObjectKindBundle(name="crate", behaviour=CrateBehaviour,
+                         truth_keys=frozenset({"pose_xyz_yaw"}))
+'''
+
+
+def test_an_object_kind_plugin_is_registered_only_when_asked(tmp_path):
+    (tmp_path / "csgc_crate_plugin.py").write_text(KIND_PLUGIN)
+    info = tmp_path / "csgc_crate_plugin-0.1.dist-info"
+    info.mkdir()
+    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: csgc-crate-plugin\n"
+                                   "Version: 0.1\n")
+    (info / "entry_points.txt").write_text("[csgc.object_kinds]\ncrate = csgc_crate_plugin:CRATE\n")
+    code = (f"import sys; sys.path.insert(0, {str(tmp_path)!r})\n"
+            "from csgc import object_kinds\n"
+            "from csgc.strategies.kinds import behaviour_for\n"
+            "before = 'crate' in object_kinds.known()\n"
+            "loaded = object_kinds.load_plugin_kinds()\n"
+            "again = object_kinds.load_plugin_kinds()\n"
+            "print(before, loaded, again, behaviour_for('crate').reach_m)\n")
+    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
+                         text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["False", "['crate']", "[]", "0.35"]

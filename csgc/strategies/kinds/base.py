@@ -245,9 +245,9 @@ class ObjectBehaviour:
     # ---------------------------------------------------------------- walking hooks
     def walk_obstacles(self, name: str, model: Mapping[str, Any], belief: ObjectBelief) -> list:
         """What the reach's walk avoids of this object
-        (:class:`csgc.strategies.walk_path.Obstacle` list, world): its ``size_m``
+        (:class:`csgc.strategies.walk_obstacles.Obstacle` list, world): its ``size_m``
         footprint, or nothing without one."""
-        from csgc.strategies.walk_path import footprint_obstacle
+        from csgc.strategies.walk_obstacles import footprint_obstacle
 
         if model.get("size_m") is None:
             return []

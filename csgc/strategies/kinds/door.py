@@ -111,7 +111,7 @@ class DoorBehaviour(ObjectBehaviour):
 
     def walk_obstacles(self, name: str, model: Mapping[str, Any], belief: ObjectBelief) -> list:
         """The door's jambs and its leaf at the believed hinge angle."""
-        from csgc.strategies.walk_path import door_jambs, door_leaf
+        from csgc.strategies.walk_obstacles import door_jambs, door_leaf
 
         return [*door_jambs(name, model, belief), door_leaf(name, model, belief)]
 
