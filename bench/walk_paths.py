@@ -48,7 +48,7 @@ def main(path: str = "tasks/paper-experiment.yaml") -> None:
 
     def show(title, task_object, start, goal, bel):
         ctx = SimpleNamespace(objects=objects, beliefs=bel, object_name=task_object,
-                              room=model.room)
+                              room=model.room, odometry_map=None)
         obs = world_obstacles(ctx)
         t0 = time.perf_counter()
         plan = plan_walk(start, goal, obs)
