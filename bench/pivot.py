@@ -189,7 +189,33 @@ def _analyse(summary, events, S, goal_world, mass, goal_rel, seed, out) -> dict[
         "max_tilt_deg": round(float(S[:, 4].max()), 2),
         "min_tipping_margin_m": round(float(S[:, 5].min()), 4),
         "steps": steps,
+        "step_summary": _step_summary(steps),
     }
+
+
+STEP_GOAL_M, STEP_GOAL_DEG, STEP_GOAL_S = 0.10, 12.0, 15.0
+"""Issue 11's goal for one pivot step: at least 0.10 m or 12 deg, in at most 15 s."""
+
+
+def _step_summary(steps: list[dict[str, Any]]) -> dict[str, Any]:
+    """Means and extremes over the steps (truth), and how many meet the step goal: moved
+    ``STEP_GOAL_M`` or turned ``STEP_GOAL_DEG`` (size), and took at most ``STEP_GOAL_S``
+    (time), re-grips included."""
+    if not steps:
+        return {"steps": 0}
+    rot = [abs(s["rotation_deg"]) for s in steps]
+    tr = [s["translation_m"] for s in steps]
+    sec = [s["seconds"] for s in steps]
+    big = [s for s in steps if s["translation_m"] >= STEP_GOAL_M
+           or abs(s["rotation_deg"]) >= STEP_GOAL_DEG]
+    return {"steps": len(steps), "regrips": sum(bool(s["regrip"]) for s in steps),
+            "mean_rotation_deg": round(float(np.mean(rot)), 2),
+            "max_rotation_deg": round(max(rot), 2),
+            "mean_translation_m": round(float(np.mean(tr)), 4),
+            "max_translation_m": round(max(tr), 4),
+            "mean_seconds": round(float(np.mean(sec)), 2), "max_seconds": round(max(sec), 2),
+            "steps_meeting_size": len(big),
+            "steps_meeting_time": sum(x <= STEP_GOAL_S for x in sec)}
 
 
 def _print(r: dict[str, Any]) -> None:
@@ -200,6 +226,14 @@ def _print(r: dict[str, Any]) -> None:
           f"-> {r['grasp_to_done_s']} s; push moved {r['push_moved_m']} m; "
           f"final error {r['final_error_m']} m / {r['final_error_deg']} deg (truth)")
     print(f"  max tilt {r['max_tilt_deg']} deg, min tipping margin {100 * r['min_tipping_margin_m']:.1f} cm")
+    ss = r["step_summary"]
+    if ss["steps"]:
+        print(f"  {ss['steps']} steps, {ss['regrips']} re-grips: turn mean {ss['mean_rotation_deg']} / "
+              f"max {ss['max_rotation_deg']} deg, move mean {100 * ss['mean_translation_m']:.1f} / "
+              f"max {100 * ss['max_translation_m']:.1f} cm, time mean {ss['mean_seconds']} / max "
+              f"{ss['max_seconds']} s; steps of >= {STEP_GOAL_M} m or >= {STEP_GOAL_DEG} deg: "
+              f"{ss['steps_meeting_size']}/{ss['steps']}, of <= {STEP_GOAL_S} s: "
+              f"{ss['steps_meeting_time']}/{ss['steps']}")
     print("  step  corner  plan_deg  trans_m  rot_deg  seconds  regrip  max_tilt  margin_cm  phases_s")
     for s in r["steps"]:
         print(f"  {s['step']:4d}  {s['corner']:6d}  {s['planned_turn_deg']:8.2f}  "

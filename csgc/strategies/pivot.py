@@ -72,9 +72,11 @@ REGRIP_LOOKAHEAD_STEPS = 2
 """A re-grip walks to the stance of the pose midway (position and yaw averaged) between
 the shelf now and after this many planned steps, when from there every pose of those
 steps is within the reach slack; else to the stance midway through the next step."""
-REGRIP_STANCE_AHEAD_M = (0.0, 0.01, 0.02, -0.01)
-"""Offsets (m, along its heading) of the re-grip's stance from the one amid the covered
-poses, tried in this order until one has them all within reach."""
+REGRIP_STANCE_SEARCH = ((0.04, math.radians(4.0)), (0.015, math.radians(1.5)),
+                        (0.005, math.radians(0.5)))
+"""The re-grip's stance search (:func:`_best_stance`): from the stance amid the covered
+poses, a 5 x 5 x 5 grid of offsets in x, y (m) and yaw (rad) of these half-widths, each
+level centred on the best of the one before."""
 MIN_IMPROVEMENT = 0.3
 """Inside the tolerances, another step is taken only if the planned steps cut the error
 (position + turn_weight * yaw) by this fraction: the steps are coarse (2-12 deg) and the
@@ -95,7 +97,7 @@ its odometry saw a few cm forward (measured with the stiff hold, 4000 N/m, and w
 compliant hands, 300 N/m, alike)."""
 REGRIP_MOVE_S = 0.6
 """Shortest hand motion of the re-grip (s)."""
-REGRIP_ARM_SPEED_MPS = 0.55
+REGRIP_ARM_SPEED_MPS = 0.75
 """Mean speed (m/s) of the open hands' moves between the backed-off poses and the standing
 posture, down for the walk and up again after it (0.35 and 0.30 took 3.3 s each way)."""
 REGRIP_BACK_M = 0.06
@@ -792,17 +794,26 @@ def _within_reach(kind: Any, model: Any, hands: tuple[str, ...], feet: Any,
     within ``REACH_SLACK_M`` of where it is at that pose's own stance, seen from the
     mid-feet pose ``feet``, and the shelf's stance heading within ``REACH_SLACK_RAD`` of
     the feet's."""
+    return _reach_use(kind, model, hands, feet, poses) <= 1.0
+
+
+def _reach_use(kind: Any, model: Any, hands: tuple[str, ...], feet: Any,
+               poses: Any) -> float:
+    """The largest share of the reach slack that the shelf poses ``poses`` use, seen from
+    the mid-feet pose ``feet`` (1 on the boundary of :func:`_within_reach`): over the
+    poses and the hands, the bar's :func:`_reach_excess` and the heading's offset over
+    ``REACH_SLACK_RAD``."""
     from csgc.strategies.kinds import ObjectBelief
 
+    worst = 0.0
     for pose in poses:
         own = kind.stance(model, ObjectBelief(*pose), hands)
-        if abs(math.remainder(own[2] - float(feet[2]), math.tau)) > REACH_SLACK_RAD:
-            return False
+        worst = max(worst, abs(math.remainder(own[2] - float(feet[2]), math.tau))
+                    / REACH_SLACK_RAD)
         nominal = _bars_from_stance(kind, model, hands, pose, own)
         seen = _bars_from_stance(kind, model, hands, pose, feet)
-        if any(_reach_excess(seen[h] - nominal[h]) > 1.0 for h in hands):
-            return False
-    return True
+        worst = max(worst, *(_reach_excess(seen[h] - nominal[h]) for h in hands))
+    return worst
 
 
 def _reach_excess(d: np.ndarray) -> float:
@@ -817,18 +828,37 @@ def _reach_excess(d: np.ndarray) -> float:
 def _regrip_stance_for(kind: Any, model: Any, hands: tuple[str, ...],
                        poses: Any) -> tuple[float, float, float]:
     """Where a re-grip walks to (mid-feet pose, odometry frame) for the shelf poses
-    ``poses`` (now, then after each planned step): the stance amid as many of the first
-    ``REGRIP_LOOKAHEAD_STEPS + 1`` poses as one can keep within reach
-    (:func:`_stance_covering` moved ahead by one of ``REGRIP_STANCE_AHEAD_M``); amid the
-    first two when none does."""
+    ``poses`` (now, then after each planned step): the stance (:func:`_best_stance`) that
+    keeps as many of the first ``REGRIP_LOOKAHEAD_STEPS + 1`` poses within reach as one
+    can; for the first two when none does."""
+    best = None
     for n in range(min(REGRIP_LOOKAHEAD_STEPS, len(poses) - 1), 0, -1):
-        mid = _stance_covering(kind, model, hands, poses[:n + 1])
-        for ahead in REGRIP_STANCE_AHEAD_M:
-            stance = (mid[0] + ahead * math.cos(mid[2]), mid[1] + ahead * math.sin(mid[2]),
-                      mid[2])
-            if _within_reach(kind, model, hands, stance, poses[:n + 1]):
-                return stance
-    return mid
+        stance, use = _best_stance(kind, model, hands, poses[:n + 1])
+        if use <= 1.0:
+            return stance
+        best = stance
+    return best if best is not None else _stance_covering(kind, model, hands, poses[:1])
+
+
+def _best_stance(kind: Any, model: Any, hands: tuple[str, ...],
+                 poses: Any) -> tuple[tuple[float, float, float], float]:
+    """The mid-feet pose that uses the least of the reach slack over ``poses``
+    (:func:`_reach_use`), searched coarse to fine about the stance amid them
+    (:func:`_stance_covering`, ``REGRIP_STANCE_SEARCH``): the most margin for where the
+    walk really puts the feet. Returns the pose and its reach use."""
+    centre = _stance_covering(kind, model, hands, poses)
+    best = (centre, _reach_use(kind, model, hands, centre, poses))
+    grid = np.linspace(-1.0, 1.0, 5)
+    for half_m, half_rad in REGRIP_STANCE_SEARCH:
+        cx, cy, cyaw = best[0]
+        for dx in grid * half_m:
+            for dy in grid * half_m:
+                for dyaw in grid * half_rad:
+                    feet = (cx + dx, cy + dy, cyaw + dyaw)
+                    use = _reach_use(kind, model, hands, feet, poses)
+                    if use < best[1]:
+                        best = (feet, use)
+    return best
 
 
 def _stance_covering(kind: Any, model: Any, hands: tuple[str, ...],

@@ -53,7 +53,7 @@ def test_straight_push_away_zig_zags_in_big_steps_within_reach():
 
     kind = ShelfBehaviour()
     start, goal = (1.0, 0.0, 0.0), (1.45, 0.0, 0.0)
-    poses = _plan(kind, start, goal, 7)
+    poses = _plan(kind, start, goal, 6)
     path = kind.pivot_path(start, goal)
     corners, last = [], None
     for p in poses[:-1]:

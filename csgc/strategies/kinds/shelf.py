@@ -213,7 +213,7 @@ class ShelfBehaviour(ObjectBehaviour):
     (fail2); 1 cm further in it closed (measured at re-grips)."""
     grip_inward_rad: float = math.radians(35.0)
     pivot_corners: tuple[int, ...] = (0, 1)
-    max_turn_rad: float = math.radians(12.0)
+    max_turn_rad: float = math.radians(13.0)
     min_turn_rad: float = math.radians(2.0)
     backward_weight: float = 1.0
     turn_weight_m: float = 0.45
@@ -225,7 +225,7 @@ class ShelfBehaviour(ObjectBehaviour):
     """Planner cost of one step (m): of two sequences about as good, the shorter."""
     same_corner_cost_m: float = 0.05
     """Planner cost of pivoting on the corner of the step before (m)."""
-    swing_rad: float = math.radians(6.5)
+    swing_rad: float = math.radians(7.0)
     """Yaw off the path's heading the planner allows for free (rad): about half a full
     step."""
     swing_weight: float = 2.0
@@ -332,7 +332,7 @@ class ShelfBehaviour(ObjectBehaviour):
 
     def plan_pivot_step(self, model: Mapping[str, Any], pose: Sequence[float],
                         path: "PivotPath", last_corner: int | None = None,
-                        n_turns: int = 25, lookahead_m: float | None = None,
+                        n_turns: int = 27, lookahead_m: float | None = None,
                         allowed: Any = None) -> PivotStep | None:
         """The first step of the best sequence of up to ``plan_depth`` steps toward the
         goal (receding horizon); the sequence itself is :meth:`plan_pivot_steps`.
@@ -346,7 +346,7 @@ class ShelfBehaviour(ObjectBehaviour):
 
     def plan_pivot_steps(self, model: Mapping[str, Any], pose: Sequence[float],
                          path: "PivotPath", last_corner: int | None = None,
-                         n_turns: int = 25, lookahead_m: float | None = None,
+                         n_turns: int = 27, lookahead_m: float | None = None,
                          allowed: Any = None, depth: int | None = None,
                          endgame: bool = False) -> list[PivotStep]:
         """The best sequence of 1 to ``plan_depth`` steps (corner, turn) from ``pose``.
