@@ -30,7 +30,7 @@ z up; forces are the hands' forces ON the object, from the wrist F/T sensors):
   restore the hands' default gains, ``done`` (then the generic release).
 
 Every phase keeps ``ctx.beliefs[object]`` on the object as the hands carry it (through
-``ctx.memory["grasp"]``, the hands' poses in the object frame at the grasp) and returns
+``ctx.memory.grasp``, the hands' poses in the object frame at the grasp) and returns
 ``contact-lost`` if a hand's fingers close past the handle (the grasp slipped off) or
 open back from it (the hand let go), read from the hand encoders.
 """
@@ -43,12 +43,31 @@ from typing import Any
 import numpy as np
 
 from csgc.strategies.base import ManipulationStrategy, PhasePattern
+from csgc.strategies.geometry import rotate_about_line  # noqa: F401
+from csgc.strategies.held_object import (  # noqa: F401  (also imported from here)
+    _hands_and_kind,
+    carrying_frame,
+    feed_oe,
+    finger_angles,
+    FINGER_OPEN_FRACTION,
+    FINGER_SLIP_FRACTION,
+    grip_lost,
+    held_stance,
+    HORIZONTAL_STIFFNESS_N_M,
+    object_frame_from_hands,
+    place_target,
+    set_holding_gains,
+    shifted_forward,
+    shifted_up,
+    update_belief,
+    VERTICAL_STIFFNESS_N_M,
+    world_hand_targets,
+    wrenches_on_object,
+)
 from csgc.strategies.registry import register_strategy
+from csgc.strategies.stages import Stages
 
 GRAVITY_M_S2 = 9.81
-VERTICAL_STIFFNESS_N_M = 3000.0
-"""Hand admittance stiffness along z while the hands hold the object (N/m): the lifting
-force follows the rising hands closely and the unmodelled weight sags them little."""
 HOLD_S = 0.5
 """Time the hands hold the resting object before rising (s)."""
 RISE_SPEED_M_S = 0.02
@@ -65,17 +84,6 @@ TILT_RAD = math.radians(10.0)
 LAND_SPEED_M_S = 0.02
 LAND_EXTRA_M = 0.05
 """How far below the expected landing height the hands may go (m) before giving up."""
-FINGER_SLIP_FRACTION = 0.5
-"""A finger that closed this fraction of the way from its grasp angle to the fully
-closed angle has nothing between its jaws any more: the handle left the hand."""
-FINGER_OPEN_FRACTION = 0.5
-"""A finger that opened this fraction of the way from its grasp angle back to the open
-angle no longer holds: the hand let go (or was pried open)."""
-HORIZONTAL_STIFFNESS_N_M = math.inf
-"""Hand admittance stiffness along x and y while both hands hold the object (N/m):
-rigid. Two hands welded to one rigid object close a loop through the arms' stiff servos:
-a compliant admittance then reacts to the grasp's internal force, which its own motion
-creates, and rings (measured: growing +-300 N squeeze oscillations at 400 N/m)."""
 PAYLOAD_RAMP_WAIT_S = 1.2
 WALK_SEGMENT_M = 0.3
 """The carry walk goes to the place stance in legs of at most this length (m). Between
@@ -106,186 +114,6 @@ SIDESTEP_MAX_M = 0.3
 FACE_TOL_RAD = math.radians(5.0)
 
 
-# ---------------------------------------------------------------------- helpers
-def _hands_and_kind(ctx) -> tuple[tuple[str, ...], Any]:
-    from csgc.strategies import motion
-    from csgc.strategies.kinds import behaviour_for
-
-    return motion.hands_of(ctx), behaviour_for(ctx.object["kind"])
-
-
-def wrenches_on_object(ctx, hands) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(p (k,3) sensor points, f (k,3) N, n (k,3) N m about the sensor points): what the
-    hands apply ON the object (the wrist sensors read the opposite), world axes."""
-    from csgc.strategies import motion
-
-    ps, fs, ns = [], [], []
-    for h in hands:
-        p, f, n = motion.hand_wrench_world(ctx, h)
-        ps.append(p)
-        fs.append(-f)
-        ns.append(-n)
-    return np.array(ps), np.array(fs), np.array(ns)
-
-
-def object_frame_from_hands(ctx, hands) -> np.ndarray:
-    """The object's pose (4x4, world) implied by the measured hands and the grasp."""
-    from csgc.estimators.filtering import mean_rotation
-    from csgc.strategies import motion
-
-    grasp = ctx.memory["grasp"]
-    Ts = [motion.measured_hand(ctx, h) @ np.linalg.inv(grasp[h]) for h in hands]
-    T = np.eye(4)
-    T[:3, 3] = np.mean([X[:3, 3] for X in Ts], axis=0)
-    T[:3, :3] = mean_rotation(np.array([X[:3, :3] for X in Ts]))
-    return T
-
-
-def update_belief(ctx, hands, kind) -> None:
-    """Dead-reckon the object's belief through the measured hands (rigid grasp)."""
-    from csgc.strategies import motion
-
-    grasp = ctx.memory.get("grasp")
-    if not grasp:
-        return
-    kind.belief_from_hands(ctx.object, ctx.beliefs[ctx.object_name],
-                           {h: motion.measured_hand(ctx, h) for h in hands}, grasp)
-
-
-def finger_angles(ctx, hands) -> dict[str, np.ndarray]:
-    return {h: np.asarray(ctx.frame.hand_q[h], dtype=float).copy() for h in hands}
-
-
-def grip_lost(ctx, hands, grasp_fingers: dict[str, np.ndarray]) -> bool:
-    """True if a hand's fingers closed well past their grasp angles (nothing between them)
-    or opened well back from them (the hand let go, or was pried open), by the encoders."""
-    for h in hands:
-        q = np.asarray(ctx.frame.hand_q[h], dtype=float)
-        closed = np.asarray(ctx.robot.hands[h].closed, dtype=float)
-        opened = np.asarray(ctx.robot.hands[h].open, dtype=float)
-        limit = grasp_fingers[h] + FINGER_SLIP_FRACTION * (closed - grasp_fingers[h])
-        if np.any(q > limit):
-            return True
-        if np.any(q < grasp_fingers[h] - FINGER_OPEN_FRACTION * (grasp_fingers[h] - opened)):
-            return True
-    return False
-
-
-def set_holding_gains(ctx, hands, holding: bool) -> None:
-    """Hands soft horizontally and stiff vertically while holding the object
-    (``HORIZONTAL_STIFFNESS_N_M``, ``VERTICAL_STIFFNESS_N_M``), else the controller's
-    default gains."""
-    import dataclasses
-
-    from csgc.strategies import motion
-
-    default = ctx.controller.cfg.hand_gains
-    if not holding:
-        gains = default
-    else:  # keep the damping the grasp chose for a held object
-        base = (ctx.controller.inputs.hand_gains or {}).get(hands[0], default)
-        k_xy = HORIZONTAL_STIFFNESS_N_M
-        gains = dataclasses.replace(base, stiffness_n_per_m=(k_xy, k_xy, VERTICAL_STIFFNESS_N_M))
-    current = dict(ctx.controller.inputs.hand_gains or {})
-    current.update({h: gains for h in hands})
-    motion.update_inputs(ctx, hand_gains=current)
-
-
-def world_hand_targets(ctx, hands) -> dict[str, np.ndarray]:
-    """The hands' current nominal targets (4x4, world), without the admittance offsets."""
-    from csgc.strategies import motion
-
-    ctl = ctx.controller
-    out = {}
-    targets = ctl.inputs.hand_targets or {}
-    frame = None
-    for h in hands:
-        ht = targets.get(h)
-        if ht is not None and ht.frame == "world":
-            out[h] = np.asarray(ht.T, dtype=float).copy()
-        elif ht is not None:
-            frame = carrying_frame(ctx) if frame is None else frame
-            out[h] = frame @ np.asarray(ht.T, dtype=float)
-        else:
-            out[h] = motion.reference_hand(ctx, h)
-    return out
-
-
-def carrying_frame(ctx) -> np.ndarray:
-    """The frame the controller's ``"walk"`` hand targets ride on now (4x4, world)."""
-    return np.asarray(ctx.controller.walk_hand_frame())
-
-
-def rotate_about_line(T: np.ndarray, p_a: np.ndarray, p_b: np.ndarray, angle: float) -> np.ndarray:
-    """``T`` (4x4) rotated by ``angle`` (rad) about the line from ``p_a`` to ``p_b``."""
-    axis = np.asarray(p_b, float) - np.asarray(p_a, float)
-    axis /= np.linalg.norm(axis)
-    K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
-    R = np.eye(3) + math.sin(angle) * K + (1 - math.cos(angle)) * K @ K
-    out = np.eye(4)
-    out[:3, :3] = R @ T[:3, :3]
-    out[:3, 3] = R @ (T[:3, 3] - p_a) + p_a
-    return out
-
-
-def shifted_up(targets: dict[str, np.ndarray], dz: float) -> dict[str, np.ndarray]:
-    out = {}
-    for h, T in targets.items():
-        X = T.copy()
-        X[2, 3] += dz
-        out[h] = X
-    return out
-
-
-def shifted_forward(targets: dict[str, np.ndarray], shift: np.ndarray) -> dict[str, np.ndarray]:
-    out = {}
-    for h, T in targets.items():
-        X = T.copy()
-        X[:3, 3] += shift
-        out[h] = X
-    return out
-
-
-def feed_oe(ctx, hands, est) -> None:
-    from csgc.strategies import motion
-
-    _, f, _ = wrenches_on_object(ctx, hands)
-    p = np.array([motion.measured_hand(ctx, h)[:3, 3] for h in hands])
-    est.update(ctx.t, p, f)
-
-
-def place_target(ctx, kind) -> Any:
-    """The object's goal pose (ObjectBelief, world) from the objective.
-
-    ``place_on``: on top of the support object (its current belief); otherwise the
-    object is put back where it was lifted from.
-    """
-    from csgc.strategies.kinds import ObjectBelief
-
-    place = getattr(ctx.objective, "place_on", None)
-    if place is not None and hasattr(kind, "place_pose"):
-        support = ctx.objects[place.object]
-        return kind.place_pose(support, ctx.beliefs[place.object], place.offset_xyz, place.yaw_deg)
-    lifted = ctx.memory.get("lifted_from")
-    b = ctx.beliefs[ctx.object_name]
-    return lifted or ObjectBelief(b.x, b.y, b.yaw, b.z)
-
-
-def held_stance(held: Any, here: tuple[float, float, float], goal: Any) -> tuple[float, float, float]:
-    """The mid-feet pose (x, y, yaw) that puts the held object (belief ``held``, carried
-    rigidly from the mid-feet pose ``here``) on the pose ``goal``.
-
-    The object is where the hands hold it, not where a stance rule would have put it: the
-    grasp was made from wherever the odometry had the robot, and the touch along the bars
-    moved the belief of the object by what the odometry missed (a 4 cm shorter reach than
-    planned put a 12 kg basket 4.6 cm short of its place on the cart, on the deck's edge).
-    """
-    c, s = math.cos(here[2]), math.sin(here[2])
-    dx, dy = held.x - here[0], held.y - here[1]
-    rel = (c * dx + s * dy, -s * dx + c * dy)  # the object in the mid-feet frame
-    yaw = math.remainder(goal.yaw - (held.yaw - here[2]), math.tau)
-    c, s = math.cos(yaw), math.sin(yaw)
-    return (goal.x - (c * rel[0] - s * rel[1]), goal.y - (s * rel[0] + c * rel[1]), yaw)
 
 
 class _LiftPhase(ManipulationStrategy):
@@ -296,14 +124,14 @@ class _LiftPhase(ManipulationStrategy):
 
     def _setup(self, ctx) -> None:
         self.hands, self.kind = _hands_and_kind(ctx)
-        fingers = ctx.memory.get("lift_fingers")
+        fingers = ctx.memory.lift_fingers
         if fingers is None:
-            fingers = ctx.memory["lift_fingers"] = finger_angles(ctx, self.hands)
+            fingers = ctx.memory.lift_fingers = finger_angles(ctx, self.hands)
         self.fingers = fingers
 
     def _lost(self, ctx) -> str | None:
         if grip_lost(ctx, self.hands, self.fingers):
-            ctx.memory["release_reason"] = "contact-lost"
+            ctx.memory.release_reason = "contact-lost"
             ctx.emit(ctx.t, "contact_lost", task=ctx.task.name, phase=ctx.phase.name)
             return "contact-lost"
         return None
@@ -326,7 +154,7 @@ class HoldForLift(_LiftPhase):
         # the hold before releasing (dbl-f2) follows a landing; the one before rising does not
         self.after_landing = nxt is not None and ctx.task.phase(nxt).key.endswith("->sep")
         if not self.after_landing:
-            ctx.memory.pop("lift_fingers", None)  # a new grasp: its finger angles
+            ctx.memory.lift_fingers = None  # a new grasp: its finger angles
         self._setup(ctx)
         self.t0 = ctx.t
         if self.after_landing:
@@ -340,7 +168,7 @@ class HoldForLift(_LiftPhase):
             self.oe = ctx.estimator("oe_reaction")
             b = ctx.beliefs[ctx.object_name]
             # expressed now in the odometry frame (from the hands): the heading drift so far
-            ctx.memory["lifted_from"] = ObjectBelief(b.x, b.y, b.yaw, b.z,
+            ctx.memory.lifted_from = ObjectBelief(b.x, b.y, b.yaw, b.z,
                                                      heading_drift_rad=motion.heading_drift(ctx))
 
     def tick(self, ctx) -> str | None:
@@ -380,10 +208,10 @@ class Rise(_LiftPhase):
         if self.oe.rising:
             est = self.oe.estimate()
             ctx.publish(rising_time_s=est["rising_time_s"], lifting_force_n=est["lifting_force_n"])
-            ctx.memory["rise_m"] = rise
+            ctx.memory.rise_m = rise
             return "rising"
         if rise >= RISE_MAX_M and ctx.t - self.t0 > RISE_MAX_M / RISE_SPEED_M_S + 1.0:
-            ctx.memory["release_reason"] = "contact-lost"
+            ctx.memory.release_reason = "contact-lost"
             ctx.emit(ctx.t, "rising_not_detected", task=ctx.task.name,
                      lifting_force_n=self.oe.estimate()["lifting_force_n"])
             return "contact-lost"
@@ -398,6 +226,10 @@ class Carry(_LiftPhase):
     outcomes = frozenset({"done", "contact-lost"})
     estimators = ("mass_com",)
 
+    def __init__(self) -> None:
+        self.stage = Stages(("lift", "settle", "level", "tilt", "tilt-hold", "untilt", "model", "walk",
+                             "place-shift", "arrive"))
+
     def enter(self, ctx) -> None:
         from csgc.control.payload import Payload
         from csgc.strategies import motion
@@ -411,7 +243,7 @@ class Carry(_LiftPhase):
             motion.update_inputs(ctx, payload=Payload(weight / GRAVITY_M_S2))
         self.goal = place_target(ctx, self.kind)
         belief = ctx.beliefs[ctx.object_name]
-        support_z = ctx.memory["lifted_from"].z if "lifted_from" in ctx.memory else belief.z
+        support_z = ctx.memory.lifted_from.z if ctx.memory.lifted_from is not None else belief.z
         self.carry_z_gain = max(support_z, self.goal.z) + CLEARANCE_M - belief.z
         lifted = shifted_up(world_hand_targets(ctx, self.hands), max(self.carry_z_gain, 0.0))
         self.motion.move(ctx, shifted_forward(lifted, self._reach_correction(ctx)), speed_mps=0.05)
@@ -429,7 +261,7 @@ class Carry(_LiftPhase):
         """
         from csgc.strategies import motion
 
-        reach = getattr(self.kind, "reach_for", None)
+        reach = self.kind.reach_for(ctx.object)
         if reach is None:
             return np.zeros(3)
         x, y, yaw = motion.mid_feet_pose(ctx)
@@ -437,7 +269,7 @@ class Carry(_LiftPhase):
         grasps = self.kind.grasp_frames(ctx.object, b, self.hands)
         mid = np.mean([T[:3, 3] for T in grasps.values()], axis=0)
         ahead = math.cos(yaw) * (mid[0] - x) + math.sin(yaw) * (mid[1] - y)
-        shift = max(-MAX_REACH_CORRECTION_M, min(MAX_REACH_CORRECTION_M, reach(ctx.object) - ahead))
+        shift = max(-MAX_REACH_CORRECTION_M, min(MAX_REACH_CORRECTION_M, reach - ahead))
         ctx.emit(ctx.t, "carry_reach", task=ctx.task.name, held_ahead_m=ahead, shift_m=shift)
         return np.array([shift * math.cos(yaw), shift * math.sin(yaw), 0.0])
 
@@ -464,7 +296,7 @@ class Carry(_LiftPhase):
         return d
 
     def _stage(self, ctx, stage: str) -> None:
-        self.stage, self.t_stage = stage, ctx.t
+        self.stage.go(stage, ctx.t)
         ctx.emit(ctx.t, "carry_stage", task=ctx.task.name, stage=stage)
 
     def _feed_mass(self, ctx) -> None:
@@ -504,7 +336,7 @@ class Carry(_LiftPhase):
         # hands ride on the walking frame, where they are now
         F = carrying_frame(ctx)
         targets = world_hand_targets(ctx, self.hands)
-        current = dict(ctx.controller.inputs.hand_targets or {})
+        current = dict(ctx.port.inputs.hand_targets or {})
         for h, T in targets.items():
             current[h] = HandTarget(np.linalg.inv(F) @ T, "walk")
         motion.update_inputs(ctx, hand_targets=current)
@@ -518,8 +350,8 @@ class Carry(_LiftPhase):
         or the pose the object was lifted from) for the heading drift measured so far."""
         from csgc.strategies import motion
 
-        place = getattr(ctx.objective, "place_on", None)
-        ref = ctx.beliefs.get(place.object) if place is not None else ctx.memory.get("lifted_from")
+        place = ctx.objective.place_on
+        ref = ctx.beliefs.get(place.object) if place is not None else ctx.memory.lifted_from
         if ref is not None:
             change = motion.relocalise_by_heading(ctx, ref)
             if abs(change) > 1e-4:
@@ -571,59 +403,59 @@ class Carry(_LiftPhase):
             return lost
         self.motion.tick(ctx)
         update_belief(ctx, self.hands, self.kind)
-        dt_stage = ctx.t - self.t_stage
-        if self.stage in ("lift", "settle"):
+        dt_stage = self.stage.elapsed(ctx.t)
+        if self.stage.is_("lift", "settle"):
             feed_oe(ctx, self.hands, self.oe)  # finishes the weight measurement after rising
-        if self.stage in ("level", "tilt", "tilt-hold", "untilt"):
+        if self.stage.is_("level", "tilt", "tilt-hold", "untilt"):
             self._feed_mass(ctx)
-        if self.stage == "lift":
+        if self.stage.is_("lift"):
             if self.motion.done(ctx):
                 self._stage(ctx, "settle")
-        elif self.stage == "settle":
+        elif self.stage.is_("settle"):
             if dt_stage >= SETTLE_S:
                 self._stage(ctx, "level")
-        elif self.stage == "level":
+        elif self.stage.is_("level"):
             if dt_stage >= ESTIMATION_HOLD_S:
                 self.motion.move(ctx, self._tilted(ctx, TILT_RAD), min_s=1.0)
                 self._stage(ctx, "tilt")
-        elif self.stage == "tilt":
+        elif self.stage.is_("tilt"):
             if self.motion.done(ctx):
                 self._stage(ctx, "tilt-hold")
-        elif self.stage == "tilt-hold":
+        elif self.stage.is_("tilt-hold"):
             if dt_stage >= ESTIMATION_HOLD_S + 0.3:
                 self.motion.move(ctx, self._tilted(ctx, -TILT_RAD), min_s=1.0)
                 self._stage(ctx, "untilt")
-        elif self.stage == "untilt":
+        elif self.stage.is_("untilt"):
             if self.motion.done(ctx) and dt_stage >= 1.3:
                 self._publish_and_model(ctx)
                 self._stage(ctx, "model")
-        elif self.stage == "model":
+        elif self.stage.is_("model"):
             if dt_stage >= PAYLOAD_RAMP_WAIT_S:
                 self._start_walk(ctx)
                 self._stage(ctx, "walk")
-        elif self.stage == "walk":
-            if ctx.controller.walking or dt_stage < 0.05:
+        elif self.stage.is_("walk"):
+            if ctx.port.walking or dt_stage < 0.05:
                 return None
             if self._walk_leg(ctx):  # standing between two legs: re-plan the rest
-                self.t_stage = ctx.t
+                self.stage.restart(ctx.t)
                 return None
             # stop riding on the walking frame: the hands stay where they are
             held = world_hand_targets(ctx, self.hands)
             motion.set_hand_targets(ctx, held)
             here = motion.mid_feet_pose(ctx)
-            ctx.memory["carried_m"] = math.hypot(here[0] - self.walk_from[0], here[1] - self.walk_from[1])
+            ctx.memory.carried_m = math.hypot(here[0] - self.walk_from[0], here[1] - self.walk_from[1])
             shift = self._place_correction(ctx)
             if shift is not None:
                 self.motion.move(ctx, shifted_forward(held, shift), speed_mps=0.02, min_s=0.8)
                 self._stage(ctx, "place-shift")
             else:
                 self._stage(ctx, "arrive")
-        elif self.stage == "place-shift":
+        elif self.stage.is_("place-shift"):
             if self.motion.done(ctx) and dt_stage >= 1.0:
                 self._stage(ctx, "arrive")
-        elif self.stage == "arrive":
+        elif self.stage.is_("arrive"):
             if dt_stage >= 0.5:
-                ctx.publish(carried_m=ctx.memory["carried_m"])
+                ctx.publish(carried_m=ctx.memory.carried_m)
                 return "done"
         return None
 
@@ -663,7 +495,7 @@ class Land(_LiftPhase):
             ctx.publish(landing_time_s=est["landing_time_s"])
             return "landing"
         if drop >= self.max_drop and ctx.t - self.t0 > self.max_drop / LAND_SPEED_M_S + 1.0:
-            ctx.memory["release_reason"] = "contact-lost"
+            ctx.memory.release_reason = "contact-lost"
             ctx.emit(ctx.t, "landing_not_detected", task=ctx.task.name)
             return "contact-lost"
         return None

@@ -8,7 +8,7 @@ tilting transition (paper Sec. VI-A). Manip. Info: inclination (from the hands'
 orientations) and the object's pose (the robot's belief, dead reckoning through the
 hands that hold the grip bars).
 
-Motion Generator: the hands hold the object rigidly (the grasp of ``memory["grasp"]``),
+Motion Generator: the hands hold the object rigidly (the grasp of ``memory.grasp``),
 so a wanted object pose ``T_world_object`` gives both hand targets
 ``T_world_object @ T_object_hand``; the phases move the object pose along rigid-body
 motions about the pivot corner (tilt about a horizontal axis through it, turn about the
@@ -147,7 +147,7 @@ MIN_GRIP_FORCE_N = 1.0
 
 
 def _pivot_memory(ctx: Any) -> dict[str, Any]:
-    return ctx.memory.setdefault("pivot", {"steps": 0, "last_corner": None})
+    return ctx.memory.pivot
 
 
 def _update_belief(ctx: Any) -> None:
@@ -156,7 +156,7 @@ def _update_belief(ctx: Any) -> None:
     from csgc.strategies import motion
     from csgc.strategies.kinds import behaviour_for
 
-    grasp = ctx.memory.get("grasp")
+    grasp = ctx.memory.grasp
     if not grasp:
         return
     kind = behaviour_for(ctx.object["kind"])
@@ -169,7 +169,7 @@ def _update_belief(ctx: Any) -> None:
 
 def _hands_for_object(ctx: Any, T_world_object: np.ndarray) -> dict[str, np.ndarray]:
     """Hand targets that put the rigidly held object at ``T_world_object``."""
-    return {h: T_world_object @ T_oh for h, T_oh in ctx.memory["grasp"].items()}
+    return {h: T_world_object @ T_oh for h, T_oh in ctx.memory.grasp.items()}
 
 
 def _stiff_hands(ctx: Any) -> None:
@@ -179,7 +179,7 @@ def _stiff_hands(ctx: Any) -> None:
     # hands welded to an object the floor holds: well damped, no hand-force ZMP term
     gains = ImpedanceGains.uniform(HAND_STIFFNESS_N_PER_M,
                                    damping_ratio=motion.HOLD_DAMPING_RATIO)
-    motion.update_inputs(ctx, hand_gains={h: gains for h in ctx.memory["grasp"]},
+    motion.update_inputs(ctx, hand_gains={h: gains for h in ctx.memory.grasp},
                          hand_forces_ref={}, follow_hands=False, payload=None,
                          hand_force_in_zmp=False)
 
@@ -191,7 +191,7 @@ def _soft_hands(ctx: Any) -> None:
 
     gains = ImpedanceGains.uniform(OPEN_HAND_STIFFNESS_N_PER_M,
                                    damping_ratio=OPEN_HAND_DAMPING_RATIO)
-    motion.update_inputs(ctx, hand_gains={h: gains for h in ctx.memory["grasp"]},
+    motion.update_inputs(ctx, hand_gains={h: gains for h in ctx.memory.grasp},
                          hand_forces_ref={}, follow_hands=False, payload=None,
                          hand_force_in_zmp=False)
 
@@ -201,17 +201,17 @@ def _hold_measured_hands(ctx: Any) -> None:
     them (no jump, no pre-load against the object)."""
     from csgc.strategies import motion
 
-    hands = tuple(ctx.memory["grasp"])
+    hands = tuple(ctx.memory.grasp)
     motion.set_hand_targets(ctx, {h: motion.measured_hand(ctx, h) for h in hands})
     for h in hands:
-        ctx.controller.admittance[h].reset()
+        ctx.port.reset_admittance(h)
 
 
 def _bar_offset(ctx: Any, hand: str) -> np.ndarray:
     """The held bar's centre relative to the hand's grasp point (hand frame, (3,), m), from
     the jaw encoders (:func:`csgc.strategies.kinds.shelf.handle_in_hand`); zero when the
     angles fit no two-jaw contact."""
-    from csgc.strategies.kinds.shelf import handle_in_hand
+    from csgc.strategies.geometry import handle_in_hand
 
     q = np.asarray(ctx.frame.hand_q[hand], dtype=float)
     fit = handle_in_hand(ctx.robot.hand_geometry, 0.5 * float(ctx.robot.handle_diameter_m),
@@ -225,7 +225,7 @@ def _grip_force(ctx: Any) -> float:
     from csgc.strategies import motion
 
     return float(sum(np.linalg.norm(motion.hand_force_world(ctx, h))
-                     for h in ctx.memory["grasp"]))
+                     for h in ctx.memory.grasp))
 
 
 def track_objective(ctx: Any) -> Any:
@@ -233,16 +233,16 @@ def track_objective(ctx: Any) -> Any:
     the world pose mapped by ``ctx.odometry_map`` (:mod:`csgc.strategies.odometry_map`:
     the IMU-measured heading drift integrated about where the robot stood as it turned).
     Odometry position drift (slipping soles) is not observable here and stays
-    uncorrected. Kept in ``ctx.memory["objective_odometry"]`` (an ``ObjectBelief``)."""
+    uncorrected. Kept in ``ctx.memory.objective_odometry`` (an ``ObjectBelief``)."""
     from csgc.strategies.kinds import ObjectBelief
 
     pose = ctx.objective.pose
     world = (float(pose.xyz[0]), float(pose.xyz[1]), math.radians(float(pose.yaw_deg)))
-    omap = getattr(ctx, "odometry_map", None)
+    omap = ctx.odometry_map
     x, y, yaw = world if omap is None else omap.to_odometry(*world)
-    goal = ctx.memory.get("objective_odometry")
+    goal = ctx.memory.objective_odometry
     if goal is None:
-        goal = ctx.memory["objective_odometry"] = ObjectBelief(x, y, yaw)
+        goal = ctx.memory.objective_odometry = ObjectBelief(x, y, yaw)
     goal.x, goal.y, goal.yaw = x, y, yaw
     return goal
 
@@ -251,7 +251,7 @@ def _odometry_to_world(ctx: Any, pose: Any) -> tuple[float, float, float]:
     """A planar pose (x, y, yaw) of the odometry frame in the world frame, by
     ``ctx.odometry_map`` (the IMU's heading drift): the robot's estimate of where the pose
     is in the world (the odometry's position drift, unobserved, stays in it)."""
-    omap = getattr(ctx, "odometry_map", None)
+    omap = ctx.odometry_map
     x, y, yaw = (float(v) for v in pose[:3])
     return (x, y, yaw) if omap is None else omap.to_world(x, y, yaw)
 
@@ -288,7 +288,7 @@ def _lift_corrected(ctx: Any, goals: dict[str, np.ndarray], correction: dict[str
     since the weight it made up for passes to the floor."""
     from csgc.strategies import motion
 
-    dt = float(ctx.controller.dt)
+    dt = float(ctx.port.dt)
     targets, errors = {}, {}
     start = correction.setdefault("_start", dict(correction)) if scale is not None else None
     for h, goal in goals.items():
@@ -315,7 +315,7 @@ class _ObjectMotion:
         self.angle, self.t0, self.duration = angle, t0, max(duration_s, 1e-3)
 
     def at(self, t: float) -> np.ndarray:
-        from csgc.strategies.kinds.shelf import rotate_about
+        from csgc.strategies.geometry import rotate_about
         from csgc.strategies.trajectory import min_jerk
 
         s = min_jerk((t - self.t0) / self.duration)
@@ -353,7 +353,7 @@ class _RigidObjectPhase(ManipulationStrategy):
         from csgc.strategies import motion
 
         track_objective(ctx)
-        hands = tuple(ctx.memory["grasp"])
+        hands = tuple(ctx.memory.grasp)
         # the correction carries over from phase to phase of a step (tilt, turn, put
         # down): dropped at a phase change, the yielded hands would sag back at once
         correction = self.mem.setdefault("hand_correction", {h: 0.0 for h in hands})
@@ -382,7 +382,7 @@ class _RigidObjectPhase(ManipulationStrategy):
     def finish(self, ctx) -> str | None:
         """At the end of the motion: ``contact-lost`` if the hands no longer grip."""
         if _grip_force(ctx) < MIN_GRIP_FORCE_N:
-            ctx.memory["release_reason"] = "contact-lost"
+            ctx.memory.release_reason = "contact-lost"
             return "contact-lost"
         return "done"
 
@@ -404,8 +404,9 @@ class PivotCheck(ManipulationStrategy):
     def enter(self, ctx) -> None:
         from csgc.strategies import motion
         from csgc.strategies.kinds import behaviour_for
+        from csgc.strategies.kinds.capabilities import Pivotable
 
-        self.kind = behaviour_for(ctx.object["kind"])
+        self.kind: Pivotable = behaviour_for(ctx.object["kind"])
         self.mem = _pivot_memory(ctx)
         self.first = ctx.phase.states[0].endswith("1")
         track_objective(ctx)
@@ -420,7 +421,7 @@ class PivotCheck(ManipulationStrategy):
         if self._check(ctx):
             return
         belief = ctx.beliefs[ctx.object_name]
-        hands_now = tuple(ctx.memory["grasp"])
+        hands_now = tuple(ctx.memory.grasp)
         pose = (belief.x, belief.y, belief.yaw)
         # a re-grip only when the planned step leaves the arms' reach of where the feet
         # stand (the first step, just grasped, takes what the reach allows)
@@ -452,7 +453,7 @@ class PivotCheck(ManipulationStrategy):
         step is."""
         from csgc.strategies import motion
 
-        hands = tuple(ctx.memory["grasp"])
+        hands = tuple(ctx.memory.grasp)
         here = motion.mid_feet_pose(ctx)
 
         def allowed(p1):
@@ -466,7 +467,7 @@ class PivotCheck(ManipulationStrategy):
         (:func:`_regrip_stance_for` of the shelf now and after each of the next planned
         steps): amid the next ``REGRIP_LOOKAHEAD_STEPS`` steps when they fit the reach
         slack (:func:`_within_reach`), else amid the next one."""
-        hands = tuple(ctx.memory["grasp"])
+        hands = tuple(ctx.memory.grasp)
         pose = (belief.x, belief.y, belief.yaw)
         steps = self.kind.plan_pivot_steps(ctx.object, pose, self.mem["path"],
                                            self.mem["last_corner"])
@@ -512,13 +513,13 @@ class PivotCheck(ManipulationStrategy):
         not the first check, which always starts a step)."""
         from csgc.estimators import create
         from csgc.strategies import motion
-        from csgc.strategies.kinds.shelf import pose_error
+        from csgc.strategies.geometry import pose_error
 
         belief = ctx.beliefs[ctx.object_name]
         if self.first or "inclination" not in self.mem:
             incl = create("inclination", threshold_deg=3 * TILT_DEG)
             incl.set_reference(np.array([motion.measured_hand(ctx, h)[:3, :3]
-                                         for h in ctx.memory["grasp"]]))
+                                         for h in ctx.memory.grasp]))
             self.mem["inclination"] = incl
         # the object stands on its face where the hands say it is (not where the plan
         # said it would be: the hands lag under load, by up to 3 cm measured)
@@ -550,7 +551,7 @@ class PivotCheck(ManipulationStrategy):
             # the goal itself (the path-following sequence can stop short of it)
             steps = self.kind.plan_pivot_steps(ctx.object, pose, self.mem["path"],
                                                self.mem["last_corner"])
-            w = float(getattr(self.kind, "turn_weight_m", 0.45))
+            w = float(self.kind.turn_weight_m)
             best = min([d + w * a for d, a in (pose_error(s.pose_after, goal) for s in steps)]
                        + [self.kind.best_cost_toward(ctx.object, pose, goal)])
             self.converged = best >= (1.0 - MIN_IMPROVEMENT) * (err_m + w * err_rad)
@@ -567,7 +568,7 @@ class PivotCheck(ManipulationStrategy):
         if self.converged and not self.first:
             from csgc.strategies import motion
 
-            motion.hold_grounded_object(ctx, tuple(ctx.memory["grasp"]))
+            motion.hold_grounded_object(ctx, tuple(ctx.memory.grasp))
             return "done"
         _update_belief(ctx)
         belief = ctx.beliefs[ctx.object_name]
@@ -633,7 +634,7 @@ class PivotCheck(ManipulationStrategy):
         from csgc.estimators import GraspStateEstimator
         from csgc.strategies import motion
 
-        hands = tuple(ctx.memory["grasp"])
+        hands = tuple(ctx.memory.grasp)
         if self.stage == "open":
             if ctx.t - self.t_stage < REGRIP_OPEN_S:
                 return None
@@ -672,7 +673,7 @@ class PivotCheck(ManipulationStrategy):
             self._to(ctx, "walk")
             return None
         if self.stage == "walk":
-            if ctx.controller.walking or ctx.t - self.t_stage < 0.05:
+            if ctx.port.walking or ctx.t - self.t_stage < 0.05:
                 return None
             self._to(ctx, "walk-settle")
             return None
@@ -759,7 +760,7 @@ class PivotCheck(ManipulationStrategy):
                 # that closed round the bars (one hand fail2, the simulator welded both)
                 # open before the hands draw back (drawn back closed, they dragged the
                 # shelf: whole-body COM error past 3 cm, measured with the stiff legs)
-                ctx.memory["release_reason"] = "grasp-failed"
+                ctx.memory.release_reason = "grasp-failed"
                 return "contact-lost"
             # open again, back off and come in once more (a jaw that met the side panel
             # reads fail2; the release after it dragged the shelf, measured)
@@ -879,11 +880,11 @@ def relocalise_from_bars(ctx: Any, kind: Any) -> None:
     """After a grasp: the shelf is where the closed hands hold its bars (hand poses from
     the encoders and odometry, the bars in the jaws from the jaw encoders), not where the
     belief put it (dead reckoning through the odometry since the last hold); the
-    remembered grasp (``memory["grasp"]``) is re-expressed on the re-located shelf."""
+    remembered grasp (``memory.grasp``) is re-expressed on the re-located shelf."""
     from csgc.strategies import motion
 
     belief = ctx.beliefs[ctx.object_name]
-    hands = tuple(ctx.memory["grasp"])
+    hands = tuple(ctx.memory.grasp)
     measured = {h: motion.measured_hand(ctx, h) for h in hands}
     offsets = {h: _bar_offset(ctx, h) for h in hands}
     bars = {h: measured[h][:3, :3] @ offsets[h] + measured[h][:3, 3] for h in hands}
@@ -892,7 +893,7 @@ def relocalise_from_bars(ctx: Any, kind: Any) -> None:
     # measured now in the present odometry frame: no heading drift left to correct in it
     belief.heading_drift_rad = motion.heading_drift(ctx)
     T_ow = np.linalg.inv(belief.T_world_object())
-    ctx.memory["grasp"] = {h: T_ow @ measured[h] for h in hands}
+    ctx.memory.grasp = {h: T_ow @ measured[h] for h in hands}
     ctx.emit(ctx.t, "belief_relocalised", task=ctx.task.name, by="grasped-bars",
              before=[round(v, 4) for v in before], belief=[round(v, 4) for v in belief.as_list()],
              moved_m=round(moved, 4), turned_deg=round(math.degrees(turned), 2),
@@ -900,7 +901,7 @@ def relocalise_from_bars(ctx: Any, kind: Any) -> None:
 
 
 def _corner_world(ctx: Any, T_object: np.ndarray, corner: int) -> np.ndarray:
-    from csgc.strategies.kinds.shelf import bottom_corners
+    from csgc.strategies.geometry import bottom_corners
 
     c = bottom_corners(ctx.object)[corner]
     return (T_object @ np.array([c[0], c[1], 0.0, 1.0]))[:3]
