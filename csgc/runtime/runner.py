@@ -20,9 +20,7 @@ import dataclasses
 import math
 import signal
 import time
-from dataclasses import dataclass, field
-from pathlib import Path
-from typing import Any, Callable, Sequence
+from typing import Any, Callable
 
 import numpy as np
 
@@ -30,77 +28,14 @@ from csgc.control.errors import ControllerError
 from csgc.plan import Plan, TaskPlan
 from csgc.runtime.context import PhaseContext
 from csgc.runtime.evaluation import (EstimateTruth, estimate_errors, loads_and_room_check,
-                                     objective_check)
-from csgc.runtime.executor import ExecutorLimits, TaskExecutor, TaskResult
+                                     task_objective_check)
+from csgc.runtime.executor import TaskExecutor, TaskResult
 from csgc.runtime.fault_schedule import FaultSchedule
 from csgc.runtime.run_log import RunLog
+from csgc.runtime.run_options import Progress, RunOptions
 
 FALL_TILT_DEG = 40.0
 """A trunk tilt beyond this (from the IMU) is a fall."""
-
-
-@dataclass
-class RunOptions:
-    """Options of one run.
-
-    Attributes:
-        out_dir: run directory.
-        seed: seed of the sensor noise and anything random in the world.
-        tasks: run only these tasks (by name), default all.
-        limits: executor limits (time limits, retry budget).
-        log_every_s: sampling period of the time series (``timeseries.mcap``; s of sim
-            time).
-        sensor_noise: add the datasheet sensor noise model
-            (:meth:`csgc.sim.noise.NoiseConfig.datasheet`, docs/noise.md); off: exact sensors.
-        replay_hz: rate (Hz of sim time) of the replay log (``replay.json``,
-            ``replay.bin``: the whole MuJoCo state, for ``csgc render``) and of the state
-            series (``state/*``, ``object_pose/*`` in the time series); 0 disables both.
-        keep_going: run the next task after a failed one. Off by default: the world
-            carries over between tasks, so after a failure the next task would start
-            from wherever the failed one left the robot and the objects (a half-moved
-            shelf, a basket on the floor); the remaining tasks are listed as skipped.
-            A fall or a controller failure always ends the run.
-    """
-
-    out_dir: Path
-    seed: int = 0
-    tasks: Sequence[str] | None = None
-    limits: ExecutorLimits = field(default_factory=ExecutorLimits)
-    log_every_s: float = 0.02
-    sensor_noise: bool = False
-    keep_going: bool = False
-    replay_hz: float = 30.0
-
-
-@dataclass
-class Progress:
-    """What the progress display shows (updated every tick)."""
-
-    task: str = ""
-    task_index: int = 0
-    n_tasks: int = 0
-    phase: str = ""
-    sim_time_s: float = 0.0
-    wall_time_s: float = 0.0
-    phase_index: int = 0
-    """The current phase's place in the task's graph (1-based, plan order; 0: none)."""
-    n_phases: int = 0
-    """Phases in the task's graph (``start`` and ``final`` included, as ``validate``)."""
-    visits: int = 0
-    """Phase entries in the task so far."""
-    to_go: str = ""
-    """What the objective motion still has to go, measured on the truth
-    (:class:`csgc.runtime.objective_progress.ObjectiveProgress`), refreshed every
-    :data:`PROGRESS_REFRESH_S` of wall time."""
-    task_fraction: float | None = None
-    """Share of the objective done (0..1), or None before it can be measured."""
-    estimates: dict[str, float] = field(default_factory=dict)
-    """The task's published numeric estimates, bookkeeping (standard errors, sample
-    counts, times) left out."""
-
-    @property
-    def rtf(self) -> float:
-        return self.sim_time_s / self.wall_time_s if self.wall_time_s > 0 else 0.0
 
 
 PROGRESS_REFRESH_S = 0.5
@@ -286,10 +221,47 @@ class Runner:
         self.log.event(self.world.time, "wrist_zeroed", task=None, offsets=zeroed)
         self.replay.maybe_record(self.world.time)
 
+    def _tick_until_done(self, ctx: PhaseContext, task: TaskPlan,
+                         executor: TaskExecutor) -> TaskResult:
+        """The control loop of one task: sensors, faults, the executor's tick, the
+        controller, the physics, the log, until the task has a result. A stop request
+        (:class:`Interrupted`) lets the running phase exit, then propagates."""
+        result = None
+        try:
+            while result is None:
+                ctx.t, ctx.frame = self.world.time, self.controller.wrist_offsets.correct(
+                    self.world.sensors())  # zeroed wrists (csgc.control.wrist_offsets)
+                self.faults.tick(ctx.t, task.name, executor.current_phase)
+                result = executor.tick(ctx.t)
+                try:
+                    q = self.controller.step(ctx.frame)
+                except ControllerError as exc:
+                    # the robot cannot be driven on: end the task (and the run) with the evidence
+                    self._emit(ctx.t, "controller_failed", task=task.name,
+                               phase=executor.current_phase, error=str(exc))
+                    self.controller_failed = True
+                    result = executor.abort(ctx.t, f"controller failed in phase "
+                                            f"'{executor.current_phase}': {exc}")
+                    break
+                self._record_sightings(ctx.t)
+                self._update_odometry_map(ctx, task, executor.current_phase)
+                events = self.world.step(q, self.controller.finger_targets(), self.substeps)
+                for ev in events:  # simulator-side firm-grasp switches, for the log only
+                    info = ev.as_dict()
+                    self._emit(info.pop("t"), "sim_grasp", **info)
+                self._log_sample(ctx, task)
+                self.replay.maybe_record(self.world.time)
+                self._report_progress(executor.current_phase or "")
+                self._sync_viewer()
+        except Interrupted:
+            executor.interrupt(self.world.time)  # the phase running exits
+            raise
+        return result
+
     def _run_task(self, task: TaskPlan) -> TaskResult:
         objects = {name: self.model.objects[name].known_model() for name in self.model.objects}
         objective = next(t for t in self.model.tasks if t.name == task.name).objective
-        ctx = PhaseContext(task=task, robot=self.robot, controller=self.controller,
+        ctx = PhaseContext(task=task, robot=self.robot, port=self.controller.port,
                            objects=objects, objective=objective, emit=self._emit,
                            beliefs=self.beliefs, room=self.model.room,
                            sightings=self.sightings, odometry_map=self.odometry_map)
@@ -309,44 +281,21 @@ class Runner:
         truth_start = truth_start_all.get(task.object, {})
         from csgc.runtime.objective_progress import ObjectiveProgress
 
-        self._objective_progress = ObjectiveProgress(objective, task.object, truth_start)
+        self._objective_progress = ObjectiveProgress(objective, task.object, truth_start,
+                                                   kind=objects[task.object]["kind"])
         self._phase_order = [p.name for p in task.phases]
         self._progress_refresh = -math.inf
         self.progress.n_phases, self.progress.visits = len(task.phases), 0
         self.progress.to_go, self.progress.task_fraction = "", None
         self.progress.estimates, self.progress.phase = {}, ""
         executor.start(ctx.t)
-        result = None
-        while result is None:
-            ctx.t, ctx.frame = self.world.time, self.controller.wrist_offsets.correct(
-                self.world.sensors())  # zeroed wrists (csgc.control.wrist_offsets)
-            self.faults.tick(ctx.t, task.name, executor.current_phase)
-            result = executor.tick(ctx.t)
-            try:
-                q = self.controller.step(ctx.frame)
-            except ControllerError as exc:
-                # the robot cannot be driven on: end the task (and the run) with the evidence
-                self._emit(ctx.t, "controller_failed", task=task.name,
-                           phase=executor.current_phase, error=str(exc))
-                self.controller_failed = True
-                result = executor.abort(ctx.t, f"controller failed in phase "
-                                        f"'{executor.current_phase}': {exc}")
-                break
-            self._record_sightings(ctx.t)
-            self._update_odometry_map(ctx, task, executor.current_phase)
-            events = self.world.step(q, self.controller.finger_targets(), self.substeps)
-            for ev in events:  # simulator-side firm-grasp switches, for the log only
-                info = ev.as_dict()
-                self._emit(info.pop("t"), "sim_grasp", **info)
-            self._log_sample(ctx, task)
-            self.replay.maybe_record(self.world.time)
-            self._report_progress(executor.current_phase or "")
-            self._sync_viewer()
+        result = self._tick_until_done(ctx, task, executor)
         self.task_estimates[task.name] = dict(ctx.estimates)
         truth_end = self.world.truth()
         self.task_truth[task.name] = truth_end.get(task.object, {})
-        self.objective_checks[task.name] = objective_check(
-            objective, truth_start, truth_end.get(task.object, {}), truth_end)
+        self.objective_checks[task.name] = task_objective_check(
+            objects[task.object]["kind"], objective, truth_start,
+            truth_end.get(task.object, {}), truth_end)
         carried = loads_and_room_check(task.object, objects[task.object].get("size_m"),
                                        truth_start_all, truth_end, self.model.room)
         if carried:

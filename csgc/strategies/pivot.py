@@ -8,7 +8,7 @@ tilting transition (paper Sec. VI-A). Manip. Info: inclination (from the hands'
 orientations) and the object's pose (the robot's belief, dead reckoning through the
 hands that hold the grip bars).
 
-Motion Generator: the hands hold the object rigidly (the grasp of ``memory["grasp"]``),
+Motion Generator: the hands hold the object rigidly (the grasp of ``memory.grasp``),
 so a wanted object pose ``T_world_object`` gives both hand targets
 ``T_world_object @ T_object_hand``; the phases move the object pose along rigid-body
 motions about the pivot corner (tilt about a horizontal axis through it, turn about the
@@ -72,9 +72,11 @@ REGRIP_LOOKAHEAD_STEPS = 2
 """A re-grip walks to the stance of the pose midway (position and yaw averaged) between
 the shelf now and after this many planned steps, when from there every pose of those
 steps is within the reach slack; else to the stance midway through the next step."""
-REGRIP_STANCE_AHEAD_M = (0.0, 0.01, 0.02, -0.01)
-"""Offsets (m, along its heading) of the re-grip's stance from the one amid the covered
-poses, tried in this order until one has them all within reach."""
+REGRIP_STANCE_SEARCH = ((0.04, math.radians(4.0)), (0.015, math.radians(1.5)),
+                        (0.005, math.radians(0.5)))
+"""The re-grip's stance search (:func:`_best_stance`): from the stance amid the covered
+poses, a 5 x 5 x 5 grid of offsets in x, y (m) and yaw (rad) of these half-widths, each
+level centred on the best of the one before."""
 MIN_IMPROVEMENT = 0.3
 """Inside the tolerances, another step is taken only if the planned steps cut the error
 (position + turn_weight * yaw) by this fraction: the steps are coarse (2-12 deg) and the
@@ -95,7 +97,7 @@ its odometry saw a few cm forward (measured with the stiff hold, 4000 N/m, and w
 compliant hands, 300 N/m, alike)."""
 REGRIP_MOVE_S = 0.6
 """Shortest hand motion of the re-grip (s)."""
-REGRIP_ARM_SPEED_MPS = 0.55
+REGRIP_ARM_SPEED_MPS = 0.75
 """Mean speed (m/s) of the open hands' moves between the backed-off poses and the standing
 posture, down for the walk and up again after it (0.35 and 0.30 took 3.3 s each way)."""
 REGRIP_BACK_M = 0.06
@@ -145,7 +147,7 @@ MIN_GRIP_FORCE_N = 1.0
 
 
 def _pivot_memory(ctx: Any) -> dict[str, Any]:
-    return ctx.memory.setdefault("pivot", {"steps": 0, "last_corner": None})
+    return ctx.memory.pivot
 
 
 def _update_belief(ctx: Any) -> None:
@@ -154,7 +156,7 @@ def _update_belief(ctx: Any) -> None:
     from csgc.strategies import motion
     from csgc.strategies.kinds import behaviour_for
 
-    grasp = ctx.memory.get("grasp")
+    grasp = ctx.memory.grasp
     if not grasp:
         return
     kind = behaviour_for(ctx.object["kind"])
@@ -167,7 +169,7 @@ def _update_belief(ctx: Any) -> None:
 
 def _hands_for_object(ctx: Any, T_world_object: np.ndarray) -> dict[str, np.ndarray]:
     """Hand targets that put the rigidly held object at ``T_world_object``."""
-    return {h: T_world_object @ T_oh for h, T_oh in ctx.memory["grasp"].items()}
+    return {h: T_world_object @ T_oh for h, T_oh in ctx.memory.grasp.items()}
 
 
 def _stiff_hands(ctx: Any) -> None:
@@ -177,7 +179,7 @@ def _stiff_hands(ctx: Any) -> None:
     # hands welded to an object the floor holds: well damped, no hand-force ZMP term
     gains = ImpedanceGains.uniform(HAND_STIFFNESS_N_PER_M,
                                    damping_ratio=motion.HOLD_DAMPING_RATIO)
-    motion.update_inputs(ctx, hand_gains={h: gains for h in ctx.memory["grasp"]},
+    motion.update_inputs(ctx, hand_gains={h: gains for h in ctx.memory.grasp},
                          hand_forces_ref={}, follow_hands=False, payload=None,
                          hand_force_in_zmp=False)
 
@@ -189,7 +191,7 @@ def _soft_hands(ctx: Any) -> None:
 
     gains = ImpedanceGains.uniform(OPEN_HAND_STIFFNESS_N_PER_M,
                                    damping_ratio=OPEN_HAND_DAMPING_RATIO)
-    motion.update_inputs(ctx, hand_gains={h: gains for h in ctx.memory["grasp"]},
+    motion.update_inputs(ctx, hand_gains={h: gains for h in ctx.memory.grasp},
                          hand_forces_ref={}, follow_hands=False, payload=None,
                          hand_force_in_zmp=False)
 
@@ -199,17 +201,17 @@ def _hold_measured_hands(ctx: Any) -> None:
     them (no jump, no pre-load against the object)."""
     from csgc.strategies import motion
 
-    hands = tuple(ctx.memory["grasp"])
+    hands = tuple(ctx.memory.grasp)
     motion.set_hand_targets(ctx, {h: motion.measured_hand(ctx, h) for h in hands})
     for h in hands:
-        ctx.controller.admittance[h].reset()
+        ctx.port.reset_admittance(h)
 
 
 def _bar_offset(ctx: Any, hand: str) -> np.ndarray:
     """The held bar's centre relative to the hand's grasp point (hand frame, (3,), m), from
     the jaw encoders (:func:`csgc.strategies.kinds.shelf.handle_in_hand`); zero when the
     angles fit no two-jaw contact."""
-    from csgc.strategies.kinds.shelf import handle_in_hand
+    from csgc.strategies.geometry import handle_in_hand
 
     q = np.asarray(ctx.frame.hand_q[hand], dtype=float)
     fit = handle_in_hand(ctx.robot.hand_geometry, 0.5 * float(ctx.robot.handle_diameter_m),
@@ -223,7 +225,7 @@ def _grip_force(ctx: Any) -> float:
     from csgc.strategies import motion
 
     return float(sum(np.linalg.norm(motion.hand_force_world(ctx, h))
-                     for h in ctx.memory["grasp"]))
+                     for h in ctx.memory.grasp))
 
 
 def track_objective(ctx: Any) -> Any:
@@ -231,16 +233,16 @@ def track_objective(ctx: Any) -> Any:
     the world pose mapped by ``ctx.odometry_map`` (:mod:`csgc.strategies.odometry_map`:
     the IMU-measured heading drift integrated about where the robot stood as it turned).
     Odometry position drift (slipping soles) is not observable here and stays
-    uncorrected. Kept in ``ctx.memory["objective_odometry"]`` (an ``ObjectBelief``)."""
+    uncorrected. Kept in ``ctx.memory.objective_odometry`` (an ``ObjectBelief``)."""
     from csgc.strategies.kinds import ObjectBelief
 
     pose = ctx.objective.pose
     world = (float(pose.xyz[0]), float(pose.xyz[1]), math.radians(float(pose.yaw_deg)))
-    omap = getattr(ctx, "odometry_map", None)
+    omap = ctx.odometry_map
     x, y, yaw = world if omap is None else omap.to_odometry(*world)
-    goal = ctx.memory.get("objective_odometry")
+    goal = ctx.memory.objective_odometry
     if goal is None:
-        goal = ctx.memory["objective_odometry"] = ObjectBelief(x, y, yaw)
+        goal = ctx.memory.objective_odometry = ObjectBelief(x, y, yaw)
     goal.x, goal.y, goal.yaw = x, y, yaw
     return goal
 
@@ -249,7 +251,7 @@ def _odometry_to_world(ctx: Any, pose: Any) -> tuple[float, float, float]:
     """A planar pose (x, y, yaw) of the odometry frame in the world frame, by
     ``ctx.odometry_map`` (the IMU's heading drift): the robot's estimate of where the pose
     is in the world (the odometry's position drift, unobserved, stays in it)."""
-    omap = getattr(ctx, "odometry_map", None)
+    omap = ctx.odometry_map
     x, y, yaw = (float(v) for v in pose[:3])
     return (x, y, yaw) if omap is None else omap.to_world(x, y, yaw)
 
@@ -286,7 +288,7 @@ def _lift_corrected(ctx: Any, goals: dict[str, np.ndarray], correction: dict[str
     since the weight it made up for passes to the floor."""
     from csgc.strategies import motion
 
-    dt = float(ctx.controller.dt)
+    dt = float(ctx.port.dt)
     targets, errors = {}, {}
     start = correction.setdefault("_start", dict(correction)) if scale is not None else None
     for h, goal in goals.items():
@@ -313,7 +315,7 @@ class _ObjectMotion:
         self.angle, self.t0, self.duration = angle, t0, max(duration_s, 1e-3)
 
     def at(self, t: float) -> np.ndarray:
-        from csgc.strategies.kinds.shelf import rotate_about
+        from csgc.strategies.geometry import rotate_about
         from csgc.strategies.trajectory import min_jerk
 
         s = min_jerk((t - self.t0) / self.duration)
@@ -351,7 +353,7 @@ class _RigidObjectPhase(ManipulationStrategy):
         from csgc.strategies import motion
 
         track_objective(ctx)
-        hands = tuple(ctx.memory["grasp"])
+        hands = tuple(ctx.memory.grasp)
         # the correction carries over from phase to phase of a step (tilt, turn, put
         # down): dropped at a phase change, the yielded hands would sag back at once
         correction = self.mem.setdefault("hand_correction", {h: 0.0 for h in hands})
@@ -380,7 +382,7 @@ class _RigidObjectPhase(ManipulationStrategy):
     def finish(self, ctx) -> str | None:
         """At the end of the motion: ``contact-lost`` if the hands no longer grip."""
         if _grip_force(ctx) < MIN_GRIP_FORCE_N:
-            ctx.memory["release_reason"] = "contact-lost"
+            ctx.memory.release_reason = "contact-lost"
             return "contact-lost"
         return "done"
 
@@ -402,8 +404,9 @@ class PivotCheck(ManipulationStrategy):
     def enter(self, ctx) -> None:
         from csgc.strategies import motion
         from csgc.strategies.kinds import behaviour_for
+        from csgc.strategies.kinds.capabilities import Pivotable
 
-        self.kind = behaviour_for(ctx.object["kind"])
+        self.kind: Pivotable = behaviour_for(ctx.object["kind"])
         self.mem = _pivot_memory(ctx)
         self.first = ctx.phase.states[0].endswith("1")
         track_objective(ctx)
@@ -418,7 +421,7 @@ class PivotCheck(ManipulationStrategy):
         if self._check(ctx):
             return
         belief = ctx.beliefs[ctx.object_name]
-        hands_now = tuple(ctx.memory["grasp"])
+        hands_now = tuple(ctx.memory.grasp)
         pose = (belief.x, belief.y, belief.yaw)
         # a re-grip only when the planned step leaves the arms' reach of where the feet
         # stand (the first step, just grasped, takes what the reach allows)
@@ -450,7 +453,7 @@ class PivotCheck(ManipulationStrategy):
         step is."""
         from csgc.strategies import motion
 
-        hands = tuple(ctx.memory["grasp"])
+        hands = tuple(ctx.memory.grasp)
         here = motion.mid_feet_pose(ctx)
 
         def allowed(p1):
@@ -464,7 +467,7 @@ class PivotCheck(ManipulationStrategy):
         (:func:`_regrip_stance_for` of the shelf now and after each of the next planned
         steps): amid the next ``REGRIP_LOOKAHEAD_STEPS`` steps when they fit the reach
         slack (:func:`_within_reach`), else amid the next one."""
-        hands = tuple(ctx.memory["grasp"])
+        hands = tuple(ctx.memory.grasp)
         pose = (belief.x, belief.y, belief.yaw)
         steps = self.kind.plan_pivot_steps(ctx.object, pose, self.mem["path"],
                                            self.mem["last_corner"])
@@ -510,13 +513,13 @@ class PivotCheck(ManipulationStrategy):
         not the first check, which always starts a step)."""
         from csgc.estimators import create
         from csgc.strategies import motion
-        from csgc.strategies.kinds.shelf import pose_error
+        from csgc.strategies.geometry import pose_error
 
         belief = ctx.beliefs[ctx.object_name]
         if self.first or "inclination" not in self.mem:
             incl = create("inclination", threshold_deg=3 * TILT_DEG)
             incl.set_reference(np.array([motion.measured_hand(ctx, h)[:3, :3]
-                                         for h in ctx.memory["grasp"]]))
+                                         for h in ctx.memory.grasp]))
             self.mem["inclination"] = incl
         # the object stands on its face where the hands say it is (not where the plan
         # said it would be: the hands lag under load, by up to 3 cm measured)
@@ -548,7 +551,7 @@ class PivotCheck(ManipulationStrategy):
             # the goal itself (the path-following sequence can stop short of it)
             steps = self.kind.plan_pivot_steps(ctx.object, pose, self.mem["path"],
                                                self.mem["last_corner"])
-            w = float(getattr(self.kind, "turn_weight_m", 0.45))
+            w = float(self.kind.turn_weight_m)
             best = min([d + w * a for d, a in (pose_error(s.pose_after, goal) for s in steps)]
                        + [self.kind.best_cost_toward(ctx.object, pose, goal)])
             self.converged = best >= (1.0 - MIN_IMPROVEMENT) * (err_m + w * err_rad)
@@ -565,7 +568,7 @@ class PivotCheck(ManipulationStrategy):
         if self.converged and not self.first:
             from csgc.strategies import motion
 
-            motion.hold_grounded_object(ctx, tuple(ctx.memory["grasp"]))
+            motion.hold_grounded_object(ctx, tuple(ctx.memory.grasp))
             return "done"
         _update_belief(ctx)
         belief = ctx.beliefs[ctx.object_name]
@@ -631,7 +634,7 @@ class PivotCheck(ManipulationStrategy):
         from csgc.estimators import GraspStateEstimator
         from csgc.strategies import motion
 
-        hands = tuple(ctx.memory["grasp"])
+        hands = tuple(ctx.memory.grasp)
         if self.stage == "open":
             if ctx.t - self.t_stage < REGRIP_OPEN_S:
                 return None
@@ -670,7 +673,7 @@ class PivotCheck(ManipulationStrategy):
             self._to(ctx, "walk")
             return None
         if self.stage == "walk":
-            if ctx.controller.walking or ctx.t - self.t_stage < 0.05:
+            if ctx.port.walking or ctx.t - self.t_stage < 0.05:
                 return None
             self._to(ctx, "walk-settle")
             return None
@@ -757,7 +760,7 @@ class PivotCheck(ManipulationStrategy):
                 # that closed round the bars (one hand fail2, the simulator welded both)
                 # open before the hands draw back (drawn back closed, they dragged the
                 # shelf: whole-body COM error past 3 cm, measured with the stiff legs)
-                ctx.memory["release_reason"] = "grasp-failed"
+                ctx.memory.release_reason = "grasp-failed"
                 return "contact-lost"
             # open again, back off and come in once more (a jaw that met the side panel
             # reads fail2; the release after it dragged the shelf, measured)
@@ -792,17 +795,26 @@ def _within_reach(kind: Any, model: Any, hands: tuple[str, ...], feet: Any,
     within ``REACH_SLACK_M`` of where it is at that pose's own stance, seen from the
     mid-feet pose ``feet``, and the shelf's stance heading within ``REACH_SLACK_RAD`` of
     the feet's."""
+    return _reach_use(kind, model, hands, feet, poses) <= 1.0
+
+
+def _reach_use(kind: Any, model: Any, hands: tuple[str, ...], feet: Any,
+               poses: Any) -> float:
+    """The largest share of the reach slack that the shelf poses ``poses`` use, seen from
+    the mid-feet pose ``feet`` (1 on the boundary of :func:`_within_reach`): over the
+    poses and the hands, the bar's :func:`_reach_excess` and the heading's offset over
+    ``REACH_SLACK_RAD``."""
     from csgc.strategies.kinds import ObjectBelief
 
+    worst = 0.0
     for pose in poses:
         own = kind.stance(model, ObjectBelief(*pose), hands)
-        if abs(math.remainder(own[2] - float(feet[2]), math.tau)) > REACH_SLACK_RAD:
-            return False
+        worst = max(worst, abs(math.remainder(own[2] - float(feet[2]), math.tau))
+                    / REACH_SLACK_RAD)
         nominal = _bars_from_stance(kind, model, hands, pose, own)
         seen = _bars_from_stance(kind, model, hands, pose, feet)
-        if any(_reach_excess(seen[h] - nominal[h]) > 1.0 for h in hands):
-            return False
-    return True
+        worst = max(worst, *(_reach_excess(seen[h] - nominal[h]) for h in hands))
+    return worst
 
 
 def _reach_excess(d: np.ndarray) -> float:
@@ -817,18 +829,37 @@ def _reach_excess(d: np.ndarray) -> float:
 def _regrip_stance_for(kind: Any, model: Any, hands: tuple[str, ...],
                        poses: Any) -> tuple[float, float, float]:
     """Where a re-grip walks to (mid-feet pose, odometry frame) for the shelf poses
-    ``poses`` (now, then after each planned step): the stance amid as many of the first
-    ``REGRIP_LOOKAHEAD_STEPS + 1`` poses as one can keep within reach
-    (:func:`_stance_covering` moved ahead by one of ``REGRIP_STANCE_AHEAD_M``); amid the
-    first two when none does."""
+    ``poses`` (now, then after each planned step): the stance (:func:`_best_stance`) that
+    keeps as many of the first ``REGRIP_LOOKAHEAD_STEPS + 1`` poses within reach as one
+    can; for the first two when none does."""
+    best = None
     for n in range(min(REGRIP_LOOKAHEAD_STEPS, len(poses) - 1), 0, -1):
-        mid = _stance_covering(kind, model, hands, poses[:n + 1])
-        for ahead in REGRIP_STANCE_AHEAD_M:
-            stance = (mid[0] + ahead * math.cos(mid[2]), mid[1] + ahead * math.sin(mid[2]),
-                      mid[2])
-            if _within_reach(kind, model, hands, stance, poses[:n + 1]):
-                return stance
-    return mid
+        stance, use = _best_stance(kind, model, hands, poses[:n + 1])
+        if use <= 1.0:
+            return stance
+        best = stance
+    return best if best is not None else _stance_covering(kind, model, hands, poses[:1])
+
+
+def _best_stance(kind: Any, model: Any, hands: tuple[str, ...],
+                 poses: Any) -> tuple[tuple[float, float, float], float]:
+    """The mid-feet pose that uses the least of the reach slack over ``poses``
+    (:func:`_reach_use`), searched coarse to fine about the stance amid them
+    (:func:`_stance_covering`, ``REGRIP_STANCE_SEARCH``): the most margin for where the
+    walk really puts the feet. Returns the pose and its reach use."""
+    centre = _stance_covering(kind, model, hands, poses)
+    best = (centre, _reach_use(kind, model, hands, centre, poses))
+    grid = np.linspace(-1.0, 1.0, 5)
+    for half_m, half_rad in REGRIP_STANCE_SEARCH:
+        cx, cy, cyaw = best[0]
+        for dx in grid * half_m:
+            for dy in grid * half_m:
+                for dyaw in grid * half_rad:
+                    feet = (cx + dx, cy + dy, cyaw + dyaw)
+                    use = _reach_use(kind, model, hands, feet, poses)
+                    if use < best[1]:
+                        best = (feet, use)
+    return best
 
 
 def _stance_covering(kind: Any, model: Any, hands: tuple[str, ...],
@@ -849,11 +880,11 @@ def relocalise_from_bars(ctx: Any, kind: Any) -> None:
     """After a grasp: the shelf is where the closed hands hold its bars (hand poses from
     the encoders and odometry, the bars in the jaws from the jaw encoders), not where the
     belief put it (dead reckoning through the odometry since the last hold); the
-    remembered grasp (``memory["grasp"]``) is re-expressed on the re-located shelf."""
+    remembered grasp (``memory.grasp``) is re-expressed on the re-located shelf."""
     from csgc.strategies import motion
 
     belief = ctx.beliefs[ctx.object_name]
-    hands = tuple(ctx.memory["grasp"])
+    hands = tuple(ctx.memory.grasp)
     measured = {h: motion.measured_hand(ctx, h) for h in hands}
     offsets = {h: _bar_offset(ctx, h) for h in hands}
     bars = {h: measured[h][:3, :3] @ offsets[h] + measured[h][:3, 3] for h in hands}
@@ -862,7 +893,7 @@ def relocalise_from_bars(ctx: Any, kind: Any) -> None:
     # measured now in the present odometry frame: no heading drift left to correct in it
     belief.heading_drift_rad = motion.heading_drift(ctx)
     T_ow = np.linalg.inv(belief.T_world_object())
-    ctx.memory["grasp"] = {h: T_ow @ measured[h] for h in hands}
+    ctx.memory.grasp = {h: T_ow @ measured[h] for h in hands}
     ctx.emit(ctx.t, "belief_relocalised", task=ctx.task.name, by="grasped-bars",
              before=[round(v, 4) for v in before], belief=[round(v, 4) for v in belief.as_list()],
              moved_m=round(moved, 4), turned_deg=round(math.degrees(turned), 2),
@@ -870,7 +901,7 @@ def relocalise_from_bars(ctx: Any, kind: Any) -> None:
 
 
 def _corner_world(ctx: Any, T_object: np.ndarray, corner: int) -> np.ndarray:
-    from csgc.strategies.kinds.shelf import bottom_corners
+    from csgc.strategies.geometry import bottom_corners
 
     c = bottom_corners(ctx.object)[corner]
     return (T_object @ np.array([c[0], c[1], 0.0, 1.0]))[:3]

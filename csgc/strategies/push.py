@@ -27,7 +27,7 @@ How :class:`PushPull` moves a rolling/sliding object (paper Sec. IV-B, VI, ref [
    estimators: the force one (task estimator ``resistance``) with every sample (for a
    wheeled kind, ``rolls_along_x``, against the wheels' odometry: the motion of the
    turning axis along the object's forward axis), and a turning one (kept in
-   ``ctx.memory["turning_estimator"]``, the kind's ``moment_model``, moment about the
+   ``ctx.memory.turning_estimator``, the kind's ``moment_model``, moment about the
    kind's ``turning_axis_world``) only while the plan turns the object (the
    identification wiggle, a planned heading change): pushed straight, the small heading
    wobble of the gait comes with the forward push's own moment, not the turning
@@ -46,6 +46,16 @@ import math
 import numpy as np
 
 from csgc.strategies.base import ManipulationStrategy, PhasePattern, StrategyNotImplemented
+from csgc.strategies.kinds.base import DEFAULT_TUMBLING_THRESHOLD_DEG  # noqa: F401
+from csgc.strategies.push_estimation import (  # noqa: F401  (also imported from here)
+    PushEstimation,
+    PLANNED_TURN_MIN_RAD_S,
+    PUBLISH_PERIOD_S,
+    FORCE_VANISH_FRACTION,
+    FORCE_VANISH_PERSIST_S,
+    FORCE_REF_CUTOFF_HZ,
+    CONTACT_WATCH_AFTER_S,
+)
 from csgc.strategies.registry import register_strategy
 
 HOLD_BEFORE_S = 0.3
@@ -56,24 +66,13 @@ RAMP_S = 1.0
 """Speed ramps of the travel (s)."""
 DEFAULT_SPEED_MPS = 0.1
 DEFAULT_TURN_RATE_RAD_S = math.radians(10.0)
-PLANNED_TURN_MIN_RAD_S = math.radians(3.0)
-"""A planned heading change counts as a turn for the moment estimate above this rate (rad/s)."""
 FOOT_LEAD_S = 0.4
 """A foot lands where the stance will be this long after the landing (s)."""
 MAX_CORRECTIONS = 3
 DISTANCE_CHORD_M = 0.02
 """The travelled distance (velocity objectives) sums chords at least this long (m)."""
-PUBLISH_PERIOD_S = 1.0
 CONTACT_LOST_PERSIST_S = 0.2
 """A hand's fingers must read a non-success posture this long for ``contact-lost`` (s)."""
-FORCE_VANISH_FRACTION = 0.15
-FORCE_VANISH_PERSIST_S = 1.0
-FORCE_REF_CUTOFF_HZ = 0.5
-"""Low-pass of the estimated push force before it becomes the hands' reference (Hz)."""
-DEFAULT_TUMBLING_THRESHOLD_DEG = 5.0
-CONTACT_WATCH_AFTER_S = 1.5
-"""The unexpected-contact watch starts this long into the cruise (s): the hands' force
-settles after the speed ramp (measured: up to 7.6 N above the estimate just after it)."""
 
 
 def _hinge_opening():
@@ -91,7 +90,7 @@ def _hinge_opening():
 
 
 @register_strategy
-class PushPull(ManipulationStrategy):
+class PushPull(PushEstimation, ManipulationStrategy):
     name = "push-pull"
     family = "push"
     description = "move the object along its objective under hand impedance; footsteps follow"
@@ -119,8 +118,8 @@ class PushPull(ManipulationStrategy):
             raise StrategyNotImplemented(
                 f"push-pull cannot follow a '{ctx.objective.kind}' objective; "
                 "known: move_by, pose, velocity, hinge_deg")
-        if "grasp" not in ctx.memory:
-            raise RuntimeError("push-pull entered without a grasp (memory['grasp'] is unset)")
+        if ctx.memory.grasp is None:
+            raise RuntimeError("push-pull entered without a grasp (memory.grasp is unset)")
         self._enter_motion(ctx)
         self._enter_estimators(ctx)
 
@@ -130,7 +129,7 @@ class PushPull(ManipulationStrategy):
         from csgc.strategies.push_path import ObjectPath, T_planar
 
         self.kind = behaviour_for(ctx.object["kind"])
-        if getattr(self.kind, "relocalise_on_grasp", False):
+        if self.kind.relocalise_on_grasp:
             # the object is where the closed hands hold its handles (the shelf's bars)
             from csgc.strategies.pivot import relocalise_from_bars
 
@@ -139,7 +138,7 @@ class PushPull(ManipulationStrategy):
         self.start_pose = np.array([belief.x, belief.y, belief.yaw])
         T_wo = T_planar(self.start_pose)
         T_ow = np.linalg.inv(T_wo)
-        targets = ctx.controller.inputs.hand_targets or {}
+        targets = ctx.port.inputs.hand_targets or {}
         self.T_object_hand = {}
         for h in self.hands:
             ht = targets.get(h)
@@ -151,9 +150,9 @@ class PushPull(ManipulationStrategy):
         self.tol_m = float(obj.tolerance_m)
         self.tol_rad = math.radians(float(obj.tolerance_deg))
         self.path = ObjectPath(ctx.t, tuple(self.start_pose)).hold(HOLD_BEFORE_S)
-        amp = math.radians(float(getattr(self.kind, "identification_yaw_deg", 0.0)))
-        if amp > 0 and not ctx.memory.get("turning_identified"):
-            self.path.wiggle(amp, float(getattr(self.kind, "identification_s", 4.0)))
+        amp = math.radians(float(self.kind.identification_yaw_deg))
+        if amp > 0 and not ctx.memory.turning_identified:
+            self.path.wiggle(amp, float(self.kind.identification_s))
             self.path.hold(0.3)
         self.goal = self._goal(ctx)
         self.world_heading_drift_rad = 0.0
@@ -175,13 +174,15 @@ class PushPull(ManipulationStrategy):
         """The objective's goal pose (x, y, yaw) of the object, or None (velocity).
 
         ``move_by`` is relative to where the object was when the task's first push
-        started (remembered in ``ctx.memory["push_origin"]``): a push resumed after a
+        started (remembered in ``ctx.memory.push_origin``): a push resumed after a
         recovery (contact lost, re-grasp) goes on to the same goal, not a full move
         further.
         """
         obj = ctx.objective
-        x0, y0, yaw0 = ctx.memory.setdefault("push_origin", tuple(float(v) for v in self.start_pose))
-        omap = getattr(ctx, "odometry_map", None)
+        if ctx.memory.push_origin is None:
+            ctx.memory.push_origin = tuple(float(v) for v in self.start_pose)
+        x0, y0, yaw0 = ctx.memory.push_origin
+        omap = ctx.odometry_map
         if obj.kind == "pose":
             # a world pose, where the odometry frame has it now (the heading drift)
             pose = (float(obj.pose.xyz[0]), float(obj.pose.xyz[1]), math.radians(obj.pose.yaw_deg))
@@ -199,8 +200,7 @@ class PushPull(ManipulationStrategy):
     def _add_objective_motion(self, ctx) -> None:
         from csgc.strategies.push_path import travel_duration
 
-        ctl = ctx.controller
-        tm = ctl.cfg.timing
+        tm = ctx.port.config.timing
         period = tm.single_support_s + tm.double_support_s
         # the walk needs start_delay + start_shift before its first step
         lead_in = tm.start_delay_s + tm.start_shift_s
@@ -211,7 +211,7 @@ class PushPull(ManipulationStrategy):
         obj = ctx.objective
         if self.goal is not None:
             T = travel_duration(self.path.end, self.goal, self.speed, DEFAULT_TURN_RATE_RAD_S,
-                                ctl.cfg.limits, period, RAMP_S)
+                                ctx.port.config.limits, period, RAMP_S)
             self.path.travel(tuple(self.goal), T, RAMP_S)
         else:
             v = obj.velocity
@@ -228,7 +228,7 @@ class PushPull(ManipulationStrategy):
                 # direction, not the drifted odometry's
                 from csgc.strategies import motion
 
-                omap = getattr(ctx, "odometry_map", None)
+                omap = ctx.odometry_map
                 self.world_heading_drift_rad = (motion.heading_drift(ctx) if omap is None
                                                 else -omap.yaw)
                 c, s = math.cos(self.world_heading_drift_rad), math.sin(self.world_heading_drift_rad)
@@ -245,53 +245,18 @@ class PushPull(ManipulationStrategy):
         from csgc.strategies import motion
         from csgc.strategies.push_path import footsteps_following
 
-        ctl = ctx.controller
+        port = ctx.port
         self.walk_sent = True
-        if ctl.walking:
+        if port.walking:
             ctx.emit(ctx.t, "push_walk_skipped", task=ctx.task.name, reason="still walking")
             return
-        steps = footsteps_following(self.path, self.T_object_mid, ctl.feet, ctx.t + ctl.dt,
-                                    ctl.cfg.timing, ctl.cfg.limits.foot_spacing_m, FOOT_LEAD_S)
+        steps = footsteps_following(self.path, self.T_object_mid, port.placed_feet(),
+                                    ctx.t + port.dt, port.config.timing,
+                                    port.config.limits.foot_spacing_m, FOOT_LEAD_S)
         if steps:
             motion.update_inputs(ctx, walk=WalkCommand(footsteps=tuple(steps)))
         ctx.emit(ctx.t, "walk_planned", task=ctx.task.name, n_steps=len(steps),
                  target=None if not steps else [steps[-1].x, steps[-1].y, steps[-1].yaw])
-
-    def _enter_estimators(self, ctx) -> None:
-        from csgc import estimators
-        from csgc.strategies import motion
-
-        # the force from every moving sample; the moment only from the samples where the
-        # plan turns the object (the identification wiggle, a commanded turn): while it is
-        # pushed straight, the heading's small wobble comes with the forward push's own
-        # moment, not the turning resistance, and would bias the fit (measured: 0.57 N m
-        # instead of 0.8 with a 15 N resistance)
-        self.resistance = ctx.estimator("resistance", moment_model="steady")
-        if "turning_estimator" not in ctx.memory:
-            ctx.memory["turning_estimator"] = estimators.create(
-                "resistance", moment_model=getattr(self.kind, "moment_model", "auto"))
-        self.turning = ctx.memory["turning_estimator"]
-        self.inclination = ctx.estimator(
-            "inclination",
-            threshold_deg=float(getattr(self.kind, "tumbling_threshold_deg",
-                                        DEFAULT_TUMBLING_THRESHOLD_DEG)),
-            release_deg=float(getattr(self.kind, "tumbling_release_deg", 3.0)))
-        self.inclination.reset()
-        self.inclination.set_reference(
-            np.array([motion.measured_hand(ctx, h)[:3, :3] for h in self.hands]))
-        self.can_tumble = ctx.task.next_phase(ctx.phase.name, "tumbling") is not None
-        self.push_force_n = 0.0  # low-passed estimate used as the hands' reference
-        self._roll_point: np.ndarray | None = None  # wheels' odometry point (m, world)
-        self._last_ref: np.ndarray | None = None
-        self._next_publish = ctx.t
-        self._published_ready = False
-        self._weak_force_since: float | None = None
-        from csgc.strategies.unexpected_contact import UnexpectedContactDetector
-
-        self.contact_watch = UnexpectedContactDetector()
-        self._contact_started_t: float | None = None
-        self._cruise_since: float | None = None
-        self._expected_push_n = 0.0
 
     # ------------------------------------------------------------------ tick
     def tick(self, ctx) -> str | None:
@@ -299,7 +264,7 @@ class PushPull(ManipulationStrategy):
             return self.delegate.tick(ctx)
         lost = self._check_contact(ctx)
         self._update_belief(ctx)
-        if getattr(self.kind, "tracks_objective_heading", False):
+        if self.kind.tracks_objective_heading:
             # a later primitive (the shelf's pivot) goes on to the same world pose: the
             # heading drift of this walk is followed while it happens
             from csgc.strategies.pivot import track_objective
@@ -307,12 +272,12 @@ class PushPull(ManipulationStrategy):
             track_objective(ctx)
         self._update_estimators(ctx)
         if lost:
-            ctx.controller.stop_walk()  # the footsteps followed the object: it no longer follows
+            ctx.port.stop_walk()  # the footsteps followed the object: it no longer follows
             self._publish(ctx)
             return lost
         if self.can_tumble and self.inclination.tumbling:
-            ctx.controller.stop_walk()  # the footsteps followed the object's planned path
-            ctx.memory["release_reason"] = "tumbling"
+            ctx.port.stop_walk()  # the footsteps followed the object's planned path
+            ctx.memory.release_reason = "tumbling"
             ctx.publish(inclination_deg=self.inclination.inclination_deg,
                         tumbling_time_s=self.inclination.estimate()["tumbling_time_s"])
             self._publish(ctx)
@@ -320,8 +285,8 @@ class PushPull(ManipulationStrategy):
         self._schedule_walk(ctx)
         self._command_hands(ctx)
         if self._check_force_vanished(ctx):
-            ctx.controller.stop_walk()
-            ctx.memory["release_reason"] = "contact-lost"
+            ctx.port.stop_walk()
+            ctx.memory.release_reason = "contact-lost"
             self._publish(ctx)
             return "contact-lost"
         if ctx.t >= self._next_publish:
@@ -338,7 +303,7 @@ class PushPull(ManipulationStrategy):
             if self._not_success_since[h] is None:
                 self._not_success_since[h] = ctx.t
             if ctx.t - self._not_success_since[h] >= CONTACT_LOST_PERSIST_S:
-                ctx.memory["release_reason"] = "contact-lost"
+                ctx.memory.release_reason = "contact-lost"
                 ctx.emit(ctx.t, "contact_lost", task=ctx.task.name, hand=h, fingers=label)
                 return "contact-lost"
         return None
@@ -348,105 +313,13 @@ class PushPull(ManipulationStrategy):
 
         belief = ctx.beliefs[ctx.object_name]
         measured = {h: motion.measured_hand(ctx, h) for h in self.hands}
-        self.kind.belief_from_hands(ctx.object, belief, measured, ctx.memory["grasp"])
+        self.kind.belief_from_hands(ctx.object, belief, measured, ctx.memory.grasp)
         # travelled distance as a chain of >= 2 cm chords (the hands' jitter would add up)
         xy = np.array([belief.x, belief.y])
         step = float(np.linalg.norm(xy - self._last_belief_xy))
         if step >= DISTANCE_CHORD_M:
             self.distance_m += step
             self._last_belief_xy = xy
-
-    def _watch_contact(self, ctx) -> None:
-        """Feed the unexpected-contact detector (:mod:`csgc.strategies.unexpected_contact`)
-        at cruise speed, from ``CONTACT_WATCH_AFTER_S`` after the cruise began with the
-        resistance known, against the resistance estimate; log the changes as events."""
-        cruising = self.resistance.force_ready and self.path.speed_scale_at(ctx.t) >= 0.95
-        watch = self.contact_watch
-        if not cruising and not watch.in_contact:
-            watch.reset_filter()
-            self._cruise_since = None
-            return
-        if self._cruise_since is None:
-            self._cruise_since = ctx.t
-        if ctx.t - self._cruise_since < CONTACT_WATCH_AFTER_S and not watch.in_contact:
-            return
-        if not watch.in_contact:
-            F = self.resistance.estimate()["resistance_force_n"]
-            if F is not None and math.isfinite(F):
-                self._expected_push_n = max(float(F), 0.0)
-        push = self._measured_push_n(ctx, self.path.direction_at(ctx.t))
-        change = watch.update(ctx.t, push, self._expected_push_n)
-        if change is None:
-            return
-        belief = ctx.beliefs[ctx.object_name]
-        if change == "started":
-            self._contact_started_t = ctx.t
-            ctx.memory["unexpected_contacts"] = ctx.memory.get("unexpected_contacts", 0) + 1
-            ctx.emit(ctx.t, "unexpected_contact", task=ctx.task.name,
-                     push_force_n=watch.filtered_n, expected_n=self._expected_push_n,
-                     excess_n=watch.excess_n(self._expected_push_n),
-                     bound_n=watch.bound_n(self._expected_push_n), belief=belief.as_list(),
-                     objective_changed=False)
-        else:
-            ctx.emit(ctx.t, "unexpected_contact_ended", task=ctx.task.name,
-                     duration_s=ctx.t - (self._contact_started_t or ctx.t),
-                     belief=belief.as_list())
-
-    def _update_estimators(self, ctx) -> None:
-        from csgc.strategies import motion
-
-        self._watch_contact(ctx)
-        p, f, n, R = [], [], [], []
-        for h in self.hands:
-            p_s, f_on_hand, n_on_hand = motion.hand_wrench_world(ctx, h)
-            p.append(p_s)
-            f.append(-f_on_hand)  # the hand's action on the object
-            n.append(-n_on_hand)
-            R.append(motion.measured_hand(ctx, h)[:3, :3])
-        belief = ctx.beliefs[ctx.object_name]
-        axis = getattr(self.kind, "turning_axis_world", None)
-        ref = axis(ctx.object, belief) if axis is not None else np.array([belief.x, belief.y, 0.0])
-        p, f, n = np.array(p), np.array(f), np.array(n)
-        # while the object touches something unexpected the hands feel both: no samples
-        learning = not self.contact_watch.in_contact
-        if learning and self._plan_turns(ctx.t):
-            self.turning.update(ctx.t, p, f, n, p_world_ref=ref)
-        ref_force = ref
-        if getattr(self.kind, "rolls_along_x", False):
-            # wheels: the rolling resistance acts along the object's forward axis. The
-            # force estimator gets the wheels' odometry (the turning axis' motion along
-            # that axis only), so it weighs the hands' force along the rolling direction:
-            # the gait's sway slides a lightly resisted cart sideways, and that sideways
-            # motion (resisted by the side friction) is not the rolling resistance
-            x_obj = np.array([math.cos(belief.yaw), math.sin(belief.yaw), 0.0])
-            if self._roll_point is None:
-                self._roll_point, self._last_ref = ref.copy(), ref.copy()
-            self._roll_point = self._roll_point + float((ref - self._last_ref) @ x_obj) * x_obj
-            self._last_ref = ref.copy()
-            ref_force = self._roll_point
-        if learning:
-            self.resistance.update(ctx.t, p, f, n, p_world_ref=ref_force)
-        self.inclination.update(ctx.t, np.array(R))
-        if self.resistance.force_ready:
-            F = self.resistance.estimate()["resistance_force_n"]
-            if F is not None and math.isfinite(F):
-                a = 1.0 - math.exp(-2 * math.pi * FORCE_REF_CUTOFF_HZ * float(ctx.controller.dt))
-                self.push_force_n += a * (max(F, 0.0) - self.push_force_n)
-        if self.turning.estimate()["n_turning_samples"] >= self.turning.min_samples:
-            ctx.memory["turning_identified"] = True
-
-    def _plan_turns(self, t: float) -> bool:
-        """True while the plan turns the object: an identification wiggle, or a planned
-        heading change faster than ``PLANNED_TURN_MIN_RAD_S`` (the estimator then keeps
-        the samples that really turn). A travel that corrects the heading by a few
-        degrees on the way is a straight push for this purpose: its turn is slower than
-        the gait's heading wobble, whose samples carry the forward push's own moment
-        (a resumed push after a re-grasp, correcting 1-2 deg over 1 m, raised the cart's
-        Coulomb moment from 0.821 to 0.877 N m for a 0.8 N m truth)."""
-        if self.path.segment_at(t) == "wiggle":
-            return True
-        a, b = self.path.pose_at(t - 0.02), self.path.pose_at(t + 0.02)
-        return abs(math.remainder(b[2] - a[2], math.tau)) / 0.04 > PLANNED_TURN_MIN_RAD_S
 
     def _command_hands(self, ctx) -> None:
         from csgc.strategies import motion
@@ -461,30 +334,6 @@ class PushPull(ManipulationStrategy):
         f_ref = np.array([-share * d[0], -share * d[1], 0.0])
         motion.update_inputs(ctx, hand_forces_ref={h: f_ref.copy() for h in self.hands})
 
-    def _measured_push_n(self, ctx, d: np.ndarray) -> float:
-        """The force (N) the hands push the object with along the planned horizontal
-        direction ``d`` (world, unit), from the controller's measured hand forces (the
-        forces on the hands, hence the minus sign)."""
-        forces = ctx.controller.status.hand_forces_world
-        return -sum(float(np.dot(forces[h][:2], d)) for h in self.hands if h in forces)
-
-    def _check_force_vanished(self, ctx) -> bool:
-        """True when the hands stop feeling the object while pushing it at cruise speed."""
-        if self.push_force_n < 2.0 or self.path.speed_scale_at(ctx.t) < 0.95:
-            self._weak_force_since = None
-            return False
-        push = self._measured_push_n(ctx, self.path.direction_at(ctx.t))
-        if push >= FORCE_VANISH_FRACTION * self.push_force_n:
-            self._weak_force_since = None
-            return False
-        if self._weak_force_since is None:
-            self._weak_force_since = ctx.t
-        if ctx.t - self._weak_force_since >= FORCE_VANISH_PERSIST_S:
-            ctx.emit(ctx.t, "contact_lost", task=ctx.task.name, reason="hand force vanished",
-                     push_force_n=push, expected_n=self.push_force_n)
-            return True
-        return False
-
     def _errors(self, ctx) -> tuple[float, float]:
         belief = ctx.beliefs[ctx.object_name]
         target = self.goal if self.goal is not None else self.path.end
@@ -492,7 +341,7 @@ class PushPull(ManipulationStrategy):
         return float(np.linalg.norm(e[:2])), abs(math.remainder(float(e[2]), math.tau))
 
     def _transition(self, ctx) -> str | None:
-        if ctx.t < self.path.t_end + SETTLE_AFTER_S or ctx.controller.walking:
+        if ctx.t < self.path.t_end + SETTLE_AFTER_S or ctx.port.walking:
             return None
         obj = ctx.objective
         err_m, err_rad = self._errors(ctx)
@@ -507,7 +356,7 @@ class PushPull(ManipulationStrategy):
             ctx.emit(ctx.t, "push_converged", task=ctx.task.name, error_m=err_m,
                      error_deg=math.degrees(err_rad), distance_m=self.distance_m,
                      belief=belief.as_list(), corrections=self.corrections,
-                     unexpected_contacts=ctx.memory.get("unexpected_contacts", 0),
+                     unexpected_contacts=ctx.memory.unexpected_contacts,
                      max_excess_without_contact_n=self.contact_watch.max_excess_n)
             return "done"
         if self.corrections < MAX_CORRECTIONS:
@@ -532,8 +381,7 @@ class PushPull(ManipulationStrategy):
         new_goal = self.path.end + err
         dist = float(np.linalg.norm(err[:2]))
         T = max(1.5, dist / self.speed + RAMP_S, abs(err[2]) / DEFAULT_TURN_RATE_RAD_S + RAMP_S)
-        ctl = ctx.controller
-        tm = ctl.cfg.timing
+        tm = ctx.port.config.timing
         lead_in = tm.start_delay_s + tm.start_shift_s
         self.path.hold(lead_in + 0.05 if dist > 0.05 else 0.05)
         self.path.travel(tuple(new_goal), T, min(RAMP_S, T / 3))
@@ -541,23 +389,4 @@ class PushPull(ManipulationStrategy):
         self.walk_sent = dist <= 0.05  # small: by the arms alone
         ctx.emit(ctx.t, "push_correction", task=ctx.task.name, error=err.tolist(),
                  walk=not self.walk_sent, t_end=self.path.t_end)
-
-    def _publish(self, ctx, periodic: bool = False) -> None:
-        est = self.resistance.estimate()
-        if periodic:
-            self._next_publish = ctx.t + PUBLISH_PERIOD_S
-            if not self.resistance.force_ready:
-                return
-        if est["resistance_force_n"] is None:
-            return
-        values = {"resistance_force_n": est["resistance_force_n"],
-                  "resistance_force_se_n": est["resistance_force_se_n"],
-                  "resistance_samples": est["n_samples"]}
-        turn = self.turning.estimate()
-        if turn["resistance_moment_model"] is not None:
-            values.update(resistance_moment_nm=turn["resistance_moment_nm"],
-                          resistance_moment_se_nm=turn["resistance_moment_se_nm"],
-                          resistance_moment_model=turn["resistance_moment_model"],
-                          resistance_turning_samples=turn["n_turning_samples"])
-        ctx.publish(**values)
 
