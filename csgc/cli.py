@@ -137,7 +137,7 @@ def validate(
     """Check task files (schema, references, graphs, strategies); for CI and pre-commit."""
 
     def body() -> None:
-        from csgc.compiler import CompileContext, compile_file
+        from csgc.compiler import CompileContext, compile_file_warned
 
         _load_plugins(plugins)
         from csgc.spec.diagnostics import SpecError, format_github, format_text, to_json
@@ -146,16 +146,19 @@ def validate(
         all_diags, results = [], []
         for f in files:
             try:
-                plan = compile_file(f, sets or (), ctx)
+                plan, warned = compile_file_warned(f, sets or (), ctx)
+                all_diags.extend(warned)
                 results.append({"file": str(f), "ok": True,
                                 "tasks": len(plan.tasks),
-                                "phases": sum(len(t.phases) for t in plan.tasks)})
+                                "phases": sum(len(t.phases) for t in plan.tasks),
+                                "diagnostics": [to_json(d) for d in warned]})
             except SpecError as exc:
                 all_diags.extend(exc.diagnostics)
                 results.append({"file": str(f), "ok": False,
                                 "diagnostics": [to_json(d) for d in exc.diagnostics]})
+        failed = any(not r["ok"] for r in results)
         if fmt is DiagFormat.json:
-            out.print_json(json.dumps({"ok": not all_diags, "files": results}))
+            out.print_json(json.dumps({"ok": not failed, "files": results}))
         else:
             render = format_github if fmt is DiagFormat.github else format_text
             for d in all_diags:
@@ -163,9 +166,11 @@ def validate(
             if fmt is DiagFormat.text:
                 for r in results:
                     if r["ok"]:
+                        n = len(r["diagnostics"])
+                        warned = f", {n} warning{'s' if n != 1 else ''}" if n else ""
                         err.print(f"{r['file']}: ok ({r['tasks']} tasks, {r['phases']} phases "
-                                  "in their graphs)", markup=False)
-        if all_diags:
+                                  f"in their graphs{warned})", markup=False)
+        if failed:
             raise typer.Exit(EXIT_INVALID)
 
     _guarded(body)
@@ -183,10 +188,11 @@ def compile_cmd(
 
     def body() -> None:
         from csgc.atomic_write import write_atomic
-        from csgc.compiler import compile_file
+        from csgc.compiler import compile_file_warned
 
         _load_plugins(plugins)
-        plan = compile_file(file, sets or ())
+        plan, warned = compile_file_warned(file, sets or ())
+        _print_warnings(warned)
         text = json.dumps(plan.to_json_dict(), indent=2, sort_keys=False) + "\n"
         if output:
             write_atomic(output, text)
@@ -198,6 +204,14 @@ def compile_cmd(
             err.print(f"plan written to {output}", markup=False)
 
     _guarded(body)
+
+
+def _print_warnings(warned) -> None:
+    """Warnings (values outside the envelope the robot may still manage) on stderr."""
+    from csgc.spec.diagnostics import format_text
+
+    for d in warned:
+        err.print(format_text(d), markup=False)
 
 
 def _print_plan_summary(plan) -> None:
@@ -395,6 +409,7 @@ def run(
         ctx = CompileContext.default()
         loaded = load_checked(file, sets or (), ctx)
         plan = compile_loaded(loaded, ctx)
+        _print_warnings(loaded.envelope_warnings)
         names = [t.name for t in plan.tasks]
         _require_tasks(plan, task or (), file)
         if viewer and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):

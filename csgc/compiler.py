@@ -32,6 +32,7 @@ from csgc.plan import ArcPlan, PhasePlan, Plan, SimulationSetup, TaskPlan
 from csgc.spec.diagnostics import Diagnostic, SpecError
 from csgc.spec.loader import LoadedTaskFile, load_task_file
 from csgc.spec.yaml_source import YamlLimits
+from csgc.spec.envelope import Range, RobotEnvelope, check_envelope
 from csgc.spec.placement import StartFootprint, check_placement
 from csgc.spec.references import check_references
 from csgc.strategies import REGISTRY, StrategyRegistry, StrategyRegistryError
@@ -48,6 +49,7 @@ class CompileContext:
     known_robots: Sequence[str]
     yaml_limits: YamlLimits = YamlLimits()
     _footprints: dict = dataclasses.field(default_factory=dict, repr=False)
+    _envelopes: dict = dataclasses.field(default_factory=dict, repr=False)
 
     def start_footprint(self, robot: str) -> StartFootprint | None:
         """The robot's start footprint (robot.yaml ``start_footprint``), cached per name;
@@ -68,6 +70,25 @@ class CompileContext:
             self._footprints[robot] = found
         return self._footprints[robot]
 
+    def robot_envelope(self, robot: str) -> RobotEnvelope | None:
+        """The robot's envelope (robot.yaml ``envelope``), cached per name; None for an
+        unknown robot, an unreadable robot.yaml or one without it."""
+        if robot not in self._envelopes:
+            from csgc.robots import RobotDescriptionError, load_robot
+
+            found = None
+            if robot in self.known_robots:
+                try:
+                    env = load_robot(robot).envelope
+                except RobotDescriptionError:
+                    env = None
+                if env is not None:
+                    ranges = {name: Range(tuple(r.supported), tuple(r.limit))
+                              for name, r in env}
+                    found = RobotEnvelope(ranges, f"robots/{robot}/robot.yaml envelope")
+            self._envelopes[robot] = found
+        return self._envelopes[robot]
+
     @classmethod
     def default(cls) -> "CompileContext":
         from csgc.paths import primitives_dir
@@ -78,24 +99,37 @@ class CompileContext:
 
 def load_checked(path: str | Path, overrides: Sequence[str] = (),
                  ctx: CompileContext | None = None) -> LoadedTaskFile:
-    """Load a task file and check its references (robot, primitives, arms) and where its
-    objects start (no overlaps with each other, the robot's start pose or a wall)."""
+    """Load a task file and check its references (robot, primitives, arms), where its
+    objects start (no overlaps with each other, the robot's start pose or a wall) and
+    its values against the envelope (``csgc.spec.envelope``). Errors raise SpecError
+    (with the warnings); the envelope's warnings come back in ``envelope_warnings``."""
     ctx = ctx or CompileContext.default()
     loaded = load_task_file(path, overrides, limits=ctx.yaml_limits)
     diags = check_references(loaded, ctx.library.allowed_arms(), ctx.known_robots)
     diags += check_placement(loaded.model, loaded.source_map,
                              ctx.start_footprint(loaded.model.robot))
+    diags += check_envelope(loaded.model, loaded.source_map,
+                            ctx.robot_envelope(loaded.model.robot))
     if any(d.level == "error" for d in diags):
         raise SpecError(diags)
-    return loaded
+    return dataclasses.replace(loaded, envelope_warnings=tuple(
+        d for d in diags if d.level == "warning"))
 
 
 def compile_file(path: str | Path, overrides: Sequence[str] = (),
                  ctx: CompileContext | None = None) -> Plan:
     """Load, validate and compile ``path``; raises SpecError with every problem found."""
+    return compile_file_warned(path, overrides, ctx)[0]
+
+
+def compile_file_warned(path: str | Path, overrides: Sequence[str] = (),
+                        ctx: CompileContext | None = None) -> tuple[Plan, list[Diagnostic]]:
+    """:func:`compile_file`, also returning the warnings the user should see (values
+    outside the envelope, ``csgc.spec.envelope``); raises SpecError on any error."""
     ctx = ctx or CompileContext.default()
     with _cyclic_gc_paused():
-        return compile_loaded(load_checked(path, overrides, ctx), ctx)
+        loaded = load_checked(path, overrides, ctx)
+        return compile_loaded(loaded, ctx), list(loaded.envelope_warnings)
 
 
 @contextlib.contextmanager

@@ -19,7 +19,10 @@ free-flyer and ``csgc.sim.robot`` adds a MuJoCo free joint) and a ``robot.yaml``
 - ``gains``: joint servo gains by joint group;
 - ``standing``: the standing posture (knees pre-bent) and the resulting trunk height;
 - ``start_footprint`` (optional): the box the standing robot fills at its start pose,
-  from above, which ``csgc validate`` keeps objects out of.
+  from above, which ``csgc validate`` keeps objects out of;
+- ``envelope`` (optional): what the robot can reach, hold and push, measured by
+  ``bench/envelope.py`` and ``bench/walk_grid.py`` (:class:`Envelope`); ``csgc validate``
+  checks task files against it (``csgc.spec.envelope``, ``docs/envelope.md``).
 
 All angles in radians, lengths in metres, gains in N m/rad and N m s/rad.
 """
@@ -203,6 +206,54 @@ class StartFootprint(_Strict):
         return self
 
 
+class EnvelopeRange(_Strict):
+    """One measured range of the robot, in the unit its name says.
+
+    ``supported``: (low, high) where the robot was measured to manage (the closed loop:
+    no fall, the hand on its target); a value outside it gets a warning. ``limit``:
+    (low, high) beyond which it cannot (the IK does not reach, or the closed loop falls);
+    a value outside it is an error. ``limit`` contains ``supported``.
+    """
+
+    supported: tuple[float, float]
+    limit: tuple[float, float]
+
+    @model_validator(mode="after")
+    def _nested(self) -> "EnvelopeRange":
+        (s0, s1), (l0, l1) = self.supported, self.limit
+        if not (l0 <= s0 <= s1 <= l1):
+            raise ValueError("envelope range: need limit[0] <= supported[0] <= supported[1] "
+                             "<= limit[1]")
+        return self
+
+
+class Envelope(_Strict):
+    """What the robot can reach, hold and push (``robot.yaml`` ``envelope``).
+
+    Heights are of a grasped handle's grasp point above the floor (m), with the stance
+    the object kind's behaviour takes (``csgc.strategies.kinds``); spreads are the
+    distance between the two hands' grasp points (m); forces are per hand (N), the
+    object's resistance the hands push against while walking; the payload is a mass
+    held between the two hands while walking (kg). ``reach_m`` is documentation only:
+    the stance is chosen by the strategies, not by the task file.
+    """
+
+    one_hand_height_m: EnvelopeRange = Field(description="a door knob, held with one hand")
+    two_hand_height_m: EnvelopeRange = Field(
+        description="a cart handle or shelf grips, both hands approaching forward")
+    side_grip_height_m: EnvelopeRange = Field(
+        description="a basket's handles, both hands approaching from the sides")
+    front_grip_spread_m: EnvelopeRange = Field(
+        description="distance between the hands on a cart handle or the shelf's grips")
+    side_grip_spread_m: EnvelopeRange = Field(
+        description="distance between the hands on a basket's side handles")
+    reach_m: EnvelopeRange = Field(
+        description="one hand's grasp point ahead of the mid-feet point at the knob's "
+                    "stance and height")
+    payload_kg: EnvelopeRange
+    push_force_per_hand_n: EnvelopeRange
+
+
 class _RobotYaml(_Strict):
     name: str
     urdf: str
@@ -220,6 +271,7 @@ class _RobotYaml(_Strict):
     standing: Standing
     foot: FootSize
     start_footprint: StartFootprint | None = None
+    envelope: Envelope | None = None
 
 
 class RobotDescription(_Strict):
@@ -244,6 +296,7 @@ class RobotDescription(_Strict):
     standing: Standing
     foot: FootSize
     start_footprint: StartFootprint | None = None
+    envelope: Envelope | None = None
 
     @property
     def hand_joint_names(self) -> tuple[str, ...]:

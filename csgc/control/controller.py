@@ -15,7 +15,7 @@ Each tick (``control_dt``, 500 Hz by default), one method each, in this order
    (:mod:`.hand_impedance`);
 5. COM (``_com_preview``): preview control (:mod:`.com_preview`) of the ZMP whose
    reference is the footstep ZMP shifted for the measured hand forces (Harada,
-   :mod:`.zmp`), unless the payload is in the model;
+   :mod:`.zmp`), beyond the modelled payload's weight when one is in the model;
 6. stabilizer: DCM (measured COM) and ZMP (foot F/T, ``_measured_zmp``) feedback on the
    COM target; sole tilts by gyro and ankle damping (``_tilt_soles``);
 7. full-body posture by PlaCo (:mod:`.whole_body`), with the payload in the model, and
@@ -692,19 +692,23 @@ class ContactForceController:
         (:class:`csgc.control.zmp.HandForceZmpCompensation.from_hand_forces`).
 
         Neutral ``(1, 0, 0)`` when the phase turned the term off (hands holding a
-        grounded object) or a payload is in the model (its weight and inertia are the
-        model's; the residual is mostly its inertia again). Wrist torques are left out:
-        the object acts on balance through forces at the grasp points.
+        grounded object). With a payload in the model (its weight is the model's, in the
+        COM) only the residual counts: each hand's force minus its share of the modelled
+        payload weight (``0.5 m g`` down), i.e. what else pushes on the hands (a carried
+        cart's resistance). Wrist torques are left out: the object acts on balance
+        through forces at the grasp points.
         """
         if not self.inputs.hand_force_in_zmp:
             return 1.0, 0.0, 0.0
+        share_z = 0.0
         if self._payload is not None and self._payload.mass_kg > 0:
-            return 1.0, 0.0, 0.0
+            share_z = -0.5 * self._payload.mass_kg * GRAVITY
         # (written out on Python floats: it runs every tick)
         nx = ny = fz_hands = 0.0
         for h in HANDS:
             hx, hy, hz = est.frames[self.frames[h]][:3, 3].tolist()
             fx_, fy_, fz_ = self._hand_force_f[h].tolist()
+            fz_ -= share_z
             nx += hz * fx_ - hx * fz_
             ny += hz * fy_ - hy * fz_
             fz_hands += fz_
@@ -790,9 +794,10 @@ class ContactForceController:
         / kp, clipped to ``max_sag_compensation_rad`` (``servo_sag_compensation``).
 
         The soles' load shares come from the reference ZMP (open loop: shares from the
-        measured forces would close a fast loop through the servos). Without a payload in
-        the model the arms also hold the slow part of the measured hand forces (minus
-        ``w_share``, N): with kp 600 N m/rad an arm is only ~1 kN/m stiff at the hand.
+        measured forces would close a fast loop through the servos). The arms also hold
+        the slow part of the measured hand forces minus ``w_share`` (N, the modelled
+        payload's weight share, which the gravity torques hold): with kp 600 N m/rad an
+        arm is only ~1 kN/m stiff at the hand.
         """
         cfg = self.cfg
         if not cfg.servo_sag_compensation:
@@ -808,9 +813,9 @@ class ContactForceController:
             share_left = min(1.0, max(0.0, float(zx * dx + zy * dy) / max(float(dx * dx + dy * dy), 1e-9)))
         shares = {self.frames["left_foot"]: share_left, self.frames["right_foot"]: 1 - share_left}
         tau = self.wb.gravity_torques(shares)
-        if cfg.hand_force_servo_compensation and self._payload is None:
-            # (with a payload in the model the arms' load is in the gravity torques; the
-            # residual is mostly the object's inertia, not worth feeding back)
+        if cfg.hand_force_servo_compensation:
+            # (with a payload in the model its weight is in the gravity torques: the arms
+            # hold the residual, the forces beyond the modelled weight share w_share)
             tau += self.wb.external_force_torques(
                 {self.frames[h]: self._hand_force_servo[h] - w_share for h in HANDS})
         sag = tau / self._kp

@@ -42,6 +42,8 @@ class LoadedTaskFile:
         model: the validated :class:`~csgc.spec.models.TaskFile`.
         source_map: YAML path -> location (overridden values point at their ``--set``).
         warnings: non-fatal diagnostics (e.g. an object no task uses).
+        envelope_warnings: values outside the envelope the robot may still manage
+            (``csgc.spec.envelope``; filled by ``csgc.compiler.load_checked``).
         overrides: the ``--set`` expressions that were applied, in order.
         raw: the plain data after overrides (what was validated).
     """
@@ -52,6 +54,7 @@ class LoadedTaskFile:
     warnings: tuple[Diagnostic, ...] = ()
     overrides: tuple[str, ...] = ()
     raw: Any = field(default=None, repr=False, compare=False)
+    envelope_warnings: tuple[Diagnostic, ...] = ()
 
     @property
     def display_name(self) -> str:

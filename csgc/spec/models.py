@@ -21,7 +21,8 @@ number, ``yes`` is not a number); lists of three numbers become tuples.
 from __future__ import annotations
 
 import math
-from typing import Annotated, Any, Literal, Union
+from dataclasses import dataclass
+from typing import Annotated, Any, ClassVar, Literal, Union
 
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, model_validator
 from pydantic_core import PydanticCustomError
@@ -77,6 +78,26 @@ class Pose(SpecModel):
 
 
 # --------------------------------------------------------------------------- objects
+@dataclass(frozen=True)
+class KindRange:
+    """A range of one field of an object kind that runs have shown to work.
+
+    ``path``: the field under the object (``("sim", "mass_kg")``, ``("size_m", 1)``);
+    ``low``/``high`` in the field's unit; ``evidence``: the runs that showed it (named in
+    the warning a value outside it gets, ``csgc.spec.envelope``; listed in
+    docs/envelope.md).
+    """
+
+    path: tuple[str | int, ...]
+    low: float
+    high: float
+    evidence: str
+
+
+_SWEEP_40 = "the +-40 % sweep of tasks/paper-experiment.yaml, seeds 0-9 (docs/benchmarks.md)"
+_BUNDLED = "the bundled tasks only (not swept yet)"
+
+
 class ObjectSimBase(SpecModel):
     """Ground truth of an object, used by the simulator only."""
 
@@ -128,6 +149,14 @@ class Cart(ObjectBase):
     """Height of the load surface above the floor (m); objects are placed on it."""
     sim: CartSim = Field(default_factory=CartSim)
 
+    envelope: ClassVar[tuple[KindRange, ...]] = (
+        KindRange(("handle_width_m",), 0.5, 0.5, _BUNDLED),
+        KindRange(("sim", "mass_kg"), 12.0, 12.0, _BUNDLED),
+        KindRange(("sim", "resistance_force_n"), 4.5, 10.5, _SWEEP_40),
+        KindRange(("sim", "resistance_moment_nm"), 0.48, 1.12, _SWEEP_40),
+    )
+    """Ranges runs have shown to work, for a cart a task manipulates (``csgc.spec.envelope``)."""
+
 
 class BasketSim(ObjectSimBase):
     """Basket ground truth: mass and centre of mass."""
@@ -156,6 +185,12 @@ class Basket(ObjectBase):
     handles: BasketHandles = Field(default_factory=BasketHandles)
     sim: BasketSim = Field(default_factory=BasketSim)
 
+    envelope: ClassVar[tuple[KindRange, ...]] = (
+        KindRange(("size_m", 0), 0.3, 0.3, _BUNDLED),
+        KindRange(("sim", "mass_kg"), 4.62, 10.78, _SWEEP_40),
+    )
+    """Ranges runs have shown to work, for a basket a task manipulates."""
+
 
 class ShelfSim(ObjectSimBase):
     """Shelf ground truth: mass, floor friction, centre of mass."""
@@ -176,6 +211,14 @@ class Shelf(ObjectBase):
     grasp_height_m: PositiveFloat = 1.0
     """Height of the side edges the robot holds (m)."""
     sim: ShelfSim = Field(default_factory=ShelfSim)
+
+    envelope: ClassVar[tuple[KindRange, ...]] = (
+        KindRange(("size_m", 1), 0.8, 0.8, _BUNDLED),
+        KindRange(("size_m", 2), 1.6, 1.6, _BUNDLED),
+        KindRange(("sim", "mass_kg"), 9.0, 21.0, _SWEEP_40),
+        KindRange(("sim", "friction"), 0.6, 0.6, _BUNDLED),
+    )
+    """Ranges runs have shown to work, for a shelf a task manipulates."""
 
 
 class DoorSim(ObjectSimBase):
@@ -213,6 +256,14 @@ class Door(ObjectBase):
     max_open_deg: Annotated[float, Field(gt=0, le=180)] = 100.0
     """Mechanical limit of the opening angle (deg)."""
     sim: DoorSim = Field(default_factory=DoorSim)
+
+    envelope: ClassVar[tuple[KindRange, ...]] = (
+        KindRange(("width_m",), 0.9, 0.9, _BUNDLED),
+        KindRange(("knob_offset_m",), 0.07, 0.07, _BUNDLED),
+        KindRange(("sim", "hinge_damping"), 2.0, 2.0, _BUNDLED),
+        KindRange(("sim", "hinge_friction_nm"), 1.0, 1.0, _BUNDLED),
+    )
+    """Ranges runs have shown to work, for a door a task manipulates."""
 
 
 TaskObject = Annotated[Union[Cart, Basket, Shelf, Door], Field(discriminator="kind")]

@@ -161,3 +161,20 @@ start_footprint:
   x_m: [-0.110, 0.182]
   y_m: [-0.334, 0.334]
   height_m: 1.479
+
+# What the robot can reach, hold and push (csgc.robots.Envelope; docs/envelope.md).
+# csgc validate checks task files against it (csgc/spec/envelope.py): a value outside
+# `supported` gets a warning (the robot may still manage), one outside `limit` an error.
+# Hand ranges: `limit` from the whole-body IK, `supported` from the standing closed loop
+# (bench/envelope.py), narrowed to what the task runs showed where they show less
+# (docs/envelope.md says which). Loads: bench/envelope.py and bench/walk_grid.py
+# (1 m walks, seeds 0-2): `limit` no fall, `supported` the measured ZMP inside the soles.
+envelope:
+  one_hand_height_m: {supported: [0.85, 0.95], limit: [0.666, 1.597]}
+  two_hand_height_m: {supported: [0.68, 1.19], limit: [0.68, 1.57]}
+  side_grip_height_m: {supported: [0.85, 1.05], limit: [0.68, 1.57]}
+  front_grip_spread_m: {supported: [0.06, 0.76], limit: [0.0, 1.2]}
+  side_grip_spread_m: {supported: [0.3, 0.45], limit: [0.1, 1.2]}
+  reach_m: {supported: [0.1, 0.73], limit: [0.1, 0.73]}
+  payload_kg: {supported: [0.0, 12.0], limit: [0.0, 12.0]}
+  push_force_per_hand_n: {supported: [0.0, 40.0], limit: [0.0, 40.0]}
