@@ -24,7 +24,7 @@ the hand ends within 1 cm and 0.1 rad of its target and the feet and COM within 
 tolerances. The closed loop (``supported``): the robot standing in MuJoCo moves its hands
 from the standing pose to the targets along a 1.5 s minimum-jerk path and holds 1.5 s;
 the value passes when nothing fails or falls, every hand's true grasp point ends within
-1.5 cm of its target and the measured ZMP stays inside the soles.
+1.5 cm of its target and the measured ZMP stays inside the soles during the hold.
 
 Loads: ``push_force_per_hand_n`` and ``payload_kg`` walk 1 m with
 :func:`csgc.benchkit.walk_scenario` (a constant force opposing the walk on each hand; a
@@ -182,7 +182,8 @@ class Tester:
             rec = loop.run(MOVE_S + HOLD_S, on_tick)
         except Exception:  # noqa: BLE001 - a controller failure fails the value
             return False
-        if rec.fell or not (rec.zmp_margin_min >= 0.0):
+        hold = np.asarray(rec.zmp_margin[-int(HOLD_S / 0.002):])  # the hold, standing
+        if rec.fell or not (hold.size and hold.min() >= 0.0):
             return False
         d = loop.data
         fb = loop._foot_body

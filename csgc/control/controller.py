@@ -794,10 +794,9 @@ class ContactForceController:
         / kp, clipped to ``max_sag_compensation_rad`` (``servo_sag_compensation``).
 
         The soles' load shares come from the reference ZMP (open loop: shares from the
-        measured forces would close a fast loop through the servos). The arms also hold
-        the slow part of the measured hand forces minus ``w_share`` (N, the modelled
-        payload's weight share, which the gravity torques hold): with kp 600 N m/rad an
-        arm is only ~1 kN/m stiff at the hand.
+        measured forces would close a fast loop through the servos). Without a payload in
+        the model the arms also hold the slow part of the measured hand forces (minus
+        ``w_share``, N): with kp 600 N m/rad an arm is only ~1 kN/m stiff at the hand.
         """
         cfg = self.cfg
         if not cfg.servo_sag_compensation:
@@ -813,9 +812,9 @@ class ContactForceController:
             share_left = min(1.0, max(0.0, float(zx * dx + zy * dy) / max(float(dx * dx + dy * dy), 1e-9)))
         shares = {self.frames["left_foot"]: share_left, self.frames["right_foot"]: 1 - share_left}
         tau = self.wb.gravity_torques(shares)
-        if cfg.hand_force_servo_compensation:
-            # (with a payload in the model its weight is in the gravity torques: the arms
-            # hold the residual, the forces beyond the modelled weight share w_share)
+        if cfg.hand_force_servo_compensation and self._payload is None:
+            # (with a payload in the model the arms' load is in the gravity torques;
+            # the residual beyond it is left to the arm servos)
             tau += self.wb.external_force_torques(
                 {self.frames[h]: self._hand_force_servo[h] - w_share for h in HANDS})
         sag = tau / self._kp

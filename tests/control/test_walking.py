@@ -101,6 +101,15 @@ def test_carries_7_7_kg_for_1_m(desc):
     assert metrics["zmp_margin_min_m"] > MIN_WALK_MARGIN_M  # hand-over included
 
 
+def test_walks_1_m_against_20_n_per_hand_carrying_12_kg(desc):
+    """Push and payload together: the Harada term takes the hand forces beyond the
+    modelled payload's weight (the push), so the COM leans against it."""
+    metrics, _ = walk_scenario(desc, distance_m=1.0, push_force_n=20.0, payload_kg=12.0, seed=0)
+    _report("push 20 N/hand + carry 12 kg, 1 m", metrics["zmp_margin_min_m"])
+    assert not metrics["fell"], metrics
+    assert metrics["zmp_margin_min_m"] > MIN_WALK_MARGIN_M
+
+
 @pytest.mark.parametrize("follow", [False, True])
 def test_footsteps_follow_the_hands_when_told(desc, follow):
     """A sideways pull on both hands (an object drifting sideways): with the footstep
