@@ -18,22 +18,25 @@ the floor, x forward), with one parameter varied:
   (0.9 m / 1.05 m), the distance between the hands varies;
 * ``reach_m``: the knob pose at 0.9 m, the distance ahead varies.
 
-Two tests per candidate value. The IK (``limit``): PlaCo's whole-body solver of the
-controller, converged on the targets with the feet and the COM held; the value passes when
-the hand ends within 1 cm and 0.1 rad of its target and the feet and COM within their
-tolerances. The closed loop (``supported``): the robot standing in MuJoCo moves its hands
-from the standing pose to the targets along a 1.5 s minimum-jerk path and holds 1.5 s;
-the value passes when nothing fails or falls, every hand's true grasp point ends within
-1.5 cm of its target and the measured ZMP stays inside the soles during the hold.
+Two tests per candidate value. The IK: PlaCo's whole-body solver of the controller,
+converged on the targets with the feet and the COM held; the value passes when the hand
+ends within 1 cm and 0.1 rad of its target and the feet and COM within their
+tolerances. The closed loop: the robot standing in MuJoCo moves its hands from the
+standing pose to the targets along a 1.5 s minimum-jerk path and holds 1.5 s; the value
+passes when nothing fails or falls, every hand's true grasp point ends within 1.5 cm of
+its target and the measured ZMP stays inside the soles during the hold. The closed-loop
+range lies inside the IK's; it is robot.yaml's ``limit`` (beyond it the robot cannot
+hold its hand there). robot.yaml's ``supported`` is what the task runs showed
+(docs/envelope.md).
 
 Loads: ``push_force_per_hand_n`` and ``payload_kg`` walk 1 m with
 :func:`csgc.benchkit.walk_scenario` (a constant force opposing the walk on each hand; a
-box welded between the hands); ``limit`` is the largest load without a fall, ``supported``
-the largest where the measured ZMP stays inside the soles (margin >= 0) for seeds 0-2.
+box welded between the hands), seeds 0-2: the largest load without a fall (robot.yaml's
+``limit``) and the largest with the measured ZMP inside the soles (margin >= 0).
 
 Binary search from the bundled value outwards to a resolution of 5 mm (hands) or 1 N /
-0.5 kg (loads). Prints the ranges and the lines for ``robot.yaml``; ``--json`` one JSON
-line per range.
+0.5 kg (loads; the searches stop at 80 N and 30 kg). Prints the ranges and robot.yaml's
+limits; ``--json`` one JSON line per range.
 """
 
 from __future__ import annotations
@@ -241,9 +244,11 @@ def hand_range(tester: Tester, r: HandRange, resolution: float = 0.005) -> dict:
     cl = lambda v: tester.loop_ok(r.poses(v))  # noqa: E731
     if not ik(r.nominal) or not cl(r.nominal):
         return {"name": r.name, "error": f"the bundled value {r.nominal} fails"}
-    lim = (search(ik, r.nominal, r.span[0], resolution), search(ik, r.nominal, r.span[1], resolution))
-    sup = (search(cl, r.nominal, lim[0], resolution), search(cl, r.nominal, lim[1], resolution))
-    return {"name": r.name, "nominal": r.nominal, "supported": sup, "limit": lim}
+    reach = (search(ik, r.nominal, r.span[0], resolution),
+             search(ik, r.nominal, r.span[1], resolution))
+    hold = (search(cl, r.nominal, reach[0], resolution), search(cl, r.nominal, reach[1], resolution))
+    return {"name": r.name, "nominal": r.nominal, "ik": reach, "closed_loop": hold,
+            "limit": hold}
 
 
 def load_range(desc, name: str, hi: float, resolution: float, seeds=(0, 1, 2)) -> dict:
@@ -261,8 +266,9 @@ def load_range(desc, name: str, hi: float, resolution: float, seeds=(0, 1, 2)) -
         runs = [walk(v, s) for s in seeds]
         return all(not m["fell"] and m["zmp_margin_min_m"] >= 0 for m in runs)
     lim = search(no_fall, 0.0, hi, resolution)
-    sup = search(inside, 0.0, lim, resolution)
-    return {"name": name, "nominal": 0.0, "supported": (0.0, sup), "limit": (0.0, lim)}
+    zmp = search(inside, 0.0, lim, resolution)
+    return {"name": name, "nominal": 0.0, "no_fall": (0.0, lim), "zmp_inside": (0.0, zmp),
+            "limit": (0.0, lim)}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -290,12 +296,11 @@ def main(argv: list[str] | None = None) -> int:
             results.append({**load_range(desc, name, hi, res), "wall_s": time.perf_counter() - t0})
             _show(results[-1], args.json)
     if not args.json:
-        print("\nenvelope:  # robot.yaml, measured by bench/envelope.py")
+        print("\nrobot.yaml envelope limits (supported: from the task runs, docs/envelope.md):")
         for r in results:
             if "error" not in r:
-                s, lim = r["supported"], r["limit"]
-                print(f"  {r['name']}: {{supported: [{s[0]:.3g}, {s[1]:.3g}], "
-                      f"limit: [{lim[0]:.3g}, {lim[1]:.3g}]}}")
+                lim = r["limit"]
+                print(f"  {r['name']}: limit [{lim[0]:.3g}, {lim[1]:.3g}]")
     return 0
 
 
@@ -304,11 +309,13 @@ def _show(r: dict, as_json: bool) -> None:
         print(json.dumps(r), flush=True)
     elif "error" in r:
         print(f"{r['name']:>22}: {r['error']}", flush=True)
+    elif "ik" in r:
+        (i0, i1), (c0, c1) = r["ik"], r["closed_loop"]
+        print(f"{r['name']:>22}: bundled {r['nominal']:g}; IK [{i0:.3f}, {i1:.3f}]; "
+              f"closed loop [{c0:.3f}, {c1:.3f}] ({r['wall_s']:.0f} s)", flush=True)
     else:
-        s, lim = r["supported"], r["limit"]
-        print(f"{r['name']:>22}: bundled {r['nominal']:g}; supported (closed loop) "
-              f"[{s[0]:.3f}, {s[1]:.3f}]; limit (IK / no fall) [{lim[0]:.3f}, {lim[1]:.3f}] "
-              f"({r['wall_s']:.0f} s)", flush=True)
+        print(f"{r['name']:>22}: no fall up to {r['no_fall'][1]:.3g}; ZMP inside the soles "
+              f"up to {r['zmp_inside'][1]:.3g} ({r['wall_s']:.0f} s)", flush=True)
 
 
 if __name__ == "__main__":
