@@ -69,8 +69,17 @@ class RobotEnvelope:
     source: str = "the robot's description"
 
 
+_UNITS = {"m": "m", "kg": "kg", "n": "N", "nm": "N m", "deg": "deg"}
+"""The unit a range's name ends with (``_m``, ``_kg``, ``_n``, ...), as printed."""
+
+
 def _fmt(v: float) -> str:
-    return f"{v:.3g}"
+    return f"{v:.4g}"
+
+
+def _span(low: float, high: float) -> str:
+    """``"0.85-0.95"``, or one number when the range is a single value."""
+    return _fmt(low) if low == high else f"{_fmt(low)}-{_fmt(high)}"
 
 
 class _Checker:
@@ -91,21 +100,21 @@ class _Checker:
         (s0, s1), (l0, l1) = r.supported, r.limit
         if s0 - 1e-9 <= value <= s1 + 1e-9:
             return
-        unit = key.rsplit("_", 1)[-1]
+        unit = _UNITS.get(key.rsplit("_", 1)[-1], "")
         where = f"{key} in {self.robot.source}"
         if value < l0 - 1e-9 or value > l1 + 1e-9:
             self._add("error", path,
                       f"{what} is {_fmt(value)} {unit}, beyond what the robot can do "
-                      f"({_fmt(l0)}-{_fmt(l1)} {unit}; it was shown to manage "
-                      f"{_fmt(s0)}-{_fmt(s1)} {unit})",
-                      f"bring it within {_fmt(s0)}-{_fmt(s1)} {unit} ({where}, "
+                      f"({_span(l0, l1)} {unit}; it was shown to manage "
+                      f"{_span(s0, s1)} {unit})",
+                      f"bring it within {_span(s0, s1)} {unit} ({where}, "
                       "docs/envelope.md)")
         else:
             self._add("warning", path,
                       f"{what} is {_fmt(value)} {unit}, outside the supported "
-                      f"{_fmt(s0)}-{_fmt(s1)} {unit}; the robot may still manage (its "
-                      f"limit is {_fmt(l0)}-{_fmt(l1)} {unit})",
-                      f"{_fmt(s0)}-{_fmt(s1)} {unit} was measured to work ({where}, "
+                      f"{_span(s0, s1)} {unit}; the robot may still manage (its "
+                      f"limit is {_span(l0, l1)} {unit})",
+                      f"{_span(s0, s1)} {unit} was measured to work ({where}, "
                       "docs/envelope.md)")
 
     def kind_ranges(self, name: str, obj) -> None:
@@ -115,14 +124,13 @@ class _Checker:
                 value = value[element] if isinstance(element, int) else getattr(value, element)
             if kr.low - 1e-9 <= float(value) <= kr.high + 1e-9:
                 continue
-            span = (f"{_fmt(kr.low)}" if kr.low == kr.high
-                    else f"{_fmt(kr.low)}-{_fmt(kr.high)}")
+            span = _span(kr.low, kr.high)
             path = ("objects", name, *kr.path)
             self._add("warning", path,
                       f"'{name}': {format_yaml_path(kr.path)} = {_fmt(float(value))} is "
                       f"outside what {obj.kind} runs have shown to work ({span}); the robot "
                       "may still manage",
-                      f"shown by {kr.evidence} (docs/envelope.md)")
+                      f"shown by {kr.evidence}; docs/envelope.md lists the ranges")
 
 
 def _arms(model, name: str) -> set[str]:
@@ -160,9 +168,9 @@ def check_envelope(model, source_map: SourceMap,
             if "single" in arms:
                 c.robot_range("one_hand_height_m", z + obj.knob_height_m,
                               base + ("knob_height_m",), f"'{name}': the knob's height")
-            radius = obj.width_m - obj.knob_offset_m
+            radius = obj.width_m - obj.knob_offset_m  # <= 0: a knob off the leaf
             for ti, task in enumerate(model.tasks):
-                if task.object != name or task.objective.hinge_deg is None:
+                if task.object != name or task.objective.hinge_deg is None or radius <= 0:
                     continue
                 torque = (obj.sim.hinge_friction_nm + obj.sim.hinge_stiffness_nm_per_rad
                           * math.radians(abs(task.objective.hinge_deg)))

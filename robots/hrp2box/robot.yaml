@@ -165,16 +165,17 @@ start_footprint:
 # What the robot can reach, hold and push (csgc.robots.Envelope; docs/envelope.md).
 # csgc validate checks task files against it (csgc/spec/envelope.py): a value outside
 # `supported` gets a warning (the robot may still manage), one outside `limit` an error.
-# Hand ranges: `limit` from the whole-body IK, `supported` from the standing closed loop
-# (bench/envelope.py), narrowed to what the task runs showed where they show less
-# (docs/envelope.md says which). Loads: bench/envelope.py and bench/walk_grid.py
-# (1 m walks, seeds 0-2): `limit` no fall, `supported` the measured ZMP inside the soles.
+# `limit`: measured by bench/envelope.py at 4c0a334 (hands: the standing closed loop holds
+# the hands on the kind's grasp frames, inside the whole-body IK's reach; loads: 1 m walks
+# without a fall, seeds 0-2; the payload search stopped at 30 kg). `supported`: what task
+# runs showed: the bundled tasks, the door sweep (knob height) and bench/walk_grid.py
+# (loads, no fall in any cell) in docs/envelope.md and docs/benchmarks.md.
 envelope:
-  one_hand_height_m: {supported: [0.85, 0.95], limit: [0.666, 1.597]}
-  two_hand_height_m: {supported: [0.68, 1.19], limit: [0.68, 1.57]}
-  side_grip_height_m: {supported: [0.85, 1.05], limit: [0.68, 1.57]}
-  front_grip_spread_m: {supported: [0.06, 0.76], limit: [0.0, 1.2]}
-  side_grip_spread_m: {supported: [0.3, 0.45], limit: [0.1, 1.2]}
-  reach_m: {supported: [0.1, 0.73], limit: [0.1, 0.73]}
-  payload_kg: {supported: [0.0, 12.0], limit: [0.0, 12.0]}
-  push_force_per_hand_n: {supported: [0.0, 40.0], limit: [0.0, 40.0]}
+  one_hand_height_m: {supported: [0.9, 0.9], limit: [0.666, 1.597]}
+  two_hand_height_m: {supported: [0.9, 1.0], limit: [0.68, 1.408]}
+  side_grip_height_m: {supported: [1.0, 1.05], limit: [0.745, 1.444]}
+  front_grip_spread_m: {supported: [0.3, 0.68], limit: [0.0, 1.2]}
+  side_grip_spread_m: {supported: [0.35, 0.35], limit: [0.1, 0.516]}
+  reach_m: {supported: [0.38, 0.38], limit: [0.1, 0.734]}
+  payload_kg: {supported: [0.0, 12.0], limit: [0.0, 30.0]}
+  push_force_per_hand_n: {supported: [0.0, 40.0], limit: [0.0, 60.6]}

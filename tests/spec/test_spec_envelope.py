@@ -53,7 +53,8 @@ def test_a_knob_a_few_cm_too_high_is_warned_at_its_line(tmp_path):
     w = warned[0]
     assert (w.level, w.line, w.yaml_path) == ("warning", line, "objects.door.knob_height_m")
     lo, hi = ENV.one_hand_height_m.supported
-    assert f"{lo:.3g}-{hi:.3g} m" in w.message and "may still manage" in w.message
+    span = f"{lo:.4g}" if lo == hi else f"{lo:.4g}-{hi:.4g}"
+    assert f"the supported {span} m" in w.message and "may still manage" in w.message
     assert "one_hand_height_m" in w.hint and "robot.yaml" in w.hint
 
 
@@ -126,7 +127,7 @@ def test_check_envelope_levels_with_a_synthetic_robot():
     # the door's knob force: 1 N m friction over a 0.83 m lever = 1.2 N
     robot = RobotEnvelope({"push_force_per_hand_n": Range((0.0, 1.0), (0.0, 1.1))}, "test")
     (e,) = check_envelope(loaded.model, loaded.source_map, robot)
-    assert e.level == "error" and "1.2 n" in e.message.lower()
+    assert e.level == "error" and "is 1.205 N" in e.message
 
 
 def test_envelope_ranges_must_nest():
