@@ -61,6 +61,10 @@ tall shelf's bar at 1 m tips it over from ~30 N."""
 CONTACT_FORCE_N = 1.0
 """Guarded approach: wrist force against the approach axis that means a touch (N); below
 the 1.2 N that starts a door with 1 N m of hinge friction moving."""
+GUARD_ARMED_AFTER_M = 0.005
+"""The guard counts touches once the hand has moved this far along its approach (m): the
+wrist reading jumps by up to ~2.6 N for ~50 ms as the approach starts (the hand's start
+from rest), while the handle is still ``pre_grasp_m`` ahead."""
 
 
 @register_strategy
@@ -97,6 +101,8 @@ class Grasp(ManipulationStrategy):
             goals = {h: _moved_along_approach(T, self.search_m) for h, T in self.grasps.items()}
             # the wrist reading along the approach before any touch (hand weight, bias)
             self.force_bias = {h: self._push_on_hand(ctx, h) for h in self.hands}
+            self.approach_start = {h: motion.measured_hand(ctx, h)[:3, 3].copy()
+                                   for h in self.hands}
             self.touched: dict[str, float] = {}
         # kinds with ``grasp_servo_s > 0`` (the shelf): before the jaws close, the command
         # is corrected by the measured hands' error until they are on the grasp frames
@@ -219,6 +225,9 @@ class Grasp(ManipulationStrategy):
 
         for h in self.hands:
             if h in self.touched:
+                continue
+            T = motion.measured_hand(ctx, h)
+            if float((T[:3, 3] - self.approach_start[h]) @ T[:3, 0]) < GUARD_ARMED_AFTER_M:
                 continue
             push = self._push_on_hand(ctx, h) - self.force_bias[h]
             if push < CONTACT_FORCE_N:

@@ -165,7 +165,7 @@ start_footprint:
 # What the robot can reach, hold and push (csgc.robots.Envelope; docs/envelope.md).
 # csgc validate checks task files against it (csgc/spec/envelope.py): a value outside
 # `supported` gets a warning (the robot may still manage), one outside `limit` an error.
-# `limit`: measured by bench/envelope.py at 4c0a334 (hands: the standing closed loop holds
+# `limit`: measured by bench/envelope.py at 10b8d4f (hands: the standing closed loop holds
 # the hands on the kind's grasp frames, inside the whole-body IK's reach; loads: 1 m walks
 # without a fall, seeds 0-2; the payload search stopped at 30 kg). `supported`: what task
 # runs showed: the bundled tasks, the door sweep (knob height) and bench/walk_grid.py

@@ -1,9 +1,10 @@
 """A door whose knob the hand cannot get to: the task ends with "object not found where
 believed" and the evidence, not with an exhausted retry budget (issue 16, part 5).
 
-One seeded physics run of the bundled door task with its knob 15 cm higher (1.05 m,
-beyond what the right hand reaches over the knob's offset) and without the early-grasp
-fault; a retry budget of 1, so two grasps close on air before the task ends.
+One seeded physics run of the bundled door task with its knob at 1.65 m, above what the
+hand reaches, and without the early-grasp fault. ``csgc validate`` refuses such a knob
+(robot.yaml's envelope, tests/spec/test_spec_envelope.py); the compile context here has
+no envelope, to see what the runtime itself says. A retry budget of 1, so two grasps close on air before the task ends.
 """
 
 from __future__ import annotations
@@ -24,8 +25,9 @@ def test_a_knob_out_of_reach_ends_with_object_not_found_and_its_evidence(tmp_pat
     from csgc.runtime.runner import Runner, RunOptions
 
     ctx = CompileContext.default()
+    ctx._envelopes["hrp2box"] = None  # no envelope check: the runtime's own explanation
     loaded = load_checked(ROOT / "tasks" / "door-open.yaml",
-                          ["objects.door.knob_height_m=1.05", "faults=[]"], ctx)
+                          ["objects.door.knob_height_m=1.65", "faults=[]"], ctx)
     plan = compile_loaded(loaded, ctx)
     opts = RunOptions(out_dir=tmp_path / "run", seed=0, replay_hz=0.0,
                       limits=ExecutorLimits(retry_budget=1))
@@ -38,7 +40,7 @@ def test_a_knob_out_of_reach_ends_with_object_not_found_and_its_evidence(tmp_pat
     assert "2 grasps closed on air" in reason
     assert "grasp 1 at t=" in reason and "grasp 2 at t=" in reason
     assert "the approach search" in reason  # what the guarded approach found, each time
-    assert re.search(r"grasp point \([-\d.]+, [-\d.]+, 1\.0\d\) m", reason)  # the knob's height
+    assert re.search(r"grasp point \([-\d.]+, [-\d.]+, 1\.6\d\) m", reason)  # the knob's height
     assert "retry budget of 1 exhausted" in reason  # why it stopped trying, after the why
     events = [json.loads(line) for line in (tmp_path / "run" / "events.jsonl").open()]
     labels = [e["hands"]["right_hand"]["label"] for e in events
