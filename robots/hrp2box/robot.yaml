@@ -171,7 +171,7 @@ start_footprint:
 # runs showed: the bundled tasks, the door sweep (knob height) and bench/walk_grid.py
 # (loads, no fall in any cell) in docs/envelope.md and docs/benchmarks.md.
 envelope:
-  one_hand_height_m: {supported: [0.9, 0.9], limit: [0.666, 1.597]}
+  one_hand_height_m: {supported: [0.75, 1.05], limit: [0.666, 1.597]}
   two_hand_height_m: {supported: [0.9, 1.0], limit: [0.68, 1.408]}
   side_grip_height_m: {supported: [1.0, 1.05], limit: [0.745, 1.444]}
   front_grip_spread_m: {supported: [0.3, 0.68], limit: [0.0, 1.2]}
