@@ -15,7 +15,7 @@ Each tick (``control_dt``, 500 Hz by default), one method each, in this order
    (:mod:`.hand_impedance`);
 5. COM (``_com_preview``): preview control (:mod:`.com_preview`) of the ZMP whose
    reference is the footstep ZMP shifted for the measured hand forces (Harada,
-   :mod:`.zmp`), unless the payload is in the model;
+   :mod:`.zmp`), beyond the modelled payload's weight when one is in the model;
 6. stabilizer: DCM (measured COM) and ZMP (foot F/T, ``_measured_zmp``) feedback on the
    COM target; sole tilts by gyro and ankle damping (``_tilt_soles``);
 7. full-body posture by PlaCo (:mod:`.whole_body`), with the payload in the model, and
