@@ -140,8 +140,8 @@ class BalanceControl:
         shares = {self.frames["left_foot"]: share_left, self.frames["right_foot"]: 1 - share_left}
         tau = self.wb.gravity_torques(shares)
         if cfg.hand_force_servo_compensation and self._payload is None:
-            # (with a payload in the model the arms' load is in the gravity torques; the
-            # residual is mostly the object's inertia, not worth feeding back)
+            # (with a payload in the model the arms' load is in the gravity torques;
+            # the residual beyond it is left to the arm servos)
             tau += self.wb.external_force_torques(
                 {self.frames[h]: self._hand_force_servo[h] - w_share for h in HANDS})
         sag = tau / self._kp

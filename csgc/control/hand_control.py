@@ -114,19 +114,23 @@ class HandControl:
         (:class:`csgc.control.zmp.HandForceZmpCompensation.from_hand_forces`).
 
         Neutral ``(1, 0, 0)`` when the phase turned the term off (hands holding a
-        grounded object) or a payload is in the model (its weight and inertia are the
-        model's; the residual is mostly its inertia again). Wrist torques are left out:
-        the object acts on balance through forces at the grasp points.
+        grounded object). With a payload in the model (its weight is the model's, in the
+        COM) only the residual counts: each hand's force minus its share of the modelled
+        payload weight (``0.5 m g`` down), i.e. what else pushes on the hands (a carried
+        cart's resistance). Wrist torques are left out: the object acts on balance
+        through forces at the grasp points.
         """
         if not self.inputs.hand_force_in_zmp:
             return 1.0, 0.0, 0.0
+        share_z = 0.0
         if self._payload is not None and self._payload.mass_kg > 0:
-            return 1.0, 0.0, 0.0
+            share_z = -0.5 * self._payload.mass_kg * GRAVITY
         # (written out on Python floats: it runs every tick)
         nx = ny = fz_hands = 0.0
         for h in HANDS:
             hx, hy, hz = est.frames[self.frames[h]][:3, 3].tolist()
             fx_, fy_, fz_ = self._hand_force_f[h].tolist()
+            fz_ -= share_z
             nx += hz * fx_ - hx * fz_
             ny += hz * fy_ - hy * fz_
             fz_hands += fz_
