@@ -785,8 +785,14 @@ def _bars_from_stance(kind: Any, model: Any, hands: tuple[str, ...], pose: Any,
     from csgc.strategies.kinds import ObjectBelief
 
     frames = kind.grasp_frames(model, ObjectBelief(*pose), hands)
+    return _seen_from(feet, {h: T[:2, 3] for h, T in frames.items()})
+
+
+def _seen_from(feet: Any, bars: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """Horizontal positions ``bars`` ((2,) per hand, odometry frame, m) in the frame of the
+    mid-feet pose ``feet`` (x forward, y left)."""
     R = rot2(-float(feet[2]))
-    return {h: R @ (T[:2, 3] - np.asarray(feet[:2], float)) for h, T in frames.items()}
+    return {h: R @ (xy - np.asarray(feet[:2], float)) for h, xy in bars.items()}
 
 
 def _within_reach(kind: Any, model: Any, hands: tuple[str, ...], feet: Any,
@@ -798,22 +804,39 @@ def _within_reach(kind: Any, model: Any, hands: tuple[str, ...], feet: Any,
     return _reach_use(kind, model, hands, feet, poses) <= 1.0
 
 
+def _reach_refs(kind: Any, model: Any, hands: tuple[str, ...],
+                poses: Any) -> list[tuple[float, dict[str, np.ndarray], dict[str, np.ndarray]]]:
+    """What :func:`_reach_use` compares the feet with, per shelf pose of ``poses`` (none of
+    it depends on the feet): the yaw of the pose's own stance (rad), the bars seen from
+    that stance (feet frame, (2,) per hand, m) and the bars in the odometry frame."""
+    from csgc.strategies.kinds import ObjectBelief
+
+    refs = []
+    for pose in poses:
+        belief = ObjectBelief(*pose)
+        own = kind.stance(model, belief, hands)
+        bars = {h: T[:2, 3] for h, T in kind.grasp_frames(model, belief, hands).items()}
+        refs.append((float(own[2]), _seen_from(own, bars), bars))
+    return refs
+
+
 def _reach_use(kind: Any, model: Any, hands: tuple[str, ...], feet: Any,
                poses: Any) -> float:
     """The largest share of the reach slack that the shelf poses ``poses`` use, seen from
     the mid-feet pose ``feet`` (1 on the boundary of :func:`_within_reach`): over the
     poses and the hands, the bar's :func:`_reach_excess` and the heading's offset over
     ``REACH_SLACK_RAD``."""
-    from csgc.strategies.kinds import ObjectBelief
+    return _reach_use_of(_reach_refs(kind, model, hands, poses), feet)
 
+
+def _reach_use_of(refs: Any, feet: Any) -> float:
+    """:func:`_reach_use` from the poses' :func:`_reach_refs`."""
     worst = 0.0
-    for pose in poses:
-        own = kind.stance(model, ObjectBelief(*pose), hands)
-        worst = max(worst, abs(math.remainder(own[2] - float(feet[2]), math.tau))
+    for own_yaw, nominal, bars in refs:
+        worst = max(worst, abs(math.remainder(own_yaw - float(feet[2]), math.tau))
                     / REACH_SLACK_RAD)
-        nominal = _bars_from_stance(kind, model, hands, pose, own)
-        seen = _bars_from_stance(kind, model, hands, pose, feet)
-        worst = max(worst, *(_reach_excess(seen[h] - nominal[h]) for h in hands))
+        seen = _seen_from(feet, bars)
+        worst = max(worst, *(_reach_excess(seen[h] - nominal[h]) for h in bars))
     return worst
 
 
@@ -848,7 +871,8 @@ def _best_stance(kind: Any, model: Any, hands: tuple[str, ...],
     (:func:`_stance_covering`, ``REGRIP_STANCE_SEARCH``): the most margin for where the
     walk really puts the feet. Returns the pose and its reach use."""
     centre = _stance_covering(kind, model, hands, poses)
-    best = (centre, _reach_use(kind, model, hands, centre, poses))
+    refs = _reach_refs(kind, model, hands, poses)
+    best = (centre, _reach_use_of(refs, centre))
     grid = np.linspace(-1.0, 1.0, 5)
     for half_m, half_rad in REGRIP_STANCE_SEARCH:
         cx, cy, cyaw = best[0]
@@ -856,7 +880,7 @@ def _best_stance(kind: Any, model: Any, hands: tuple[str, ...],
             for dy in grid * half_m:
                 for dyaw in grid * half_rad:
                     feet = (cx + dx, cy + dy, cyaw + dyaw)
-                    use = _reach_use(kind, model, hands, feet, poses)
+                    use = _reach_use_of(refs, feet)
                     if use < best[1]:
                         best = (feet, use)
     return best
