@@ -113,10 +113,24 @@ class Camera(_Strict):
     yaw_std_deg: float = Field(default=0.3, ge=0.0)
 
 
+class JointTorqueSensor(_Strict):
+    """Joint output torque sensing on the listed joints (fnmatch patterns over
+    ``joint_names``, resolved in ``joint_names`` order by
+    :attr:`RobotDescription.torque_joints`).
+
+    Each reading is the torque (N m) the joint's servo applies about the joint axis, the
+    sign of the joint's positive rotation. On HRP-2 it is estimated from the motor current
+    (current x torque constant x gear ratio); in simulation it is the actuator force.
+    """
+
+    joints: list[str] = Field(min_length=1)
+
+
 class Sensors(_Strict):
     wrench: dict[str, WrenchSensor]
     imu: ImuSensor
     camera: Camera | None = None
+    joint_torque: JointTorqueSensor | None = None
 
     @model_validator(mode="after")
     def _all_wrench_sensors(self) -> Sensors:
@@ -254,6 +268,21 @@ class Envelope(_Strict):
     push_force_per_hand_n: EnvelopeRange
 
 
+class JointOverload(_Strict):
+    """When a joint counts as overloaded (``robot.yaml`` ``joint_overload``; read by
+    :mod:`csgc.estimators.joint_overload`).
+
+    A joint matching ``joints`` (fnmatch patterns over ``joint_names``; each must also be
+    torque-sensed, ``sensors.joint_torque``) is overloaded when the absolute value of its
+    measured torque stays above ``fraction`` of its effort limit (the URDF's ``effort``,
+    :attr:`RobotDescription.effort_nm`) for ``hold_s`` seconds without a break.
+    """
+
+    joints: list[str] = Field(min_length=1)
+    fraction: float = Field(gt=0.0, le=1.0, description="of the joint's effort limit")
+    hold_s: float = Field(gt=0.0, description="s, continuously above")
+
+
 class _RobotYaml(_Strict):
     name: str
     urdf: str
@@ -272,6 +301,7 @@ class _RobotYaml(_Strict):
     foot: FootSize
     start_footprint: StartFootprint | None = None
     envelope: Envelope | None = None
+    joint_overload: JointOverload | None = None
 
 
 class RobotDescription(_Strict):
@@ -297,6 +327,22 @@ class RobotDescription(_Strict):
     foot: FootSize
     start_footprint: StartFootprint | None = None
     envelope: Envelope | None = None
+    joint_overload: JointOverload | None = None
+    effort_nm: dict[str, float] = Field(default_factory=dict)
+    """Effort limit (N m) of every joint of ``joint_names`` and the hands, from the URDF's
+    ``<limit effort=...>``: the most torque its servo can apply (the simulator's actuator
+    force range)."""
+
+    def joints_matching(self, patterns) -> tuple[str, ...]:
+        """The joints of ``joint_names`` matching any fnmatch pattern, in that order."""
+        return tuple(j for j in self.joint_names
+                     if any(fnmatch.fnmatchcase(j, p) for p in patterns))
+
+    @property
+    def torque_joints(self) -> tuple[str, ...]:
+        """The torque-sensed joints (``SensorFrame.tau`` order); empty without the sensor."""
+        jt = self.sensors.joint_torque
+        return () if jt is None else self.joints_matching(jt.joints)
 
     @property
     def hand_joint_names(self) -> tuple[str, ...]:
@@ -418,6 +464,49 @@ def _check_consistency(path: Path, raw: _RobotYaml) -> None:
         )
 
 
+def _urdf_efforts(yaml_path: Path, urdf_path: Path) -> dict[str, float]:
+    """Joint name -> the URDF's ``<limit effort>`` (N m) for every joint that has one."""
+    import xml.etree.ElementTree as ET
+
+    try:
+        root = ET.parse(urdf_path).getroot()
+    except (OSError, ET.ParseError) as exc:
+        raise RobotDescriptionError(f"{yaml_path}: cannot read urdf {urdf_path}: {exc}") from exc
+    out: dict[str, float] = {}
+    for joint in root.iter("joint"):
+        limit = joint.find("limit")
+        if limit is not None and limit.get("effort") is not None:
+            out[joint.get("name")] = abs(float(limit.get("effort")))
+    return out
+
+
+def _check_torque_joints(path: Path, raw: _RobotYaml, effort: dict[str, float]) -> None:
+    """Torque-sensed and overload-watched joints exist, are sensed, and have an effort limit."""
+    def matching(patterns) -> list[str]:
+        return [j for j in raw.joint_names if any(fnmatch.fnmatchcase(j, p) for p in patterns)]
+
+    problems: list[str] = []
+    sensed: list[str] = []
+    if raw.sensors.joint_torque is not None:
+        sensed = matching(raw.sensors.joint_torque.joints)
+        if not sensed:
+            problems.append("sensors.joint_torque.joints: matches no joint of joint_names")
+    if raw.joint_overload is not None:
+        watched = matching(raw.joint_overload.joints)
+        if not watched:
+            problems.append("joint_overload.joints: matches no joint of joint_names")
+        unsensed = [j for j in watched if j not in sensed]
+        if unsensed:
+            problems.append(f"joint_overload.joints: {unsensed} are not torque-sensed "
+                            "(sensors.joint_torque)")
+        no_effort = [j for j in watched if effort.get(j, 0.0) <= 0.0]
+        if no_effort:
+            problems.append(f"joint_overload.joints: {no_effort} have no effort limit in the URDF")
+    if problems:
+        raise RobotDescriptionError(
+            f"{path}: inconsistent robot description:\n  " + "\n  ".join(problems))
+
+
 def load_robot(name_or_path: str | Path) -> RobotDescription:
     """Load a robot by name (a folder of ``csgc.paths.robots_dir()``) or by path.
 
@@ -448,7 +537,10 @@ def load_robot(name_or_path: str | Path) -> RobotDescription:
     if not urdf_path.is_file():
         raise RobotDescriptionError(f"{yaml_path}: urdf {raw.urdf!r} not found at {urdf_path}")
     fields = raw.model_dump(exclude={"urdf", "joint_names", "grasp_references"})
+    effort = _urdf_efforts(yaml_path, urdf_path)
+    _check_torque_joints(yaml_path, raw, effort)
     return RobotDescription(
+        effort_nm=effort,
         **{k: getattr(raw, k) for k in fields},
         folder=yaml_path.parent,
         urdf_path=urdf_path,

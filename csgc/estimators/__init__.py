@@ -10,7 +10,8 @@ registered by name so strategies can declare which they need::
     est.estimate()["mass_kg"]
 
 Registered names: ``mass_com``, ``resistance``, ``oe_reaction``, ``inclination``,
-``grasp_state``, ``operational_force``, ``hinge_resistance`` (see :func:`names`).
+``grasp_state``, ``operational_force``, ``hinge_resistance``, ``joint_overload`` (see
+:func:`names`).
 """
 
 from .base import DEFAULT_GRAVITY_M_S2, Estimator, EstimatorInputError
@@ -21,6 +22,7 @@ from .wrench import SensorTare, hand_wrench_on_object_world
 from .grasp_state import GraspStateEstimator
 from .hinge_resistance import HingeResistanceEstimator
 from .inclination import InclinationEstimator
+from .joint_overload import JointOverloadEstimator
 from .mass_com import MassComEstimator
 from .oe_reaction import OEReactionEstimator
 from .operational_force import OperationalForceEstimator
@@ -40,6 +42,7 @@ __all__ = [
     "GraspStateEstimator",
     "HingeResistanceEstimator",
     "InclinationEstimator",
+    "JointOverloadEstimator",
     "MassComEstimator",
     "OEReactionEstimator",
     "OperationalForceEstimator",

@@ -31,6 +31,9 @@ Multi-primitive arcs (Fig. 3 (3))
     ``tumbling``   detector on push-pull's ``dbl-f-manip``: the object inclines, pushing
                    cannot continue -> the release phase, after which ``sep2-manip``
                    takes ``switch``.
+    ``joint-overload``  detector on push-pull's ``dbl-f-manip``: an arm joint's torque
+                   stays near its limit -> the release phase, then ``switch`` (to a
+                   more powerful primitive, e.g. two arms instead of one).
     ``switch``     ``sep2-manip`` -> ``sep1-manip`` of the next primitive by priority.
 
 Loops (Sec. VI-A)
@@ -51,6 +54,7 @@ RELEASED = "released"
 GRASP_FAILED = "grasp-failed"
 CONTACT_LOST = "contact-lost"
 TUMBLING = "tumbling"
+JOINT_OVERLOAD = "joint-overload"
 RETRY = "retry"
 SWITCH = "switch"
 NOT_CONVERGED = "not-converged"
@@ -66,6 +70,7 @@ OUTCOMES: dict[str, str] = {
     GRASP_FAILED: "the grasp failed while establishing OR contact",
     CONTACT_LOST: "OR contact some-off (err state) during an all-on phase",
     TUMBLING: "the object started to tumble while being pushed",
+    JOINT_OVERLOAD: "an arm joint's torque stayed near its limit while pushing",
     RETRY: "after releasing on an error, reach and grasp again with the same primitive",
     SWITCH: "after releasing, continue with the next primitive by priority",
     NOT_CONVERGED: "pivot: objective pose not reached yet, do one more pivoting step",

@@ -31,6 +31,11 @@ The model, per read at sim time ``t`` (``dt``: time since the previous read, s):
   error integrates the gyro's z error (bias and white noise: a filter without
   magnetometer drifts in heading). The trunk IMU is nearly upright, so its z axis
   stands for the world's in that integral.
+- joint torques (``tau``, the motor-current estimate): ``true + bias + white``, a
+  constant per-joint bias ``N(0, joint_torque_bias_std)`` (the harmonic drive's friction
+  the current does not see) and Gaussian ``joint_torque_std`` per read. Drawn from a
+  random stream of their own, so adding them leaves every other channel's noise as it
+  was for the same seed.
 - dropout: a dropped channel returns its last delivered value (a lost packet); at random
   with ``dropout_prob`` per read, or inside windows set with :meth:`SensorNoise.drop`.
 """
@@ -51,6 +56,7 @@ CHANNELS = (
     *(f"hand_q:{h}" for h in HAND_NAMES),
     *(f"wrench:{k}" for k in WRENCH_SENSOR_NAMES),
     "imu",
+    "tau",
 )
 
 #: Units of every :class:`NoiseConfig` field (for reports and ``--noise``'s printout).
@@ -62,6 +68,7 @@ UNITS = {
     "gyro_std": "rad/s", "gyro_bias_std": "rad/s", "acc_std": "m/s^2",
     "acc_bias_std": "m/s^2", "attitude_std": "rad", "attitude_tau_s": "s",
     "attitude_smooth_s": "s",
+    "joint_torque_std": "N m", "joint_torque_bias_std": "N m",
     "dropout_prob": "",
 }
 
@@ -75,7 +82,9 @@ _ACC_NOISE_DENSITY = 120e-6 * 9.81  # m/s^2/sqrt(Hz)   (120 ug/sqrt(Hz))
 _ACC_BIAS_INSTABILITY = 0.03e-3 * 9.81  # m/s^2        (0.03 mg)
 _ROLL_PITCH_STATIC = math.radians(0.2)  # rad, 1 sigma   (MTi 10-series, static)
 _FT_DRIFT_FORCE = 0.05  # N/sqrt(s): about 0.4 N in a minute, 1.2 N in ten
-_FT_SINCE_ZERO_S = 300.0  # the offset at the start: drift since the last zero (5 min)
+_FT_SINCE_ZERO_S = 300.0
+_JOINT_TORQUE_WHITE_NM = 0.2  # N m per read: current-sensor noise seen at the joint
+_JOINT_TORQUE_BIAS_NM = 0.5  # N m: unmodelled harmonic-drive friction, per joint  # the offset at the start: drift since the last zero (5 min)
 
 
 @dataclass(frozen=True)
@@ -103,6 +112,8 @@ class NoiseConfig:
     attitude_std: float = 0.0  # rad: roll/pitch error (Gauss-Markov stationary std)
     attitude_tau_s: float = 0.0  # s: its time constant (0: white, drawn per read)
     attitude_smooth_s: float = 0.0  # s: low-pass of the roll/pitch error (0: none)
+    joint_torque_std: float = 0.0  # N m, per joint and read, white
+    joint_torque_bias_std: float = 0.0  # N m, per joint, constant per run
     dropout_prob: float = 0.0  # per channel and read, in [0, 1]
 
     def __post_init__(self) -> None:
@@ -122,7 +133,8 @@ class NoiseConfig:
         incremental (x4) behind 100:1 harmonic drives, 2 pi / 400000 rad per count. IMU
         (Xsens MTi-1 / MTi 10-series class): gyro 0.007 deg/s/sqrt(Hz), bias 10 deg/h;
         accelerometer 120 ug/sqrt(Hz), bias 0.03 mg; roll/pitch 0.2 deg; per-read
-        figures at the 500 Hz control rate. Sources: docs/noise.md.
+        figures at the 500 Hz control rate. Joint torques from motor current: 0.2 N m
+        white, 0.5 N m constant bias per joint. Sources: docs/noise.md.
         """
         step = 2.0 * math.pi / (_ENCODER_COUNTS_PER_MOTOR_REV * _HARMONIC_DRIVE_RATIO)
         root_rate = 1.0 / math.sqrt(_CONTROL_PERIOD_S)
@@ -143,6 +155,8 @@ class NoiseConfig:
             attitude_std=_ROLL_PITCH_STATIC,
             attitude_tau_s=10.0,
             attitude_smooth_s=1.0,
+            joint_torque_std=_JOINT_TORQUE_WHITE_NM,
+            joint_torque_bias_std=_JOINT_TORQUE_BIAS_NM,
         )
 
     def figures(self) -> dict[str, float]:
@@ -209,6 +223,31 @@ class SensorNoise:
         self._gm = self._rng.normal(0.0, 1.0, 2) * self._gm_std
         start = self._gm * (c.attitude_std / self._gm_std) if self._gm_std > 0 else self._gm
         self.attitude_error = np.array([*start, 0.0])
+        # joint torques: a stream of their own (the other channels' draws stay as they were)
+        self._tau_rng = np.random.default_rng([seed, 1])
+        self._tau_bias: np.ndarray | None = None  # drawn at the first read (its length)
+
+    def _tau_channel(self, t: float, tau: np.ndarray) -> np.ndarray:
+        """``_channel`` for the joint torques, its dropout drawn from their own stream."""
+        value = self._noisy_tau(tau)
+        if "tau" in self._last:
+            dropped = any(c == "tau" and t0 <= t < t1 for c, t0, t1 in self._windows) or (
+                self.config.dropout_prob > 0
+                and self._tau_rng.random() < self.config.dropout_prob)
+            if dropped:
+                return self._last["tau"]
+        self._last["tau"] = value
+        return value
+
+    def _noisy_tau(self, tau: np.ndarray) -> np.ndarray:
+        c = self.config
+        tau = np.asarray(tau, dtype=float)
+        if self._tau_bias is None or self._tau_bias.shape != tau.shape:
+            self._tau_bias = self._tau_rng.normal(0.0, 1.0, tau.shape) * c.joint_torque_bias_std
+        out = tau + self._tau_bias
+        if c.joint_torque_std > 0:
+            out = out + self._tau_rng.normal(0.0, c.joint_torque_std, tau.shape)
+        return out
 
     def drop(self, channel: str, t_start: float, t_end: float) -> None:
         """Force ``channel`` to return its last value for ``t_start <= t < t_end`` (s)."""
@@ -300,5 +339,6 @@ class SensorNoise:
                   for k in frame.wrench}
         quat, gyro, acc = self._channel("imu", t, self._noisy_imu, frame.imu_quat_wxyz,
                                         frame.imu_gyro, frame.imu_acc, gyro_white)
+        tau = self._tau_channel(t, frame.tau)
         return SensorFrame(t=frame.t, q=q, dq=dq, hand_q=hand_q, wrench=wrench,
-                           imu_quat_wxyz=quat, imu_gyro=gyro, imu_acc=acc)
+                           imu_quat_wxyz=quat, imu_gyro=gyro, imu_acc=acc, tau=tau)

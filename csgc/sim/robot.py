@@ -10,7 +10,8 @@ world spec being built (optionally with a name prefix), and adds what a URDF can
 - sites and sensors: 6-axis force/torque (MuJoCo ``force`` + ``torque``) at both wrists and
   both ankles, on a site at the origin of the body beyond the sensor (``hand_link`` /
   ``foot_link``, whose origin is where the F/T sensor sits); ``jointpos``/``jointvel``
-  encoders for every body and finger joint; a trunk IMU (``framequat``, ``gyro``,
+  encoders for every body and finger joint; ``actuatorfrc`` (the servo's output torque,
+  N m) on the torque-sensed joints of robot.yaml (``sensors.joint_torque``); a trunk IMU (``framequat``, ``gyro``,
   ``accelerometer``) at the ``imu`` frame;
 - contact filtering: robot collision geoms have ``contype=2, conaffinity=1`` so they collide
   with world geoms (which must keep bit 0 of ``contype``, MuJoCo's default) but never with
@@ -79,6 +80,7 @@ class RobotHandles:
     jointpos_sensors: tuple[str, ...]
     jointvel_sensors: tuple[str, ...]
     hand_jointpos_sensors: dict[str, tuple[str, ...]]
+    torque_sensors: tuple[str, ...] = ()  # actuatorfrc, RobotDescription.torque_joints order
     # --- filled by bind(model) ---
     bound: bool = False
     qpos_adr: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
@@ -96,6 +98,7 @@ class RobotHandles:
     q_sensor_idx: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
     dq_sensor_idx: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
     hand_q_sensor_idx: dict[str, np.ndarray] = field(default_factory=dict)
+    tau_sensor_idx: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
     wrench_keys: tuple[str, ...] = ()
     wrench_sensor_idx: np.ndarray = field(
         default_factory=lambda: np.zeros((0, 6), int)
@@ -153,6 +156,7 @@ class RobotHandles:
         sensors = [s for pair in self.wrench_sensors.values() for s in pair]
         sensors += [*self.imu_sensors, *self.jointpos_sensors, *self.jointvel_sensors]
         sensors += [s for ss in self.hand_jointpos_sensors.values() for s in ss]
+        sensors += list(self.torque_sensors)
         self.sensor_adr = {
             s: int(model.sensor_adr[check(mujoco.mjtObj.mjOBJ_SENSOR, s)]) for s in sensors
         }
@@ -168,6 +172,8 @@ class RobotHandles:
             h: np.array([self.sensor_adr[s] for s in ss], dtype=int)
             for h, ss in self.hand_jointpos_sensors.items()
         }
+        self.tau_sensor_idx = np.array([self.sensor_adr[s] for s in self.torque_sensors],
+                                       dtype=int)
         self.wrench_keys = tuple(self.wrench_sensors)
         self.wrench_sensor_idx = np.array(
             [np.concatenate([span(f, 3), span(t, 3)]) for f, t in self.wrench_sensors.values()],
@@ -353,7 +359,17 @@ def add_robot(
         objname=imu_site.name,
     )
 
+    torque_sensors = []
+    for jname in desc.torque_joints:  # the servo's output torque (N m), actuatorfrc
+        torque_sensors.append(spec.add_sensor(
+            name=p(jname + "_tau"),
+            type=mujoco.mjtSensor.mjSENS_ACTUATORFRC,
+            objtype=mujoco.mjtObj.mjOBJ_ACTUATOR,
+            objname=p(jname),
+        ).name)
+
     return RobotHandles(
+        torque_sensors=tuple(torque_sensors),
         desc=desc,
         prefix=prefix,
         root_body=p(root_name),

@@ -1,7 +1,8 @@
 """What the robot measures: ``read_sensors`` turns MuJoCo sensor data into a ``SensorFrame``.
 
 A ``SensorFrame`` holds only what real sensors on the robot would give: joint and finger
-encoders, four 6-axis force/torque sensors and a trunk IMU. It never holds ground truth
+encoders, four 6-axis force/torque sensors, a trunk IMU and the torque-sensed joints'
+torques. It never holds ground truth
 (no free-joint pose of the robot, no object state).
 
 Force/torque convention. Each F/T sensor sits between a last link and the body beyond it
@@ -19,11 +20,16 @@ subtree; the environment's wrench is, statically, minus that minus the subtree's
 IMU: ``imu_quat_wxyz`` is the trunk orientation in the world (as an attitude filter would
 give), ``imu_gyro`` the angular velocity (rad/s) and ``imu_acc`` the specific force
 (m/s^2, +9.81 along the trunk's z when upright and still), both in the trunk IMU frame.
+
+Joint torques: ``tau`` is the torque (N m) each torque-sensed joint's servo applies
+(``RobotDescription.torque_joints``; MuJoCo's ``actuatorfrc``, the position servo's force
+after its force range clips it), the stand-in for HRP-2's estimate from the motor
+current. Positive along the joint's positive rotation.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
@@ -39,6 +45,8 @@ class SensorFrame:
     ``hand_q``: hand -> finger angles (rad) in ``hands[hand].joints`` order.
     ``wrench``: key in ``WRENCH_SENSOR_NAMES`` -> [fx, fy, fz, tx, ty, tz] (N, N m), the wrench
     the environment applies on the robot, in the sensor frame (see module docstring).
+    ``tau``: the torque-sensed joints' torques (N m) in ``RobotDescription.torque_joints``
+    order; empty for a robot without the sensor.
     """
 
     t: float
@@ -49,6 +57,7 @@ class SensorFrame:
     imu_quat_wxyz: np.ndarray
     imu_gyro: np.ndarray
     imu_acc: np.ndarray
+    tau: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
 
 def environment_wrenches(
@@ -109,5 +118,6 @@ def read_sensors(
         sd[quat_i],
         sd[gyro_i],
         sd[acc_i],
+        sd[handles.tau_sensor_idx],
     )
     return frame if noise is None else noise.apply(frame)

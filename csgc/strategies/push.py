@@ -3,9 +3,10 @@
 Motion Generator: follow the Objective Motion (relative move, target pose, velocity with
 a stop condition, hinge angle) with the hands under impedance; the footsteps follow the
 hands. Manip. Info: resistance force and moment (cart), operational force (door),
-inclination (shelf). Transition Condition: ``done`` when the objective converged,
-``tumbling`` when the inclination detector fires, ``contact-lost`` when a hand loses
-its contact (the err state).
+inclination (shelf), joint overload (:mod:`csgc.strategies.overload_watch`). Transition
+Condition: ``done`` when the objective converged, ``tumbling`` when the inclination
+detector fires, ``joint-overload`` when an arm joint's torque stays near its limit and a
+next primitive exists, ``contact-lost`` when a hand loses its contact (the err state).
 
 How :class:`PushPull` moves a rolling/sliding object (paper Sec. IV-B, VI, ref [12]):
 
@@ -95,8 +96,9 @@ class PushPull(PushEstimation, ManipulationStrategy):
     family = "push"
     description = "move the object along its objective under hand impedance; footsteps follow"
     serves = (PhasePattern("dbl-f-manip", primitive="push-pull"),)
-    outcomes = frozenset({"done", "tumbling", "contact-lost"})
-    estimators = ("resistance", "operational_force", "hinge_resistance", "inclination")
+    outcomes = frozenset({"done", "tumbling", "contact-lost", "joint-overload"})
+    estimators = ("resistance", "operational_force", "hinge_resistance", "inclination",
+                  "joint_overload")
     implemented = True
 
     # ------------------------------------------------------------------ enter
@@ -122,6 +124,9 @@ class PushPull(PushEstimation, ManipulationStrategy):
             raise RuntimeError("push-pull entered without a grasp (memory.grasp is unset)")
         self._enter_motion(ctx)
         self._enter_estimators(ctx)
+        from csgc.strategies.overload_watch import OverloadWatch
+
+        self.overload = OverloadWatch.start(ctx)
 
     def _enter_motion(self, ctx) -> None:
         from csgc.strategies import motion
@@ -282,6 +287,10 @@ class PushPull(PushEstimation, ManipulationStrategy):
                         tumbling_time_s=self.inclination.estimate()["tumbling_time_s"])
             self._publish(ctx)
             return "tumbling"
+        if self.overload is not None and self.overload.tick(ctx):
+            ctx.port.stop_walk()  # the footsteps followed the object's planned path
+            self._publish(ctx)
+            return "joint-overload"
         self._schedule_walk(ctx)
         self._command_hands(ctx)
         if self._check_force_vanished(ctx):
@@ -352,6 +361,8 @@ class PushPull(PushEstimation, ManipulationStrategy):
             reached = err_m <= self.tol_m and err_rad <= self.tol_rad
         if reached:
             self._publish(ctx)
+            if self.overload is not None:
+                self.overload.publish(ctx)
             belief = ctx.beliefs[ctx.object_name]
             ctx.emit(ctx.t, "push_converged", task=ctx.task.name, error_m=err_m,
                      error_deg=math.degrees(err_rad), distance_m=self.distance_m,

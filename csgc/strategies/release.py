@@ -8,7 +8,7 @@ standing posture (first raising the hands and stepping back when they would come
 over a known object, e.g. the deck a basket was put on) and decides where the graph goes next: ``done`` when the task ended
 normally, ``retry`` to re-reach and re-grasp after an error (recovery heuristic),
 ``switch`` to the next primitive by priority after an error that re-trying cannot fix
-(``tumbling``, multi-primitive heuristic).
+(``tumbling``, ``joint-overload``: multi-primitive heuristic).
 """
 
 from __future__ import annotations
@@ -48,7 +48,7 @@ over the whole retreat (same probe)."""
 STEP_BACK_INCREMENT_M = 0.05
 MAX_STEP_BACK_M = 0.4
 """The retreat steps back in increments of this, at most this far (m)."""
-SWITCH_REASONS = frozenset({"tumbling"})
+SWITCH_REASONS = frozenset({"tumbling", "joint-overload"})
 """Errors answered by switching primitive rather than re-trying the same one."""
 
 

@@ -102,6 +102,18 @@ sensors:
     position_std_m: 0.002
     position_std_per_m: 0.003
     yaw_std_deg: 0.3
+  # arm joint torques (N m): the servo's output torque (MuJoCo actuatorfrc) stands in for
+  # HRP-2's estimate from the motor current (csgc.sim.sensors, SensorFrame.tau)
+  joint_torque:
+    joints: ["*_shoulder_*", "*_elbow", "*_wrist_*"]
+
+# An arm joint is overloaded when its measured torque stays above `fraction` of its
+# effort limit (the URDF's) for `hold_s` (csgc.estimators.joint_overload; push-pull's
+# joint-overload detector switches to the next primitive, e.g. one arm -> two).
+joint_overload:
+  joints: ["*_shoulder_*", "*_elbow"]
+  fraction: 0.8
+  hold_s: 0.5
 
 # stiff joint position servos, as on HRP-2 (first matching group wins)
 gains:
