@@ -15,7 +15,7 @@ objects:
     pose: {xyz: [1.0, 0.0, 0.0], yaw_deg: 0}
     size_m: [0.8, 0.5, 0.75]
     handle_height_m: 0.9
-    sim: {mass_kg: 30.0, resistance_force_n: 40.0, resistance_moment_nm: 2.0}
+    sim: {mass_kg: 30.0, resistance_force_n: 65.0, resistance_moment_nm: 2.0}
 
 tasks:
   - name: push-heavy-cart

@@ -31,6 +31,7 @@ _HEURISTIC_OF_OUTCOME = {
     outcomes.CONTACT_LOST: "recovery",
     outcomes.RETRY: "recovery",
     outcomes.TUMBLING: "multi-primitive",
+    outcomes.JOINT_OVERLOAD: "multi-primitive",
     outcomes.SWITCH: "multi-primitive",
     outcomes.NOT_CONVERGED: "loop",
 }

@@ -59,7 +59,9 @@ class TaskMemory:
         objective_odometry: the objective pose expressed in the odometry frame (it follows
             the IMU's heading drift; the pivot goes on to it).
         pivot: the pivot's count of steps and the corner it used last.
-        push_origin: the object's planar pose (x, y, yaw) where the first push started.
+        push_origin: the object's planar pose (x, y, yaw; m, rad) where the first push
+            started, in the world frame as the odometry map had it then (the odometry
+            frame itself when there is no map).
         reach_error_m: the hands' largest position error at the end of the reach (m).
         turning_estimator: the push's turning-resistance estimator, kept across pushes.
         turning_identified: the identification wiggle has been done in this task.

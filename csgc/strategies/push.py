@@ -184,10 +184,16 @@ class PushPull(PushEstimation, ManipulationStrategy):
         further.
         """
         obj = ctx.objective
-        if ctx.memory.push_origin is None:
-            ctx.memory.push_origin = tuple(float(v) for v in self.start_pose)
-        x0, y0, yaw0 = ctx.memory.push_origin
         omap = ctx.odometry_map
+        if ctx.memory.push_origin is None:
+            # kept in the world frame: the odometry frame turns from the world when the
+            # soles twist (a one-armed push of a heavy cart turned the robot 4.8 deg
+            # before the switch to both arms; the goal kept in odometry coordinates then
+            # lay 9 cm and 5 deg off in the world)
+            start = tuple(float(v) for v in self.start_pose)
+            ctx.memory.push_origin = start if omap is None else omap.to_world(*start)
+        x0, y0, yaw0 = (ctx.memory.push_origin if omap is None
+                        else omap.to_odometry(*ctx.memory.push_origin))
         if obj.kind == "pose":
             # a world pose, where the odometry frame has it now (the heading drift)
             pose = (float(obj.pose.xyz[0]), float(obj.pose.xyz[1]), math.radians(obj.pose.yaw_deg))

@@ -112,7 +112,7 @@ sensors:
 # joint-overload detector switches to the next primitive, e.g. one arm -> two).
 joint_overload:
   joints: ["*_shoulder_*", "*_elbow"]
-  fraction: 0.8
+  fraction: 0.45
   hold_s: 0.5
 
 # stiff joint position servos, as on HRP-2 (first matching group wins)

@@ -47,6 +47,9 @@ def test_frame_fields_and_wrenches_over_a_disturbed_stand():
                          (frame.imu_quat_wxyz, h.imu_sensor_idx[0]),
                          (frame.imu_gyro, h.imu_sensor_idx[1]), (frame.imu_acc, h.imu_sensor_idx[2])):
             assert got.dtype == float and np.array_equal(got, sd[idx])
+        assert frame.tau.shape == (len(desc.torque_joints),)
+        assert np.array_equal(frame.tau, data.actuator_force[[
+            mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, j) for j in desc.torque_joints]])
         assert list(frame.hand_q) == list(h.hand_q_sensor_idx)
         for hand, idx in h.hand_q_sensor_idx.items():
             assert np.array_equal(frame.hand_q[hand], sd[idx])
