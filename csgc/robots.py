@@ -15,11 +15,15 @@ free-flyer and ``csgc.sim.robot`` adds a MuJoCo free joint) and a ``robot.yaml``
   handle of ``handle_diameter_m``), ``fail1`` (closed on air, fully closed) and ``fail2``
   (stopped early, on the handle's edge with the fingertips), used to classify a grasp by
   the nearest reference posture (paper Fig. 9);
-- ``sensors``: force/torque sensor mount bodies and frames, IMU body;
+- ``sensors``: force/torque sensor mount bodies and frames, IMU body, the head camera,
+  the torque-sensed joints (``joint_torque``);
 - ``gains``: joint servo gains by joint group;
 - ``standing``: the standing posture (knees pre-bent) and the resulting trunk height;
 - ``start_footprint`` (optional): the box the standing robot fills at its start pose,
   from above, which ``csgc validate`` keeps objects out of;
+- ``joint_overload`` (optional): which joints are watched for overload, the fraction of
+  their effort limit and the hold time (:class:`JointOverload`); the effort limits
+  themselves are the URDF's (:attr:`RobotDescription.effort_nm`);
 - ``envelope`` (optional): what the robot can reach, hold and push, measured by
   ``bench/envelope.py`` and ``bench/walk_grid.py`` (:class:`Envelope`); ``csgc validate``
   checks task files against it (``csgc.spec.envelope``, ``docs/envelope.md``).

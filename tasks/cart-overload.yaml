@@ -1,6 +1,6 @@
 # yaml-language-server: $schema=../schema/csgc-task.schema.json
 #
-# Push a heavy cart 1.0 m with the right hand alone (single-arm push-pull, priority 1);
+# Push a heavy cart 0.6 m with the right hand alone (single-arm push-pull, priority 1);
 # its resistance is more than one arm can hold: the arm's shoulder or elbow torque stays
 # near its limit (robot.yaml joint_overload), the robot releases, steps back and switches
 # to pushing with both hands (dual-arm push-pull, priority 2), which completes the push
@@ -24,7 +24,7 @@ tasks:
       - {type: push-pull, arms: single, hand: right, priority: 1}
       - {type: push-pull, arms: dual, priority: 2}
     objective:
-      move_by: {xyz: [1.0, 0.0, 0.0]}
+      move_by: {xyz: [0.6, 0.0, 0.0]}
       speed_mps: 0.1
       tolerance_m: 0.05
       time_limit_s: 150

@@ -110,6 +110,14 @@ sensors:
 # An arm joint is overloaded when its measured torque stays above `fraction` of its
 # effort limit (the URDF's) for `hold_s` (csgc.estimators.joint_overload; push-pull's
 # joint-overload detector switches to the next primitive, e.g. one arm -> two).
+# The arms' effort limits (tools/build_hrp2box_urdf.py; the simulator clips the servos
+# there) are those of an HRP-2-class arm with 100:1 harmonic drives: shoulder pitch and
+# roll 80 N m, shoulder yaw and elbow 60 N m, wrist 25 N m, about the repeated peak
+# torques of drive sizes 20, 17 and 14. Such a drive's rated (continuous) torque is
+# 0.4-0.5 of its repeated peak: 0.45 is that rating, which the arm must not be held
+# above. Measured (docs/benchmarks.md): one arm pushing a cart holds the shoulder pitch
+# at about 7 N m + 0.5 m x the push force, so one arm overloads from about 55-60 N of
+# resistance, two arms at 70 N stay below.
 joint_overload:
   joints: ["*_shoulder_*", "*_elbow"]
   fraction: 0.45

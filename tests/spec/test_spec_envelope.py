@@ -108,7 +108,7 @@ def test_kind_ranges_warn_and_scenery_is_not_checked(tmp_path):
     text = (ROOT / "tasks" / "cart-push.yaml").read_text()
     assert "resistance_force_n: 7.5" in text
     path = tmp_path / "cart.yaml"
-    path.write_text(text.replace("resistance_force_n: 7.5", "resistance_force_n: 14.0"))
+    path.write_text(text.replace("resistance_force_n: 7.5", "resistance_force_n: 75.0"))
     _, warned = compile_file_warned(path)
     assert [w.yaml_path for w in warned] == ["objects.cart.sim.resistance_force_n"]
     assert "the +-40 % sweep" in warned[0].hint
