@@ -184,9 +184,13 @@ def _kind_back_off(ctx, T_hand) -> tuple:
 
 
 def _eases_to_measured(ctx) -> bool:
-    """Whether the hands' references come back to the measured hands before they open
-    (the object kind's ``release_eases_to_measured``, default False)."""
-    return bool(_kind_of(ctx).release_eases_to_measured)
+    """Whether the hands' references come back to the measured hands before they open:
+    the object kind's ``release_eases_to_measured`` (default False), and always after a
+    push stopped on joint overload (the arm yielded under a load at its limit: the
+    reference ran ahead of the hand, 65 N on one arm; opened, the hand sprang forward
+    and its palm shoved the cart 4.6 cm and turned it 4 deg, measured)."""
+    return bool(_kind_of(ctx).release_eases_to_measured) or \
+        ctx.memory.release_reason == "joint-overload"
 
 
 def _lands_on(model, belief, xy: np.ndarray, z: float, z_from: float) -> bool:

@@ -42,10 +42,10 @@ def test_pivot_variants_loop_back_to_their_first_tilt(library):
     assert (line_loop.source, line_loop.target) == ("dbl-f2-manip", "dbl-f1->dbl-l1")
 
 
-def test_push_pull_detects_tumbling_for_a_switch(library):
-    (detector,) = library.get("push-pull").detectors
-    assert (detector.phase, detector.outcome, detector.recovery) == (
-        "dbl-f-manip", "tumbling", "switch")
+def test_push_pull_detects_tumbling_and_joint_overload_for_a_switch(library):
+    detectors = library.get("push-pull").detectors
+    assert [(d.phase, d.outcome, d.recovery) for d in detectors] == [
+        ("dbl-f-manip", "tumbling", "switch"), ("dbl-f-manip", "joint-overload", "switch")]
 
 
 def test_release_phase_is_the_last_transition(library):
