@@ -4,7 +4,9 @@ simulator's truth, and the recoveries on the way (paper Sec. V-C and VI-B).
 Recoveries are read from the run's events: a failed grasp released and grasped again
 (b: re-try), a switch of primitive (c: the shelf's tumbling), an unexpected contact the
 push absorbed without changing its Objective Motion (a: the cart meeting the door), a
-walk refused or planned round known objects.
+walk refused or planned round known objects. Next to them, from the summary's
+``contacts_truth``, what the task's object really touched (the simulator's truth, to
+tell a missed detection from no contact at all).
 """
 
 from __future__ import annotations
@@ -50,6 +52,16 @@ def recovery_rows(run: RunData) -> list[dict[str, Any]]:
         elif kind == "walk_refused":
             rows.append({"t": t, "task": task, "kind": "way-blocked",
                          "text": f"walk refused: blocked by {e.get('blocked_by')}"})
+    for task in run.tasks:
+        for c in task.get("contacts_truth") or []:
+            other = next((p for p in c["parts"] if not p.startswith(task["object"] + "/")),
+                         c["parts"][-1])
+            rows.append({"t": float(c["t_start_s"]), "task": task["name"],
+                         "kind": "truth-contact",
+                         "text": (f"truth: {task['object']} touched {other} until "
+                                  f"{float(c['t_end_s']):.1f} s (peak "
+                                  f"{float(c['peak_normal_n']):.0f} N)")})
+    rows.sort(key=lambda r: r["t"])
     return rows
 
 

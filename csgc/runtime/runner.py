@@ -92,6 +92,12 @@ class Runner:
             self.noise_figures = noise.config.figures()
         self.world = build_world(loaded_model.objects, self.robot, room=loaded_model.room,
                                  physics_dt=physics_dt, seed=options.seed, noise=noise)
+        from csgc.sim.contact_ledger import ContactLedger
+
+        #: truth: which objects touched what, when (evaluation only, ``contacts_truth``)
+        self.contacts = ContactLedger(
+            self.world.model, {n: b.bodies for n, b in self.world.objects.items()},
+            ignore_bodies=(self.world.robot.root_body,) if self.world.robot else ())
         self.controller = ContactForceController(self.robot, self.control_dt)
         self.log = RunLog(options.out_dir)
         from csgc.runtime.replay_log import ReplayRecorder
@@ -120,6 +126,8 @@ class Runner:
         #: per task: the truth of each published estimate, taken when it was published
         self.estimate_truths: dict[str, EstimateTruth] = {}
         self._logged_estimators: set[tuple[str, str]] = set()
+        self.task_span_s: dict[str, tuple[float, float]] = {}
+        """Each finished task's start and end (sim time, s)."""
         self.task_truth: dict[str, dict] = {}
         """Each finished task's object truth at the task's end (a cart's resistance
         changes once a basket is put on it: task 1's truth is not the run's end)."""
@@ -249,6 +257,7 @@ class Runner:
                 for ev in events:  # simulator-side firm-grasp switches, for the log only
                     info = ev.as_dict()
                     self._emit(info.pop("t"), "sim_grasp", **info)
+                self.contacts.observe(self.world.data)
                 self._log_sample(ctx, task)
                 self.replay.maybe_record(self.world.time)
                 self._report_progress(executor.current_phase or "")
@@ -289,7 +298,9 @@ class Runner:
         self.progress.to_go, self.progress.task_fraction = "", None
         self.progress.estimates, self.progress.phase = {}, ""
         executor.start(ctx.t)
+        t_task_start = ctx.t
         result = self._tick_until_done(ctx, task, executor)
+        self.task_span_s[task.name] = (t_task_start, self.world.time)
         self.task_estimates[task.name] = dict(ctx.estimates)
         truth_end = self.world.truth()
         self.task_truth[task.name] = truth_end.get(task.object, {})
@@ -456,6 +467,8 @@ class Runner:
                 "errors": estimate_errors(estimates, truth),
                 "truth_t_s": dict(tracked.truth_t) if tracked is not None else {},
                 "objective_truth": self.objective_checks.get(r.name, {}),
+                "contacts_truth": [iv.as_dict() for iv in self.contacts.involving(
+                    task.object, *self.task_span_s.get(r.name, (0.0, math.inf)))],
             })
         wall = time.monotonic() - self._wall0
         return {

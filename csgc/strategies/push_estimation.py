@@ -57,7 +57,9 @@ class PushEstimation:
         self._weak_force_since: float | None = None
         from csgc.strategies.unexpected_contact import UnexpectedContactDetector
 
-        self.contact_watch = UnexpectedContactDetector()
+        tm = ctx.port.config.timing  # the watch averages over one gait cycle (two steps)
+        self.contact_watch = UnexpectedContactDetector(
+            window_s=2.0 * (tm.single_support_s + tm.double_support_s))
         self._contact_started_t: float | None = None
         self._cruise_since: float | None = None
         self._expected_push_n = 0.0
@@ -65,7 +67,9 @@ class PushEstimation:
     def _watch_contact(self, ctx) -> None:
         """Feed the unexpected-contact detector (:mod:`csgc.strategies.unexpected_contact`)
         at cruise speed, from ``CONTACT_WATCH_AFTER_S`` after the cruise began with the
-        resistance known, against the resistance estimate; log the changes as events."""
+        resistance known: the hands' force along the planned direction against the
+        resistance estimate, and across it (positive to the left); log the changes as
+        events."""
         cruising = self.resistance.force_ready and self.path.speed_scale_at(ctx.t) >= 0.95
         watch = self.contact_watch
         if not cruising and not watch.in_contact:
@@ -80,8 +84,10 @@ class PushEstimation:
             F = self.resistance.estimate()["resistance_force_n"]
             if F is not None and math.isfinite(F):
                 self._expected_push_n = max(float(F), 0.0)
-        push = self._measured_push_n(ctx, self.path.direction_at(ctx.t))
-        change = watch.update(ctx.t, push, self._expected_push_n)
+        d = self.path.direction_at(ctx.t)
+        push = self._measured_push_n(ctx, d)
+        lateral = self._measured_push_n(ctx, np.array([-d[1], d[0]]))
+        change = watch.update(ctx.t, push, self._expected_push_n, lateral)
         if change is None:
             return
         belief = ctx.beliefs[ctx.object_name]
@@ -90,6 +96,7 @@ class PushEstimation:
             ctx.memory.unexpected_contacts = ctx.memory.unexpected_contacts + 1
             ctx.emit(ctx.t, "unexpected_contact", task=ctx.task.name,
                      push_force_n=watch.filtered_n, expected_n=self._expected_push_n,
+                     lateral_n=watch.lateral_excess_n(),
                      excess_n=watch.excess_n(self._expected_push_n),
                      bound_n=watch.bound_n(self._expected_push_n), belief=belief.as_list(),
                      objective_changed=False)

@@ -5,14 +5,26 @@ assumed the cart touched only the floor, so that contact was an unexpected conta
 state change. The Contact-force Controller absorbs it (the hands are compliant about
 the estimated push force, the footsteps follow the hands) and the Objective Motion is
 not changed. This detector tells the push that it happened, from the wrist forces
-alone: the force the hands push the object with along the planned direction, low-passed,
-against the force the object needed so far (the resistance estimate).
+alone: the planar force the hands push the object with, against what the object
+needed so far.
 
-An unexpected contact *starts* when the low-passed push force exceeds the expected one
-by more than ``max(min_excess_n, excess_fraction * expected)`` for ``persist_s``; it
-*ends* when the excess has stayed below half that bound for ``clear_s``. While a contact
-lasts, the push keeps the resistance estimator's samples out (the hands then feel the
-object and the obstacle together).
+The force error is a vector in the path frame: along the planned direction, the push
+force minus the resistance estimate; across it, the lateral force minus its own
+baseline (the lateral force the gait's sway leaves on the object, learned while nothing
+is touched). A door leaf the cart brushes against pushes it sideways at least as much
+as it holds it back (measured on the paper experiment: 2.4 N along, 2.4 N across, for a
+leaf swinging from 70 to 81 deg), so both components count.
+
+Both are averaged over one gait cycle (``window_s``, two steps): the walk rocks the
+hands' force at the step frequency by several newtons (measured: +-3.5 N along and
++-5 N across at 0.8 s steps), far more than a grazing contact adds, and an average over
+whole cycles removes that rocking (to 0.4 N along, 0.5 N across over 23 s of cruise).
+
+An unexpected contact *starts* when the error's magnitude exceeds
+``max(min_excess_n, excess_fraction * expected)`` for ``persist_s``; it *ends* when the
+magnitude has stayed below half that bound for ``clear_s``. While a contact lasts, the
+push keeps the resistance estimator's samples out (the hands then feel the object and
+the obstacle together) and the lateral baseline is frozen.
 
 Units: N, s.
 """
@@ -20,49 +32,76 @@ Units: N, s.
 from __future__ import annotations
 
 import math
+from collections import deque
 from dataclasses import dataclass, field
 
 
 @dataclass
 class UnexpectedContactDetector:
-    """Watches ``push_n`` (measured) against ``expected_n`` tick by tick.
+    """Watches the measured planar push against the expected one, tick by tick.
 
     Attributes:
-        min_excess_n: smallest excess force that counts (N).
-        excess_fraction: excess as a fraction of the expected force that counts.
-        persist_s: the excess must last this long to start a contact (s).
-        clear_s: the excess must stay under half the bound this long to end it (s).
-        cutoff_hz: low-pass of the measured push force (Hz): the gait rocks the hands'
-            force at the step frequency (1.25 Hz).
+        window_s: averaging window (s): the gait cycle (the push sets it from the gait
+            timing; 1.6 s is two 0.8 s steps).
+        min_excess_n: smallest force error that counts (N).
+        excess_fraction: force error as a fraction of the expected force that counts.
+        persist_s: the error must last this long to start a contact (s).
+        clear_s: the error must stay under half the bound this long to end it (s).
+        lateral_tau_s: time constant (s) with which the lateral baseline follows the
+            averaged lateral force while nothing is touched.
     """
 
-    min_excess_n: float = 3.0
-    excess_fraction: float = 0.25
+    window_s: float = 1.6
+    min_excess_n: float = 1.2
+    excess_fraction: float = 0.10
     persist_s: float = 0.4
     clear_s: float = 1.0
-    cutoff_hz: float = 0.5
+    lateral_tau_s: float = 6.0
     in_contact: bool = False
     filtered_n: float | None = None
+    """The push force along the planned direction averaged over the window (N); None
+    until the window is full."""
+    filtered_lateral_n: float | None = None
+    """The lateral force averaged over the window (N, positive to the left of the
+    planned direction); None until the window is full."""
+    lateral_baseline_n: float | None = None
+    """The averaged lateral force of the calm push (N)."""
     max_excess_n: float = 0.0
-    """Largest low-passed excess (N) of the samples that started no contact: below the
-    bound, or in an excursion above it too short to start one. The margin the thresholds
-    left on this push."""
+    """Largest force error (N) of the samples that started no contact: below the bound,
+    or in an excursion above it too short to start one. The margin the thresholds left
+    on this push."""
+    _samples: deque = field(default_factory=deque, repr=False)
+    _sums: list = field(default_factory=lambda: [0.0, 0.0], repr=False)
     _above_since: float | None = field(default=None, repr=False)
     _below_since: float | None = field(default=None, repr=False)
     _t_last: float | None = field(default=None, repr=False)
     _excursion_max_n: float = field(default=0.0, repr=False)
 
     def bound_n(self, expected_n: float) -> float:
-        """The excess (N) above which the push force means an unexpected contact."""
+        """The force error (N) above which the push means an unexpected contact."""
         return max(self.min_excess_n, self.excess_fraction * max(expected_n, 0.0))
 
-    def excess_n(self, expected_n: float) -> float:
-        """The low-passed push force minus ``expected_n`` (N); 0 before any sample."""
+    def along_excess_n(self, expected_n: float) -> float:
+        """The averaged push force minus ``expected_n`` (N); 0 before the window is full."""
         return 0.0 if self.filtered_n is None else self.filtered_n - expected_n
 
+    def lateral_excess_n(self) -> float:
+        """The averaged lateral force minus its baseline (N); 0 before the window is full."""
+        if self.filtered_lateral_n is None or self.lateral_baseline_n is None:
+            return 0.0
+        return self.filtered_lateral_n - self.lateral_baseline_n
+
+    def excess_n(self, expected_n: float) -> float:
+        """The magnitude of the planar force error (N); 0 before the window is full."""
+        return math.hypot(self.along_excess_n(expected_n), self.lateral_excess_n())
+
     def reset_filter(self) -> None:
-        """Forget the filtered force (e.g. while the push is not at cruise)."""
-        self.filtered_n, self._t_last = None, None
+        """Forget the averaged forces and the baseline (e.g. while the push is not at
+        cruise)."""
+        self._samples.clear()
+        self._sums = [0.0, 0.0]
+        self.filtered_n = self.filtered_lateral_n = self.lateral_baseline_n = None
+        self._t_last = None
         self._end_excursion(started=False)
 
     def _end_excursion(self, started: bool) -> None:
@@ -72,20 +111,39 @@ class UnexpectedContactDetector:
             self.max_excess_n = max(self.max_excess_n, self._excursion_max_n)
         self._above_since, self._excursion_max_n = None, 0.0
 
-    def update(self, t: float, push_n: float, expected_n: float) -> str | None:
-        """One sample at time ``t`` (s): ``"started"`` or ``"ended"`` on a change, else None."""
-        if self.filtered_n is None or self._t_last is None:
-            self.filtered_n = float(push_n)
-        else:
-            dt = max(0.0, t - self._t_last)
-            a = 1.0 - math.exp(-2.0 * math.pi * self.cutoff_hz * dt)
-            self.filtered_n += a * (float(push_n) - self.filtered_n)
+    def _average(self, t: float, push_n: float, lateral_n: float) -> bool:
+        """Add a sample to the window; True once it spans ``window_s``."""
+        dt = 0.0 if self._t_last is None else max(0.0, t - self._t_last)
         self._t_last = t
+        self._samples.append((t, float(push_n), float(lateral_n)))
+        self._sums[0] += float(push_n)
+        self._sums[1] += float(lateral_n)
+        while self._samples and t - self._samples[0][0] >= self.window_s:
+            _, a, b = self._samples.popleft()
+            self._sums[0] -= a
+            self._sums[1] -= b
+        if t - self._samples[0][0] < self.window_s - 1.5 * dt:
+            return False  # the window is not full yet
+        n = len(self._samples)
+        self.filtered_n, self.filtered_lateral_n = self._sums[0] / n, self._sums[1] / n
+        return True
+
+    def update(self, t: float, push_n: float, expected_n: float,
+               lateral_n: float = 0.0) -> str | None:
+        """One sample at time ``t`` (s): the push force along the planned direction and
+        the lateral force (N); ``"started"`` or ``"ended"`` on a change, else None."""
+        if not self._average(t, push_n, lateral_n):
+            return None
+        if self.lateral_baseline_n is None:
+            self.lateral_baseline_n = self.filtered_lateral_n
         excess, bound = self.excess_n(expected_n), self.bound_n(expected_n)
         if not self.in_contact:
             if excess <= bound:
                 self._end_excursion(started=False)
                 self.max_excess_n = max(self.max_excess_n, excess)
+                dt = t - self._samples[-2][0] if len(self._samples) > 1 else 0.0
+                self.lateral_baseline_n += (dt / self.lateral_tau_s) * (
+                    self.filtered_lateral_n - self.lateral_baseline_n)
                 return None
             if self._above_since is None:
                 self._above_since = t

@@ -205,6 +205,8 @@ def test_tasks_objectives_and_recoveries_are_reported_in_run_order(tmp_path):
     cart["objective_truth"] = {"kind": "velocity", "met": True, "position_error_m": 0.014,
                                "distance_m": 4.986, "outside_room": True,
                                "loads": {"basket": True}}
+    cart["contacts_truth"] = [{"parts": ["cart/cart", "door/door"], "t_start_s": 194.4,
+                               "t_end_s": 197.6, "peak_normal_n": 236.9}]
     events = [{"t": 17.6, "type": "phase_left", "task": "open-door", "phase": "sep1->dbl-f",
                "outcome": "grasp-failed", "next": "dbl-f->sep2"},
               {"t": 20.0, "type": "phase_left", "task": "open-door", "phase": "dbl-f->sep2",
@@ -214,8 +216,11 @@ def test_tasks_objectives_and_recoveries_are_reported_in_run_order(tmp_path):
     _write_run(tmp_path / "run", [cart], [_cart_task_plan()], {"cart": {"kind": "cart"}},
                events=events)
     run = load_run(tmp_path / "run")
-    assert [r["kind"] for r in recovery_rows(run)] == ["grasp-failed", "unexpected-contact"]
-    assert "16.4 N" in recovery_rows(run)[1]["text"]
+    assert [r["kind"] for r in recovery_rows(run)] == ["grasp-failed", "truth-contact",
+                                                       "unexpected-contact"]
+    assert "16.4 N" in recovery_rows(run)[2]["text"]
+    assert recovery_rows(run)[1]["text"] == (
+        "truth: cart touched door/door until 197.6 s (peak 237 N)")
     row = task_rows(run)[0]
     assert row["success"] and row["objective"] == (
         "met (1.4 cm, moved 4.986 m, outside the room, basket still on board)")

@@ -113,3 +113,18 @@ def test_the_reach_locates_each_object_by_sight_at_its_stance(experiment):
     # the knob where the camera put it: the hand met it within a centimetre
     (touch,) = [e for e in events if e.get("by") == "knob-touch"]
     assert math.hypot(*touch["shift_m"]) < 0.01
+
+
+def test_the_cart_touched_the_door_leaf_and_the_push_noticed_it(experiment):
+    """Recovery (a): the cart meets the open leaf in the doorway (truth), the push tells
+    it from the wrist-force error within 1.5 s and keeps its Objective Motion."""
+    summary, events, _, _ = experiment
+    t5 = _task(summary, "push-cart-out")
+    leaf = [c for c in t5["contacts_truth"] if "door/door" in c["parts"]]
+    assert leaf, "the cart never touched the door leaf"
+    detected = [e for e in events if e["type"] == "unexpected_contact"]
+    assert [e["task"] for e in detected] == ["push-cart-out"]
+    assert leaf[0]["t_start_s"] <= detected[0]["t"] <= leaf[0]["t_start_s"] + 1.5
+    assert detected[0]["objective_changed"] is False
+    # task 1 touched nothing, and nothing was detected there
+    assert _task(summary, "push-empty-cart")["contacts_truth"] == []

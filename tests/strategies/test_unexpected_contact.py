@@ -1,5 +1,6 @@
-"""The unexpected-contact detector: an excess push force that lasts starts a contact,
-one that has gone for long enough ends it; the gait's rocking does not."""
+"""The unexpected-contact detector: a force error that lasts (along the push or across
+it) starts a contact, one that has gone for long enough ends it; the gait's rocking does
+not, nor does a steady lateral force the push had from the start."""
 
 import math
 
@@ -10,11 +11,11 @@ from csgc.strategies.unexpected_contact import UnexpectedContactDetector
 DT = 0.002
 
 
-def _feed(det, t0, seconds, force, expected=12.0):
+def _feed(det, t0, seconds, force, expected=12.0, lateral=lambda t: 0.0):
     changes, t = [], t0
     for _ in range(int(round(seconds / DT))):
         t += DT
-        c = det.update(t, force(t), expected)
+        c = det.update(t, force(t), expected, lateral(t))
         if c:
             changes.append((round(t, 3), c))
     return t, changes
@@ -22,10 +23,16 @@ def _feed(det, t0, seconds, force, expected=12.0):
 
 def test_the_gait_rocking_about_the_resistance_is_no_contact():
     det = UnexpectedContactDetector()
-    # +-4 N at the step frequency (1.25 Hz) around the 12 N the cart needs
-    _, changes = _feed(det, 0.0, 20.0, lambda t: 12.0 + 4.0 * math.sin(2 * math.pi * 1.25 * t))
+    # +-4 N along and +-6 N across at the step frequency (1.25 Hz), with its harmonic,
+    # around the 12 N the cart needs and a steady 2 N sideways
+    def rock(a, phase=0.0):
+        return lambda t: a * (math.sin(2 * math.pi * 1.25 * t + phase)
+                              + 0.3 * math.sin(2 * math.pi * 2.5 * t))
+    along, across = rock(4.0), rock(6.0, 1.0)
+    _, changes = _feed(det, 0.0, 20.0, lambda t: 12.0 + along(t),
+                       lateral=lambda t: 2.0 + across(t))
     assert changes == []
-    assert 0.0 < det.max_excess_n < det.bound_n(12.0)
+    assert 0.0 < det.max_excess_n < 0.2 * det.bound_n(12.0)
 
 
 def test_a_lasting_excess_starts_a_contact_and_its_end_ends_it():
@@ -35,8 +42,8 @@ def test_a_lasting_excess_starts_a_contact_and_its_end_ends_it():
     t, changes = _feed(det, t, 5.0, lambda t: 20.0)  # 8 N more than expected
     assert [c for _, c in changes] == ["started"]
     t_start = changes[0][0]
-    # the low-pass (0.5 Hz) reaches the 3 N bound after ~0.15 s, then it must persist 0.4 s
-    assert 5.4 < t_start < 6.0
+    # the 1.6 s average reaches the 1.2 N bound after 0.24 s, then it must persist 0.4 s
+    assert t_start == pytest.approx(5.64, abs=0.01)
     assert det.in_contact
     t, changes = _feed(det, t, 5.0, lambda t: 12.0)
     assert [c for _, c in changes] == ["ended"]
@@ -48,12 +55,32 @@ def test_a_lasting_excess_starts_a_contact_and_its_end_ends_it():
 def test_a_short_knock_is_no_contact():
     det = UnexpectedContactDetector()
     t, _ = _feed(det, 0.0, 3.0, lambda t: 12.0)
-    t, changes = _feed(det, t, 0.2, lambda t: 20.0)  # 8 N more for 0.2 s
+    t, changes = _feed(det, t, 0.2, lambda t: 20.0)  # 8 N more for 0.2 s: 1 N averaged
     t, more = _feed(det, t, 3.0, lambda t: 12.0)
     assert changes == [] and more == []
-    assert det.max_excess_n > det.bound_n(12.0)  # the knock's excursion is the margin used
+    assert 0.9 < det.max_excess_n < det.bound_n(12.0)  # the knock is the margin used
 
 
-@pytest.mark.parametrize("expected, bound", [(2.0, 3.0), (12.0, 3.0), (40.0, 10.0)])
+def test_a_lasting_sideways_force_starts_a_contact():
+    """A door leaf brushing the cart's side pushes it across the path (the 2.4 N of the
+    paper experiment), with little change along it."""
+    det = UnexpectedContactDetector()
+    t, changes = _feed(det, 0.0, 8.0, lambda t: 12.0, lateral=lambda t: -1.7)
+    assert changes == [] and det.lateral_baseline_n == pytest.approx(-1.7)
+    t, changes = _feed(det, t, 4.0, lambda t: 12.5, lateral=lambda t: 0.7)
+    assert [c for _, c in changes] == ["started"]
+    assert det.lateral_excess_n() == pytest.approx(2.4, abs=0.15)  # less what the baseline
+    # followed while the average rose to the bound
+    t, changes = _feed(det, t, 4.0, lambda t: 12.0, lateral=lambda t: -1.7)
+    assert [c for _, c in changes] == ["ended"]
+
+
+def test_the_window_must_fill_before_anything_counts():
+    det = UnexpectedContactDetector(window_s=1.6)
+    _, changes = _feed(det, 0.0, 1.5, lambda t: 30.0)  # far above, but not a full window
+    assert changes == [] and det.filtered_n is None and det.excess_n(12.0) == 0.0
+
+
+@pytest.mark.parametrize("expected, bound", [(2.0, 1.2), (12.0, 1.2), (40.0, 4.0)])
 def test_the_bound_is_the_larger_of_a_floor_and_a_fraction(expected, bound):
     assert UnexpectedContactDetector().bound_n(expected) == pytest.approx(bound)
