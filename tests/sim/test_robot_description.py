@@ -217,3 +217,30 @@ def test_robots_path_override_and_pure_python(tmp_path, monkeypatch, desc):
         "import sys, csgc.robots; sys.exit(int('mujoco' in sys.modules or 'placo' in sys.modules))"
     )
     assert subprocess.run([sys.executable, "-c", code], check=False).returncode == 0
+
+
+def test_torque_sensing_and_overload_settings(desc, urdf_joints):
+    arm = [j for j in desc.joint_names if "shoulder" in j or "elbow" in j or "wrist" in j]
+    assert desc.torque_joints == tuple(arm)  # joint_names order
+    for j in desc.joint_names:  # the effort limits are the URDF's
+        assert desc.effort_nm[j] == float(urdf_joints[j].find("limit").get("effort"))
+    cfg = desc.joint_overload
+    assert 0 < cfg.fraction <= 1 and cfg.hold_s > 0
+    watched = desc.joints_matching(cfg.joints)
+    assert set(watched) == {j for j in arm if "wrist" not in j}
+
+
+@pytest.mark.parametrize("change, message", [
+    (lambda r: r["joint_overload"].update(joints=["*_knee"]), "not torque-sensed"),
+    (lambda r: r["joint_overload"].update(joints=["*_nothing"]), "matches no joint"),
+    (lambda r: r["sensors"]["joint_torque"].update(joints=["*_nothing"]), "matches no joint"),
+    (lambda r: r["joint_overload"].update(fraction=1.5), "joint_overload.fraction"),
+    (lambda r: r["joint_overload"].update(hold_s=0), "joint_overload.hold_s"),
+])
+def test_bad_overload_settings_are_reported(tmp_path, raw_yaml, desc, change, message):
+    raw_yaml["urdf"] = str(desc.urdf_path)
+    change(raw_yaml)
+    path = _write(tmp_path, raw_yaml)
+    with pytest.raises(RobotDescriptionError) as err:
+        load_robot(path)
+    assert path in str(err.value) and message in str(err.value)

@@ -186,3 +186,27 @@ def test_the_attitude_error_moves_no_faster_than_the_gyro_lets_it():
         noise.apply(_frame(i * 0.002))
         errors.append(noise.attitude_error[:2].copy())
     assert np.diff(np.array(errors), axis=0).std() < DATASHEET.gyro_std * 0.002
+
+
+def test_joint_torques_get_a_bias_and_white_noise_from_their_own_stream():
+    def frames(config, n=3000):
+        noise = SensorNoise(config, seed=4)
+        out = []
+        for i in range(n):
+            f = _frame(i * 0.002)
+            out.append(noise.apply(SensorFrame(**{**f.__dict__, "tau": np.full(14, 5.0)})))
+        return out
+
+    base = NoiseConfig(q_std=0.01, force_std=0.5)
+    with_tau = NoiseConfig(q_std=0.01, force_std=0.5, joint_torque_std=0.2,
+                           joint_torque_bias_std=0.5)
+    plain, noisy = frames(base), frames(with_tau)
+    tau = np.array([f.tau for f in noisy])
+    assert np.array_equal(np.array([f.tau for f in plain]), np.full((3000, 14), 5.0))
+    bias = tau.mean(axis=0) - 5.0  # constant per joint, drawn once
+    assert np.all(np.abs(bias) < 4 * 0.5) and bias.std() > 0.1
+    assert np.allclose((tau - tau.mean(axis=0)).std(axis=0), 0.2, rtol=0.1)
+    for a, b in zip(plain, noisy):  # the other channels' noise is unchanged
+        assert np.array_equal(a.q, b.q) and np.array_equal(a.wrench["left_hand"], b.wrench["left_hand"])
+    assert "tau" in CHANNELS
+    assert NoiseConfig.datasheet().joint_torque_std > 0
