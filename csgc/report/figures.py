@@ -4,8 +4,8 @@ Each function takes a :class:`~csgc.report.rundir.RunData` and an output path an
 returns a :class:`Figure`: the file written, or ``path = None`` and a ``missing`` line
 saying why there is nothing to draw (a run without a basket has no rising plot).
 
-- :func:`phase_timeline`: one row per task, a coloured band per phase visit (sim time,
-  s), one colour per phase name (shared by the tasks);
+- :func:`phase_timeline`: the run's phase bands (``phases.png``), one band per task in
+  run order, each on its own time axis, a bar per phase visit coloured by its strategy;
 - :func:`rising_figure` (Fig. 9 alpha): the lifting force the hands feel and the OE
   reaction force ``W - L`` (N) of each basket lift, with the detected rising instant;
 - :func:`tumbling_figure` (Fig. 9 beta): the shelf inclination estimated from the hands
@@ -54,9 +54,12 @@ def _plt():
     return plt
 
 
-def _save(fig: Any, path: Path) -> Path:
+def _save(fig: Any, path: Path, laid_out: bool = False) -> Path:
+    """Write ``fig`` to ``path`` and close it; ``laid_out``: the figure placed its
+    panels and legend itself (no ``tight_layout`` over it)."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.tight_layout()
+    if not laid_out:
+        fig.tight_layout()
     fig.savefig(path, dpi=110, bbox_inches="tight")
     _plt().close(fig)
     return path
@@ -86,55 +89,17 @@ def _tasks_of_kind(run: RunData, kind: str) -> list[dict[str, Any]]:
 
 
 def phase_timeline(run: RunData, path: Path) -> Figure:
-    """One row per task, a band per phase visit; colours by phase name."""
+    """The phase bands of :mod:`csgc.report.phase_bands` (the run's ``phases.png``)."""
+    from csgc.report.phase_bands import phase_bands
+
     fig_info = Figure("timeline", "Phase timeline",
-                      caption="One row per task in run order; one band per phase visit "
-                              "(sim time); a phase name has the same colour in every task.")
-    visits = [(t["name"], p) for t in run.tasks for p in t.get("phases") or []
-              if p.get("t_start") is not None]
-    if not visits:
+                      caption="One band per task in run order, each on its own time axis "
+                              "(sim time); one bar per phase visit, coloured by the "
+                              "Manipulation Strategy that ran it.")
+    if not any(p.get("t_start") is not None for t in run.tasks for p in t.get("phases") or []):
         fig_info.missing = "no phase was entered in this run"
         return fig_info
-    plt = _plt()
-    names: list[str] = []
-    for _, p in visits:
-        if local_phase(p["phase"]) not in names:
-            names.append(local_phase(p["phase"]))
-    if len(names) <= len(_PHASE_PALETTE):
-        colour = {n: _PHASE_PALETTE[i] for i, n in enumerate(names)}
-    else:
-        import matplotlib
-
-        cmap = matplotlib.colormaps["tab20"]
-        colour = {n: cmap(i % 20) for i, n in enumerate(names)}
-    tasks = [t["name"] for t in run.tasks]
-    t_end_run = float(run.summary.get("sim_time_s") or max(
-        (p.get("t_end") or p["t_start"]) for _, p in visits))
-    span = max(t_end_run - min(p["t_start"] for _, p in visits), 1e-6)
-    fig, ax = plt.subplots(figsize=(11, 0.75 * len(tasks) + 1.4))
-    for row, (task_name, p) in enumerate(visits):
-        y = len(tasks) - 1 - tasks.index(task_name)
-        t0 = float(p["t_start"])
-        t1 = float(p["t_end"]) if p.get("t_end") is not None else t_end_run
-        name = local_phase(p["phase"])
-        ax.barh(y, t1 - t0, left=t0, height=0.6, color=colour[name], edgecolor="white",
-                linewidth=0.6)
-        if (t1 - t0) / span > 0.045:
-            ax.text((t0 + t1) / 2, y, name.replace("-manip", ""), ha="center", va="center",
-                    fontsize=7, color="white", clip_on=True)
-    labels = []
-    for t in reversed(run.tasks):
-        mark = "ok" if t.get("success") else "FAILED"
-        labels.append(f"{t['name']} ({mark})")
-    ax.set_yticks(range(len(tasks)))
-    ax.set_yticklabels(labels, fontsize=9)
-    ax.set_xlabel("sim time (s)")
-    ax.set_ylim(-0.6, len(tasks) - 0.4)
-    handles = [plt.Rectangle((0, 0), 1, 1, color=colour[n]) for n in names]
-    ax.legend(handles, names, ncol=min(7, len(names)), fontsize=7, loc="lower center",
-              bbox_to_anchor=(0.5, 1.01), frameon=False)
-    ax.grid(axis="x", alpha=0.3)
-    fig_info.path = _save(fig, path)
+    fig_info.path = _save(phase_bands(_plt(), run), path, laid_out=True)
     return fig_info
 
 

@@ -100,3 +100,23 @@ def test_estimates_only_those_with_a_truth_each_against_it(run_dir):
     assert len(truth) == 1 and set(truth[0].get_ydata()) == {7.5}
     lift = figs["estimates-lift.png"].axes
     assert len(lift) == 1 and lift[0].get_title(loc="left").startswith("mass_kg: 2.9 vs truth 3")
+
+
+def test_the_report_timeline_is_the_same_phase_bands(run_dir, tmp_path, monkeypatch):
+    from csgc.report import figures
+    from csgc.report.rundir import load_run
+
+    seen = {}
+    save = figures._save
+
+    def spy(fig, path, laid_out=False):
+        seen.update(fig=fig, laid_out=laid_out)
+        return save(fig, path, laid_out)
+
+    monkeypatch.setattr(figures, "_save", spy)
+    info = figures.phase_timeline(load_run(run_dir), tmp_path / "timeline.png")
+    assert info.path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert seen["laid_out"]  # its legend placement is kept
+    assert [ax.get_title(loc="left").split("  ")[0] for ax in seen["fig"].axes] == \
+        [t[0] for t in TASKS]
+    assert seen["fig"].legends[0].get_title().get_text() == "Manipulation Strategy"
