@@ -105,7 +105,10 @@ tasks:
     # y = 0.43 m, clear of the corridor's edge at 0.35 m. The robot's way to the door
     # runs south of the corridor's centre line and never came near it.
     # 360 s: the task's time includes the ~50 s walk from the cart and any failed first
-    # grasp (~20 s each); the pivot's 8 deg steps take ~22 s each, about 9 of them.
+    # grasp (~20 s each); the pivot takes 7-9 steps of up to 13 deg, 5-7 s each, or
+    # 14-16 s with a re-grip (the task took 147 s at seed 0). Yoshida et al.'s pivoting
+    # (the paper's ref. [5]) steps while holding the object; this robot lets go to
+    # re-place its feet (docs/benchmarks.md, "Pivoting").
     objective:
       pose: {xyz: [5.0, 0.80, 0.0], yaw_deg: 90}
       tolerance_m: 0.1
