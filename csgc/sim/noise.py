@@ -82,9 +82,9 @@ _ACC_NOISE_DENSITY = 120e-6 * 9.81  # m/s^2/sqrt(Hz)   (120 ug/sqrt(Hz))
 _ACC_BIAS_INSTABILITY = 0.03e-3 * 9.81  # m/s^2        (0.03 mg)
 _ROLL_PITCH_STATIC = math.radians(0.2)  # rad, 1 sigma   (MTi 10-series, static)
 _FT_DRIFT_FORCE = 0.05  # N/sqrt(s): about 0.4 N in a minute, 1.2 N in ten
-_FT_SINCE_ZERO_S = 300.0
+_FT_SINCE_ZERO_S = 300.0  # the offset at the start: drift since the last zero (5 min)
 _JOINT_TORQUE_WHITE_NM = 0.2  # N m per read: current-sensor noise seen at the joint
-_JOINT_TORQUE_BIAS_NM = 0.5  # N m: unmodelled harmonic-drive friction, per joint  # the offset at the start: drift since the last zero (5 min)
+_JOINT_TORQUE_BIAS_NM = 0.5  # N m: unmodelled harmonic-drive friction, per joint
 
 
 @dataclass(frozen=True)

@@ -11,8 +11,8 @@ world spec being built (optionally with a name prefix), and adds what a URDF can
   both ankles, on a site at the origin of the body beyond the sensor (``hand_link`` /
   ``foot_link``, whose origin is where the F/T sensor sits); ``jointpos``/``jointvel``
   encoders for every body and finger joint; ``actuatorfrc`` (the servo's output torque,
-  N m) on the torque-sensed joints of robot.yaml (``sensors.joint_torque``); a trunk IMU (``framequat``, ``gyro``,
-  ``accelerometer``) at the ``imu`` frame;
+  N m) on the torque-sensed joints of robot.yaml (``sensors.joint_torque``); a trunk IMU
+  (``framequat``, ``gyro``, ``accelerometer``) at the ``imu`` frame;
 - contact filtering: robot collision geoms have ``contype=2, conaffinity=1`` so they collide
   with world geoms (which must keep bit 0 of ``contype``, MuJoCo's default) but never with
   each other (no self-collision, legs included). Finger cylinders become capsules with

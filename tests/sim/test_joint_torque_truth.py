@@ -72,8 +72,9 @@ def test_measured_torque_is_the_actuator_force_and_overload_decides_as_truth(
     S, T, dt = SETTLE_S, SETTLE_S + 7.0, model.opt.timestep
     for k in range(int(T / dt)):
         t = k * dt
-        u = t - S  # the load: 0 while the hung body settles, ramped up over 3 s, held, ramped down
-        f = 0.0 if u < 0 else peak_n * (min(1.0, u / 3.0) if u < 4.0 else max(0.0, 1.0 - (u - 4.0) / 2.0))
+        u = t - S  # the load: 0 while the body settles, ramped up over 3 s, held, ramped down
+        ramp = min(1.0, u / 3.0) if u < 4.0 else max(0.0, 1.0 - (u - 4.0) / 2.0)
+        f = 0.0 if u < 0 else peak_n * ramp
         data.xfrc_applied[hand, :3] = [-f, 0.0, 0.0]  # the environment pushes the hand back
         mujoco.mj_step(model, data)
         frame = noise.apply(read_sensors(model, data, h))

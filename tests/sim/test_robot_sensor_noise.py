@@ -207,6 +207,7 @@ def test_joint_torques_get_a_bias_and_white_noise_from_their_own_stream():
     assert np.all(np.abs(bias) < 4 * 0.5) and bias.std() > 0.1
     assert np.allclose((tau - tau.mean(axis=0)).std(axis=0), 0.2, rtol=0.1)
     for a, b in zip(plain, noisy):  # the other channels' noise is unchanged
-        assert np.array_equal(a.q, b.q) and np.array_equal(a.wrench["left_hand"], b.wrench["left_hand"])
+        assert np.array_equal(a.q, b.q)
+        assert np.array_equal(a.wrench["left_hand"], b.wrench["left_hand"])
     assert "tau" in CHANNELS
     assert NoiseConfig.datasheet().joint_torque_std > 0
