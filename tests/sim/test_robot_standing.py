@@ -94,8 +94,10 @@ def test_sensor_frame_has_no_ground_truth(stood, model_handles, desc):
         "imu_quat_wxyz",
         "imu_gyro",
         "imu_acc",
+        "tau",
     }
     assert frame.q.shape == (len(desc.joint_names),)  # body joints only, no free-joint pose
+    assert frame.tau.shape == (len(desc.torque_joints),)  # the servos' torques, no more
     assert np.allclose(frame.q, desc.standing_q(), atol=0.02)
     assert set(frame.hand_q) == {"left_hand", "right_hand"}
 
