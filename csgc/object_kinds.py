@@ -207,7 +207,8 @@ def load_plugin_kinds() -> list[str]:
 _M = "csgc.spec.models:"
 _P = "csgc.spec.placement:"
 # in this order: a run without its plan is told by the first kind whose truth marker
-# its truths have (a shelf's truths have a resistance too, a door's a mass)
+# its truths have (a shelf's truths have a resistance too, a door's a mass, a box's
+# a tilt)
 register(ObjectKindBundle(
     name="door", truth_marker="hinge_deg", spec_model=_M + "Door", solid=_P + "door_solid",
     sim_builder="csgc.sim.objects.door:DoorKind",
@@ -216,6 +217,14 @@ register(ObjectKindBundle(
                           "hinge_stiffness_nm_per_rad", "hinge_resistance_nm",
                           "leaf_inertia_kgm2", "mass_kg", "pose_xyz_yaw"}),
     objectives=frozenset({"hinge_deg"}), supports_objects=False, stands_in_wall=True,
+))
+register(ObjectKindBundle(
+    name="box", truth_marker="com_height_m", spec_model=_M + "Box", solid=_P + "box_solid",
+    sim_builder="csgc.sim.objects.box:BoxKind",
+    behaviour="csgc.strategies.kinds.box:BoxBehaviour",
+    truth_keys=frozenset({"mass_kg", "com_m", "com_height_m", "friction", "pose_xyz_yaw",
+                          "tilt_deg"}),
+    objectives=frozenset({"pose"}), supports_objects=False,
 ))
 register(ObjectKindBundle(
     name="shelf", truth_marker="tilt_deg", spec_model=_M + "Shelf", solid=_P + "shelf_solid",

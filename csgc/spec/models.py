@@ -30,7 +30,7 @@ from pydantic_core import PydanticCustomError
 FORMAT_VERSION = 1
 """The task-file format version this module reads (the ``csgc:`` key)."""
 
-OBJECT_KINDS = ("cart", "basket", "shelf", "door")
+OBJECT_KINDS = ("cart", "basket", "shelf", "door", "box")
 FAULT_KINDS = ("early-grasp", "obstacle", "mass-change", "sensor-noise", "sensor-dropout")
 OBJECTIVE_KINDS = ("pose", "move_by", "velocity", "hinge_deg", "place_on")
 
@@ -96,6 +96,7 @@ class KindRange:
 
 _SWEEP_40 = "the +-40 % sweep of tasks/paper-experiment.yaml, seeds 0-9 (docs/benchmarks.md)"
 _BUNDLED = "the bundled tasks only (not swept yet)"
+_NOT_RUN = "issue 12's ranges; no run yet (the tumble is out of reach, bench/tumble_reach.py)"
 
 
 class ObjectSimBase(SpecModel):
@@ -266,7 +267,50 @@ class Door(ObjectBase):
     """Ranges runs have shown to work, for a door a task manipulates."""
 
 
-TaskObject = Annotated[Union[Cart, Basket, Shelf, Door], Field(discriminator="kind")]
+class BoxSim(ObjectSimBase):
+    """Box ground truth: mass, centre of mass, floor friction."""
+
+    mass_kg: PositiveFloat = 20.0
+    com_m: Vec3 = (0.0, 0.0, 0.3)
+    """Centre of mass in the box frame (m)."""
+    friction: NonNegativeFloat = 0.6
+    """Coulomb friction coefficient between box and floor."""
+
+
+class Box(ObjectBase):
+    """A rigid box standing on the floor, to be tumbled over one bottom edge onto its side.
+
+    Frame: footprint centre on the floor, +x = away from its bar (the robot stands at -x
+    and tips it about its +x bottom edge), z up. A horizontal bar across the -x face,
+    ``bar_height_m`` above the floor, is where the hands hold it (grips 0.15 m either side
+    of the centre line, the bar's axis 0.05 m in front of the face)."""
+
+    kind: Literal["box"]
+    size_m: Vec3 = (0.4, 0.4, 0.6)
+    """Bounding box [depth x, width y, height z] (m)."""
+    bar_height_m: PositiveFloat = 0.55
+    """Height of the bar's axis above the floor (m)."""
+    sim: BoxSim = Field(default_factory=BoxSim)
+
+    envelope: ClassVar[tuple[KindRange, ...]] = (
+        KindRange(("size_m", 2), 0.6, 0.6, _NOT_RUN),
+        KindRange(("sim", "mass_kg"), 15.0, 30.0, _NOT_RUN),
+        KindRange(("sim", "com_m", 2), 0.2, 0.4, _NOT_RUN),
+        KindRange(("sim", "friction"), 0.6, 0.6, _NOT_RUN),
+    )
+    """The ranges issue 12 sets for the box; no task has run on them: the tumble is
+    outside hrp2box's reach (``bench/tumble_reach.py``, docs/known-limits.md)."""
+
+    @model_validator(mode="after")
+    def _bar_on_the_face(self) -> Box:
+        if not 0.0 < self.bar_height_m < self.size_m[2]:
+            raise PydanticCustomError(
+                "bar_height", "the bar ({bar} m) must be on the box's face, below its "
+                "top ({top} m)", {"bar": self.bar_height_m, "top": self.size_m[2]})
+        return self
+
+
+TaskObject = Annotated[Union[Cart, Basket, Shelf, Door, Box], Field(discriminator="kind")]
 
 
 # --------------------------------------------------------------------------- tasks

@@ -213,6 +213,25 @@ def shelf_solid(name: str, obj) -> Solid:
     return Solid(name, parts, body, z + h)
 
 
+BOX_BAR_STANDOFF_M = 0.05
+"""A box's bar axis lies this far in front of its -x face (``csgc.sim.objects.box``)."""
+BOX_BAR_HALF_M = 0.21
+"""Half the length of a box's bar along y (m)."""
+
+
+def box_solid(name: str, obj) -> Solid:
+    """A box: the body ``size_m``; the bar in front of its -x face at ``bar_height_m``;
+    its top."""
+    z, xy, yaw = _frame(obj)
+    r = HANDLE_RADIUS_M
+    dp, wd, h = obj.size_m[0] / 2, obj.size_m[1] / 2, obj.size_m[2]
+    body = _in_frame(xy, yaw, -dp, dp, -wd, wd)
+    bar = _in_frame(xy, yaw, -dp - BOX_BAR_STANDOFF_M - r, -dp, -BOX_BAR_HALF_M, BOX_BAR_HALF_M)
+    bz = obj.bar_height_m
+    parts = (Part(body, z, z + h, "body"), Part(bar, z + bz - r, z + bz + r, "bar"))
+    return Solid(name, parts, body, z + h)
+
+
 def door_solid(name: str, obj) -> Solid:
     """A door: the frame (jambs and lintel) ``width_m`` + 2 x (gap + jamb) wide, the knobs
     on both faces; nothing rests on a door."""

@@ -16,7 +16,7 @@ from csgc.strategies.kinds import capabilities
 
 ROOT = Path(__file__).resolve().parents[2]
 STRATEGIES = ROOT / "csgc" / "strategies"
-BUILT_IN = {"cart", "basket", "shelf", "door"}
+BUILT_IN = {"cart", "basket", "shelf", "door", "box"}
 
 
 def test_every_task_file_model_has_its_bundle_and_back():
@@ -39,7 +39,7 @@ def test_a_second_bundle_of_a_name_is_refused_and_an_unknown_name_lists_the_know
     with pytest.raises(ValueError, match="unknown objectives"):
         object_kinds.register(object_kinds.ObjectKindBundle(name="x", objectives={"fly"}))
     assert "x" not in object_kinds.known()
-    with pytest.raises(object_kinds.UnknownObjectKind, match="known: basket, cart, door"):
+    with pytest.raises(object_kinds.UnknownObjectKind, match="known: basket, box, cart, door"):
         object_kinds.get("crate")
     with pytest.raises(KeyError, match="no behaviour for object kind 'crate'"):
         behaviour_for("crate")
@@ -48,6 +48,7 @@ def test_a_second_bundle_of_a_name_is_refused_and_an_unknown_name_lists_the_know
 def test_a_run_without_its_plan_tells_the_kind_from_its_truths():
     assert object_kinds.kind_from_truth({"hinge_deg": 3, "mass_kg": 1}) == "door"
     assert object_kinds.kind_from_truth({"tilt_deg": 1, "resistance_force_n": 2}) == "shelf"
+    assert object_kinds.kind_from_truth({"tilt_deg": 1, "com_height_m": 0.3}) == "box"
     assert object_kinds.kind_from_truth({"com_world_m": 0, "mass_kg": 1}) == "basket"
     assert object_kinds.kind_from_truth({"resistance_force_n": 2}) == "cart"
     assert object_kinds.kind_from_truth({"mass_kg": 1}) is None

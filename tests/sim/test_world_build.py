@@ -103,5 +103,5 @@ def test_kind_registry_refuses_duplicates_and_names_the_known_kinds():
     with pytest.raises(ValueError, match="already registered"):
         object_kinds.register(object_kinds.ObjectKindBundle(name="cart", sim_builder=AnotherCart))
     assert type(object_kind("cart")).__name__ == "CartKind"
-    with pytest.raises(UnknownObjectKind, match="known: basket, cart"):
+    with pytest.raises(UnknownObjectKind, match="known: basket, box, cart"):
         object_kind("crate")
