@@ -10,7 +10,8 @@ registered by name so strategies can declare which they need::
     est.estimate()["mass_kg"]
 
 Registered names: ``mass_com``, ``resistance``, ``oe_reaction``, ``inclination``,
-``grasp_state``, ``operational_force``, ``hinge_resistance`` (see :func:`names`).
+``grasp_state``, ``operational_force``, ``hinge_resistance``, ``edge_tilt`` (see
+:func:`names`).
 """
 
 from .base import DEFAULT_GRAVITY_M_S2, Estimator, EstimatorInputError
@@ -18,6 +19,7 @@ from .registry import UnknownEstimatorError, create, get, names, register
 from .wrench import SensorTare, hand_wrench_on_object_world
 
 # Importing the modules registers the estimators.
+from .edge_tilt import EdgeTiltEstimator
 from .grasp_state import GraspStateEstimator
 from .hinge_resistance import HingeResistanceEstimator
 from .inclination import InclinationEstimator
@@ -37,6 +39,7 @@ __all__ = [
     "register",
     "SensorTare",
     "hand_wrench_on_object_world",
+    "EdgeTiltEstimator",
     "GraspStateEstimator",
     "HingeResistanceEstimator",
     "InclinationEstimator",

@@ -1,0 +1,153 @@
+"""Can hrp2box hold a box's bar through a tumble? The hands' targets along the tumble,
+checked with the controller's whole-body IK from every stance clear of the box.
+
+    python bench/tumble_reach.py                      # the box of issue 12 (0.4 x 0.4 x 0.6 m)
+    python bench/tumble_reach.py --size 0.4,0.4,0.6 --bar-height 0.55 --json
+
+The box (``csgc.spec.models.Box``, its frame at the footprint centre, the bar across its
+-x face) is turned about its +x bottom edge, away from the robot, by each angle of
+``--angles`` (deg; 90 = lying on its +x face). The two hands hold the bar where
+``csgc.strategies.kinds.box.BoxBehaviour`` puts them, turned with the box (the grasp is
+rigid); the hand may grip the bar at any pitch about the bar's axis (``--pitches``, deg,
+positive = the approach pitched down), kept through the tumble. The robot stands facing
++x, its mid-feet pose at x (``--stances``, m, y = 0), and a stance counts only when it is
+*clear*: the toes (half the sole length ahead of the mid-feet) at least ``--clearance``
+behind every point of the box and its bar below 0.5 m (the legs).
+
+For every angle the script prints the stances from which the IK holds both hands on the
+bar (``bench/envelope.py``'s test: converged, hands within 1 cm and 0.1 rad, feet and COM
+held; no collision test of arms or trunk with the box, so it is optimistic), for the best
+pitch, and which of them are clear. A tumble is possible from one stance when a clear
+stance reaches every angle, with stepping when every angle has some clear stance; an
+angle without any clear stance cannot be held at all. Robot: hrp2box. About 2 min.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "bench"))
+
+LEG_HEIGHT_M = 0.5
+"""Box points below this height (m) must stay clear of the feet."""
+
+
+def _floats(text: str) -> list[float]:
+    return [float(v) for v in text.split(",") if v.strip()]
+
+
+def _rot_y(a: float) -> np.ndarray:
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+
+
+def box_points(size, bar_height: float) -> np.ndarray:
+    """The box's corners and the bar's ends (object frame, (n, 3), m)."""
+    from csgc.strategies.kinds.box import BOX_BAR_STANDOFF_M
+
+    d, w, h = (float(v) for v in size)
+    pts = [[sx * d / 2, sy * w / 2, z] for sx in (-1, 1) for sy in (-1, 1) for z in (0.0, h)]
+    pts += [[-d / 2 - BOX_BAR_STANDOFF_M, sy * w / 2, bar_height] for sy in (-1, 1)]
+    return np.array(pts)
+
+
+def near_extent(size, bar_height: float, angle: float) -> float:
+    """The smallest x (m, object frame standing) of the box's points below
+    ``LEG_HEIGHT_M`` with the box turned ``angle`` (rad) about its +x bottom edge."""
+    edge = np.array([size[0] / 2, 0.0, 0.0])
+    pts = (box_points(size, bar_height) - edge) @ _rot_y(angle).T + edge
+    low = pts[pts[:, 2] < LEG_HEIGHT_M]
+    return float(low[:, 0].min()) if len(low) else float(pts[:, 0].min())
+
+
+def grips(model: dict, angle: float, pitch: float) -> dict[str, np.ndarray]:
+    """Both hands on the bar (object frame of the box standing, 4x4) with the box turned
+    ``angle`` (rad) about its +x edge and the hand pitched ``pitch`` (rad) about the bar."""
+    from csgc.strategies.kinds.box import BoxBehaviour
+
+    kind = BoxBehaviour()
+    T = kind.tumbled(np.eye(4), model, angle)
+    P = np.eye(4)
+    P[:3, :3] = _rot_y(pitch)
+    return {f"{side}_hand": T @ kind.T_object_grasp(model, side) @ P
+            for side in ("left", "right")}
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--size", default="0.4,0.4,0.6", help="depth,width,height (m)")
+    ap.add_argument("--bar-height", type=float, default=0.55, help="bar height (m)")
+    ap.add_argument("--angles", default="0,10,20,30,40,50,60,70,80,90", help="deg")
+    ap.add_argument("--pitches", default="0,30,60", help="hand pitch about the bar (deg)")
+    ap.add_argument("--stances", default="-0.9,0.6,0.1", help="first,last,step of mid-feet x (m)")
+    ap.add_argument("--clearance", type=float, default=0.03, help="toes behind the box (m)")
+    ap.add_argument("--json", action="store_true")
+    args = ap.parse_args(argv)
+
+    import warnings
+
+    warnings.filterwarnings("ignore")
+    from envelope import Tester
+
+    from csgc.robots import load_robot
+
+    desc = load_robot("hrp2box")
+    toe = desc.foot.length_m / 2
+    tester = Tester(desc)
+    size = _floats(args.size)
+    model = {"size_m": size, "bar_height_m": args.bar_height}
+    a0, a1, step = _floats(args.stances)
+    stances = [round(float(x), 3) for x in np.arange(a0, a1 + 1e-9, step)]
+    t0 = time.process_time()
+    rows = []
+    for deg in _floats(args.angles):
+        angle = math.radians(deg)
+        limit = near_extent(size, args.bar_height, angle) - args.clearance - toe
+        best = None
+        for pitch_deg in _floats(args.pitches):
+            targets = grips(model, angle, math.radians(pitch_deg))
+            ok = []
+            for x in stances:
+                shift = np.eye(4)
+                shift[0, 3] = -x
+                if tester.ik_ok({h: shift @ T for h, T in targets.items()}):
+                    ok.append(x)
+            clear = [x for x in ok if x <= limit]
+            key = (len(clear), len(ok))
+            if best is None or key > best[0]:
+                best = (key, pitch_deg, ok, clear)
+        bar = grips(model, angle, 0.0)["left_hand"][:3, 3]
+        rows.append({"angle_deg": deg, "bar_x_m": round(float(bar[0]), 3),
+                     "bar_z_m": round(float(bar[2]), 3), "clear_below_x_m": round(limit, 3),
+                     "pitch_deg": best[1], "ik_stances_x_m": best[2],
+                     "clear_stances_x_m": best[3]})
+    cpu = time.process_time() - t0
+    if args.json:
+        print(json.dumps({"size_m": size, "bar_height_m": args.bar_height, "rows": rows,
+                          "cpu_s": round(cpu, 1)}))
+        return 0
+    print(f"box {size} m, bar at {args.bar_height} m; mid-feet x searched {stances[0]}..{stances[-1]} m")
+    print(f"{'angle':>5} {'bar x':>6} {'bar z':>6} {'clear if x <=':>13} {'pitch':>5}  IK holds from x (clear ones *)")
+    for r in rows:
+        marks = " ".join(f"{x:+.1f}{'*' if x in r['clear_stances_x_m'] else ''}"
+                         for x in r["ik_stances_x_m"]) or "none"
+        print(f"{r['angle_deg']:5.0f} {r['bar_x_m']:6.3f} {r['bar_z_m']:6.3f} "
+              f"{r['clear_below_x_m']:13.3f} {r['pitch_deg']:5.0f}  {marks}")
+    held = [r["angle_deg"] for r in rows if r["clear_stances_x_m"]]
+    print(f"angles some clear stance holds: {held or 'none'}; "
+          f"none holds: {[r['angle_deg'] for r in rows if not r['clear_stances_x_m']] or 'none'}")
+    print(f"cpu {cpu:.1f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
