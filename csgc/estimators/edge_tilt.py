@@ -98,7 +98,11 @@ class EdgeTiltEstimator(Estimator):
         min_travel_speed_m_s: the hands count as moving along the tilt above this, m/s.
         min_duration_s: persistence of a rise or landing candidate, s.
         min_fit_tilt_deg: tilted samples enter the fit from this inclination, deg.
-        max_angular_speed_rad_s: quasi-static gate of the fit on the hands' rotation rate.
+        max_angular_speed_rad_s: quasi-static gate of the fit: the hands' mean rotation
+            rate about the edge over ``speed_window_s`` stays below this, rad/s (a tilt
+            in steps, each held still a moment, feeds the fit; a steady lowering must
+            be this slow).
+        speed_window_s: the rotation rate is the mean over this time, s.
         min_fit_span_deg: the fit is ready once its samples span this much tilt, deg.
         landing_ratio: landing threshold as a fraction of the weight's moment.
         landing_sign: +1: the new face lies beyond the edge (the object tipped over it);
@@ -123,7 +127,8 @@ class EdgeTiltEstimator(Estimator):
         min_travel_speed_m_s: float = 0.002,
         min_duration_s: float = 0.15,
         min_fit_tilt_deg: float = 1.0,
-        max_angular_speed_rad_s: float = 0.6,
+        max_angular_speed_rad_s: float = 0.02,
+        speed_window_s: float = 0.1,
         min_fit_span_deg: float = 3.0,
         landing_ratio: float = 0.25,
         landing_sign: float = 1.0,
@@ -148,6 +153,7 @@ class EdgeTiltEstimator(Estimator):
         self.min_duration_s = float(min_duration_s)
         self.min_fit_tilt_rad = math.radians(float(min_fit_tilt_deg))
         self.max_angular_speed_rad_s = float(max_angular_speed_rad_s)
+        self.speed_window_s = float(speed_window_s)
         self.min_fit_span_rad = math.radians(float(min_fit_span_deg))
         self.landing_ratio = float(landing_ratio)
         self.landing_sign = 1.0 if landing_sign >= 0 else -1.0
@@ -166,7 +172,7 @@ class EdgeTiltEstimator(Estimator):
         self.moment_nm = math.nan
         self.slope_nm_m = math.nan
         self.theta = math.nan
-        self._theta_prev: float | None = None
+        self._thetas = SlidingWindow(1)  # the inclination's recent history (rad)
         self._AtA = np.zeros((2, 2))
         self._Atb = np.zeros(2)
         self._n_fit = 0
@@ -221,9 +227,15 @@ class EdgeTiltEstimator(Estimator):
             self._tangent = tan / norm
         R_rel = mean_rotation(np.einsum("kij,klj->kil", R, self._R0))
         theta = float(_rotation_vector(R_rel) @ self.u)
-        rate = (abs(theta - self._theta_prev) / dt if self._theta_prev is not None and dt > 0
-                else 0.0)
-        self._theta_prev = theta
+        self._thetas.append(float(t), (theta,))
+        ts = self._thetas.t
+        old = int(np.searchsorted(ts, float(t) - self.speed_window_s, side="right")) - 1
+        if old > 0:
+            self._thetas.pop_front(old)
+        ts = self._thetas.t
+        span = float(ts[-1] - ts[0])
+        rate = (abs(theta - float(self._thetas.x[0, 0])) / span
+                if span >= 0.5 * self.speed_window_s else math.inf)
         self.theta = theta
         M_raw = float(self.u @ (np.cross(p - self.e, f) + n).sum(axis=0))
         M = float(self._lp.update(M_raw, dt))

@@ -11,14 +11,16 @@ import pytest
 from csgc.estimators import EdgeTiltEstimator, EstimatorInputError, create
 from est_synthetic import G, rot_y, rot_z
 
-DT = 0.002
+DT = 0.005
 DEPTH = 0.4
 BAR = [np.array([-0.25, 0.15, 0.55]), np.array([-0.25, -0.15, 0.55])]  # box frame
 
 
 def tumble(mass, com_x, com_z, yaw=0.0, noise_n=0.3, seed=0, end_deg=90.0,
-           omega=0.15, landing=True):
+           omega=0.3, step_deg=5.0, hold_s=0.3, landing=True):
     """Samples (t, p, R, f, n) and the times of the rise and of the landing.
+
+    The tilt goes in steps of ``step_deg`` at ``omega`` (rad/s), each held ``hold_s``.
 
     The box's frame: footprint centre, its pivot edge at x = DEPTH / 2, tipped about +y
     (world: turned by ``yaw``). ``com_x`` is the COM's x in the box frame."""
@@ -61,8 +63,12 @@ def tumble(mass, com_x, com_z, yaw=0.0, noise_n=0.3, seed=0, end_deg=90.0,
     t_rise = t
     theta, end = 0.0, math.radians(end_deg)
     while theta < end:
-        sample(theta, G * (a * math.cos(theta) - b * math.sin(theta)), s)
-        theta += omega * DT
+        goal = min(end, theta + math.radians(step_deg))
+        while theta < goal:
+            sample(theta, G * (a * math.cos(theta) - b * math.sin(theta)), s)
+            theta = min(goal, theta + omega * DT)
+        for _ in range(int(hold_s / DT)):
+            sample(theta, G * (a * math.cos(theta) - b * math.sin(theta)), s)
     t_land = t
     if landing:  # the floor takes the weight on the new face: the hands' moment goes to 0
         M_end = G * (a * math.cos(end) - b * math.sin(end))
