@@ -84,6 +84,8 @@ class ObjectKindBundle:
             from the kinds registered after it (:func:`kind_from_truth`).
         objective_check: replaces ``csgc.runtime.evaluation.objective_check`` for this
             kind (same signature); None: the generic check.
+        primitives: the primitive types a task on this kind may use (``csgc validate``
+            refuses others, with ``primitives_hint`` as the hint); None: any.
     """
 
     name: str
@@ -97,6 +99,8 @@ class ObjectKindBundle:
     stands_in_wall: bool = False
     objective_check: Any = None
     truth_marker: str = ""
+    primitives: frozenset[str] | None = None
+    primitives_hint: str = ""
     _cache: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
 
     def _instance(self, part: str) -> Any:
@@ -225,6 +229,11 @@ register(ObjectKindBundle(
     truth_keys=frozenset({"mass_kg", "com_m", "com_height_m", "friction", "pose_xyz_yaw",
                           "tilt_deg"}),
     objectives=frozenset({"pose"}), supports_objects=False,
+    # no strategies tumble a box: hrp2box cannot hold its bar through a tumble
+    primitives=frozenset(),
+    primitives_hint="no primitive runs on a box yet: hrp2box cannot hold its bar through a "
+                    "tumble (bench/tumble_reach.py, docs/known-limits.md); a box can stand "
+                    "as scenery",
 ))
 register(ObjectKindBundle(
     name="shelf", truth_marker="tilt_deg", spec_model=_M + "Shelf", solid=_P + "shelf_solid",

@@ -89,6 +89,7 @@ def check_semantics(data: Any, source_map: SourceMap) -> list[Diagnostic]:
                 report.add(("tasks", i, "object"), f"unknown object '{object_name}'",
                            did_you_mean(object_name, objects))
         _check_primitives(report, ("tasks", i), task)
+        _check_kind_primitives(report, ("tasks", i), task, kinds_by_name)
         _check_objective(report, ("tasks", i), task, objects, kinds_by_name, used_objects)
 
     task_names = list(first_task_index)
@@ -146,6 +147,23 @@ def _check_primitives(report: _Report, task_path: YamlPath, task: dict) -> None:
             report.add(path, "priority missing: give every primitive of the task a priority, "
                        "or none (then list order counts)",
                        f"primitives[{with_priority[0]}] has one")
+
+
+def _check_kind_primitives(report: _Report, task_path: YamlPath, task: dict,
+                           object_kinds_by_name: dict[str, str | None]) -> None:
+    """Each primitive must be one the task's object kind declares (``primitives`` of its
+    bundle; None: any)."""
+    object_name = _str(task.get("object"))
+    bundle = _bundle(object_kinds_by_name.get(object_name) if object_name else None)
+    if bundle is None or bundle.primitives is None:
+        return
+    for k, prim in enumerate(_list(task.get("primitives"))):
+        kind = _str(_dict(prim).get("type"))
+        if kind is not None and kind not in bundle.primitives:
+            allowed = ", ".join(sorted(bundle.primitives)) or "none"
+            report.add(task_path + ("primitives", k, "type"),
+                       f"a {bundle.name} takes no '{kind}' primitive (it takes: {allowed})",
+                       bundle.primitives_hint or None)
 
 
 def _bundle(kind: str | None):
