@@ -12,7 +12,7 @@ rigid); the hand may grip the bar at any pitch about the bar's axis (``--pitches
 positive = the approach pitched down), kept through the tumble. The robot stands facing
 +x, its mid-feet pose at x (``--stances``, m, y = 0), and a stance counts only when it is
 *clear*: the toes (half the sole length ahead of the mid-feet) at least ``--clearance``
-behind every point of the box and its bar below 0.5 m (the legs).
+behind every part of the box and its bar below 0.5 m (the legs).
 
 For every angle the script prints the stances from which the IK holds both hands on the
 bar (``bench/envelope.py``'s test: converged, hands within 1 cm and 0.1 rad, feet and COM
@@ -50,23 +50,37 @@ def _rot_y(a: float) -> np.ndarray:
     return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
 
-def box_points(size, bar_height: float) -> np.ndarray:
-    """The box's corners and the bar's ends (object frame, (n, 3), m)."""
-    from csgc.strategies.kinds.box import BOX_BAR_STANDOFF_M
-
-    d, w, h = (float(v) for v in size)
-    pts = [[sx * d / 2, sy * w / 2, z] for sx in (-1, 1) for sy in (-1, 1) for z in (0.0, h)]
-    pts += [[-d / 2 - BOX_BAR_STANDOFF_M, sy * w / 2, bar_height] for sy in (-1, 1)]
-    return np.array(pts)
+def _below(poly: np.ndarray, height: float) -> np.ndarray:
+    """The part of the convex polygon ``poly`` ((n, 2) x, z) at or below ``height``."""
+    out = []
+    for a, b in zip(poly, np.roll(poly, -1, axis=0)):
+        if a[1] <= height:
+            out.append(a)
+        if (a[1] - height) * (b[1] - height) < 0:
+            out.append(a + (height - a[1]) / (b[1] - a[1]) * (b - a))
+    return np.array(out)
 
 
 def near_extent(size, bar_height: float, angle: float) -> float:
-    """The smallest x (m, object frame standing) of the box's points below
-    ``LEG_HEIGHT_M`` with the box turned ``angle`` (rad) about its +x bottom edge."""
-    edge = np.array([size[0] / 2, 0.0, 0.0])
-    pts = (box_points(size, bar_height) - edge) @ _rot_y(angle).T + edge
-    low = pts[pts[:, 2] < LEG_HEIGHT_M]
-    return float(low[:, 0].min()) if len(low) else float(pts[:, 0].min())
+    """The smallest x (m, object frame standing) of the box and its bar below
+    ``LEG_HEIGHT_M`` with the box turned ``angle`` (rad) about its +x bottom edge (the
+    box's side section, a rectangle in x-z, clipped at that height)."""
+    from csgc.strategies.kinds.box import BOX_BAR_STANDOFF_M
+
+    d, h = float(size[0]), float(size[2])
+    c, s_ = math.cos(angle), math.sin(angle)
+
+    def turn(x: float, z: float) -> np.ndarray:  # about the edge (d/2, 0), top toward +x
+        rx = x - d / 2
+        return np.array([d / 2 + rx * c + z * s_, -rx * s_ + z * c])
+
+    section = np.array([turn(-d / 2, 0.0), turn(d / 2, 0.0), turn(d / 2, h), turn(-d / 2, h)])
+    low = _below(section, LEG_HEIGHT_M)
+    xs = list(low[:, 0]) if len(low) else [float(section[:, 0].min())]
+    bar = turn(-d / 2 - BOX_BAR_STANDOFF_M, bar_height)
+    if bar[1] <= LEG_HEIGHT_M:
+        xs.append(float(bar[0]))
+    return float(min(xs))
 
 
 def grips(model: dict, angle: float, pitch: float) -> dict[str, np.ndarray]:

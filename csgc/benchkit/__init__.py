@@ -5,6 +5,7 @@ Not part of the runtime: nothing in ``csgc`` outside this package imports it. Th
 """
 
 from csgc.benchkit.payload_world import build_payload_world
+from csgc.benchkit.probe_tumble import tumble_with_probes
 from csgc.benchkit.walk import path_error, walk_scenario
 
-__all__ = ["build_payload_world", "path_error", "walk_scenario"]
+__all__ = ["build_payload_world", "path_error", "tumble_with_probes", "walk_scenario"]
