@@ -19,7 +19,9 @@ bar (``bench/envelope.py``'s test: converged, hands within 1 cm and 0.1 rad, fee
 held; no collision test of arms or trunk with the box, so it is optimistic), for the best
 pitch, and which of them are clear. A tumble is possible from one stance when a clear
 stance reaches every angle, with stepping when every angle has some clear stance; an
-angle without any clear stance cannot be held at all. Robot: hrp2box. About 2 min.
+angle without any clear stance cannot be held at all. ``--com-drop D`` asks the IK for
+the COM ``D`` m below the standing height (a crouch; the controller itself keeps the COM
+height fixed) and checks that it gets there within 1 cm. Robot: hrp2box. About 1 min.
 """
 
 from __future__ import annotations
@@ -96,6 +98,41 @@ def grips(model: dict, angle: float, pitch: float) -> dict[str, np.ndarray]:
             for side in ("left", "right")}
 
 
+def ik_holds(tester, poses: dict[str, np.ndarray], com_drop_m: float) -> bool:
+    """``bench/envelope.py``'s IK test of the hand targets ``poses`` (walk frame), with the
+    COM target ``com_drop_m`` below the standing height (0: the test as it is there)."""
+    if com_drop_m == 0.0:
+        return tester.ik_ok(poses)
+    from envelope import HAND_POS_TOL_IK_M, HAND_ROT_TOL_IK_RAD
+
+    from csgc.control.controller import walk_frame
+    from csgc.control.errors import WholeBodySolveError
+
+    ctl = tester._make_loop().controller
+    feet_T = {s: f.T_world_sole() for s, f in ctl.feet.items()}
+    com = ctl.wb.com_world()
+    tg = ctl._targets(feet_T=feet_T, com_xy=com[:2],
+                      disp={h: np.zeros(3) for h in ("left_hand", "right_hand")})
+    tg.com_world = tg.com_world - np.array([0.0, 0.0, com_drop_m])
+    W = walk_frame(feet_T["left"], feet_T["right"])
+    for h, T in poses.items():
+        setattr(tg, f"T_world_{h}", W @ T)
+    try:
+        ctl.wb.converge(tg, iterations=400)
+    except WholeBodySolveError:
+        return False
+    if abs(float(ctl.wb.com_world()[2] - tg.com_world[2])) > 0.01:
+        return False
+    for h, T in poses.items():
+        got, want = ctl.wb.T_world(ctl.frames[h]), W @ T
+        if np.linalg.norm(got[:3, 3] - want[:3, 3]) > HAND_POS_TOL_IK_M:
+            return False
+        cos = (np.trace(got[:3, :3].T @ want[:3, :3]) - 1.0) / 2.0
+        if math.acos(max(-1.0, min(1.0, cos))) > HAND_ROT_TOL_IK_RAD:
+            return False
+    return True
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--size", default="0.4,0.4,0.6", help="depth,width,height (m)")
@@ -104,6 +141,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--pitches", default="0,30,60", help="hand pitch about the bar (deg)")
     ap.add_argument("--stances", default="-0.9,0.6,0.1", help="first,last,step of mid-feet x (m)")
     ap.add_argument("--clearance", type=float, default=0.03, help="toes behind the box (m)")
+    ap.add_argument("--com-drop", type=float, default=0.0, help="COM below standing (m)")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
 
@@ -133,7 +171,8 @@ def main(argv: list[str] | None = None) -> int:
             for x in stances:
                 shift = np.eye(4)
                 shift[0, 3] = -x
-                if tester.ik_ok({h: shift @ T for h, T in targets.items()}):
+                if ik_holds(tester, {h: shift @ T for h, T in targets.items()},
+                            args.com_drop):
                     ok.append(x)
             clear = [x for x in ok if x <= limit]
             key = (len(clear), len(ok))
@@ -146,10 +185,11 @@ def main(argv: list[str] | None = None) -> int:
                      "clear_stances_x_m": best[3]})
     cpu = time.process_time() - t0
     if args.json:
-        print(json.dumps({"size_m": size, "bar_height_m": args.bar_height, "rows": rows,
-                          "cpu_s": round(cpu, 1)}))
+        print(json.dumps({"size_m": size, "bar_height_m": args.bar_height,
+                          "com_drop_m": args.com_drop, "rows": rows, "cpu_s": round(cpu, 1)}))
         return 0
-    print(f"box {size} m, bar at {args.bar_height} m; mid-feet x searched {stances[0]}..{stances[-1]} m")
+    print(f"box {size} m, bar at {args.bar_height} m; mid-feet x searched {stances[0]}..{stances[-1]} m"
+          f"; COM {args.com_drop} m below standing")
     print(f"{'angle':>5} {'bar x':>6} {'bar z':>6} {'clear if x <=':>13} {'pitch':>5}  IK holds from x (clear ones *)")
     for r in rows:
         marks = " ".join(f"{x:+.1f}{'*' if x in r['clear_stances_x_m'] else ''}"
