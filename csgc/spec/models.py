@@ -272,7 +272,8 @@ class BoxSim(ObjectSimBase):
 
     mass_kg: PositiveFloat = 20.0
     com_m: Vec3 = (0.0, 0.0, 0.3)
-    """Centre of mass in the box frame (m)."""
+    """Centre of mass in the box frame (m); the edge-tilt estimator takes it to lie in the
+    middle of the footprint (``csgc.estimators.edge_tilt``)."""
     friction: NonNegativeFloat = 0.6
     """Coulomb friction coefficient between box and floor."""
 

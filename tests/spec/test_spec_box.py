@@ -55,3 +55,12 @@ def test_the_box_ranges_warn_at_their_values(tmp_path, box_takes_any_primitive):
     assert "15-30" in found["objects.box.sim.mass_kg"].message
     loaded = load_task_file(BAD)  # the bundled values: inside
     assert check_envelope(loaded.model, loaded.source_map) == []
+
+
+def test_a_bar_above_the_box_is_refused_at_its_line(tmp_path):
+    path = tmp_path / "high-bar.yaml"
+    path.write_text(BAD.read_text().replace("bar_height_m: 0.55", "bar_height_m: 0.7"))
+    result = CliRunner().invoke(app, ["validate", str(path)])
+    assert result.exit_code == 2
+    assert "high-bar.yaml:7:5: error: the bar (0.7 m)" in result.output  # at objects.box
+    assert "the bar (0.7 m) must be on the box's face, below its top (0.6 m)" in result.output
