@@ -21,8 +21,13 @@ hands' force at the step frequency by several newtons (measured: +-3.5 N along a
 whole cycles removes that rocking (to 0.4 N along, 0.5 N across over 23 s of cruise).
 
 An unexpected contact *starts* when the error's magnitude exceeds
-``max(min_excess_n, excess_fraction * expected)`` for ``persist_s``; it *ends* when the
-magnitude has stayed below half that bound for ``clear_s``. While a contact lasts, the
+``max(min_excess_n, excess_fraction * expected)`` and its component along the push at
+least ``along_share`` of that bound, for ``persist_s``: whatever the object meets resists
+its motion, while a change of the lateral force alone is the push steering the object
+(measured with ``--noise`` on the paper experiment: 1.6 N across and 0.16 N along, 21 s
+before the cart reached the leaf, as the push brought back a cart that had started 1.6
+deg off its path). It *ends* when the magnitude has stayed below half the bound for
+``clear_s``. While a contact lasts, the
 push keeps the resistance estimator's samples out (the hands then feel the object and
 the obstacle together) and the lateral baseline is frozen.
 
@@ -45,6 +50,8 @@ class UnexpectedContactDetector:
             timing; 1.6 s is two 0.8 s steps).
         min_excess_n: smallest force error that counts (N).
         excess_fraction: force error as a fraction of the expected force that counts.
+        along_share: the error along the push must reach this share of the bound too,
+            to start a contact.
         persist_s: the error must last this long to start a contact (s).
         clear_s: the error must stay under half the bound this long to end it (s).
         lateral_tau_s: time constant (s) with which the lateral baseline follows the
@@ -54,6 +61,7 @@ class UnexpectedContactDetector:
     window_s: float = 1.6
     min_excess_n: float = 1.2
     excess_fraction: float = 0.10
+    along_share: float = 0.5
     persist_s: float = 0.4
     clear_s: float = 1.0
     lateral_tau_s: float = 6.0
@@ -138,7 +146,8 @@ class UnexpectedContactDetector:
             self.lateral_baseline_n = self.filtered_lateral_n
         excess, bound = self.excess_n(expected_n), self.bound_n(expected_n)
         if not self.in_contact:
-            if excess <= bound:
+            resisted = self.along_excess_n(expected_n) >= self.along_share * bound
+            if excess <= bound or not resisted:
                 self._end_excursion(started=False)
                 self.max_excess_n = max(self.max_excess_n, excess)
                 dt = t - self._samples[-2][0] if len(self._samples) > 1 else 0.0

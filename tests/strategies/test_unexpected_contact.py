@@ -61,18 +61,30 @@ def test_a_short_knock_is_no_contact():
     assert 0.9 < det.max_excess_n < det.bound_n(12.0)  # the knock is the margin used
 
 
-def test_a_lasting_sideways_force_starts_a_contact():
+def test_a_sideways_force_counts_with_a_resisted_push():
     """A door leaf brushing the cart's side pushes it across the path (the 2.4 N of the
-    paper experiment), with little change along it."""
+    paper experiment) while it holds it back a little: that starts a contact, though
+    the push's own excess (0.7 N) is below the bound."""
     det = UnexpectedContactDetector()
     t, changes = _feed(det, 0.0, 8.0, lambda t: 12.0, lateral=lambda t: -1.7)
     assert changes == [] and det.lateral_baseline_n == pytest.approx(-1.7)
-    t, changes = _feed(det, t, 4.0, lambda t: 12.5, lateral=lambda t: 0.7)
+    t, changes = _feed(det, t, 4.0, lambda t: 12.7, lateral=lambda t: 0.7)
     assert [c for _, c in changes] == ["started"]
-    assert det.lateral_excess_n() == pytest.approx(2.4, abs=0.15)  # less what the baseline
-    # followed while the average rose to the bound
+    # less what the baseline followed while the averages rose to the bound
+    assert det.lateral_excess_n() == pytest.approx(2.4, abs=0.3)
     t, changes = _feed(det, t, 4.0, lambda t: 12.0, lateral=lambda t: -1.7)
     assert [c for _, c in changes] == ["ended"]
+
+
+def test_a_sideways_force_alone_is_the_push_steering():
+    """The push bringing a cart back onto its path leans on it sideways, the force along
+    the push unchanged (measured with --noise: 1.6 N across, 0.16 N along): no contact."""
+    det = UnexpectedContactDetector()
+    t, _ = _feed(det, 0.0, 8.0, lambda t: 12.0, lateral=lambda t: 0.0)
+    t, changes = _feed(det, t, 6.0, lambda t: 12.16, lateral=lambda t: 2.5)
+    assert changes == [] and not det.in_contact
+    assert det.max_excess_n > det.bound_n(12.0)  # big enough, but nothing resisted
+    assert det.excess_n(12.0) < det.bound_n(12.0)  # and the baseline has taken it up
 
 
 def test_the_window_must_fill_before_anything_counts():
