@@ -182,13 +182,15 @@ def bundles() -> list[ObjectKindBundle]:
 
 
 def kind_from_truth(truth: dict[str, Any]) -> str | None:
-    """The first registered kind whose ``truth_marker`` is a key of ``truth`` (a task's
-    truths in ``summary.json``), or None: what a run directory without its plan tells
-    of an object's kind."""
-    for b in _KINDS.values():
-        if b.truth_marker and b.truth_marker in truth:
-            return b.name
-    return None
+    """The kind whose ``truth_marker`` is a key of ``truth`` (a task's truths in
+    ``summary.json``), or None: what a run directory without its plan tells of an
+    object's kind. When several markers are there (a box reports a tilt as a shelf
+    does), the kind sharing the most keys with ``truth`` wins, then the first
+    registered."""
+    found = [b for b in _KINDS.values() if b.truth_marker and b.truth_marker in truth]
+    if not found:
+        return None
+    return max(found, key=lambda b: len(set(b.truth_keys) & set(truth))).name
 
 
 def load_plugin_kinds() -> list[str]:
