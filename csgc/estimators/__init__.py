@@ -10,8 +10,8 @@ registered by name so strategies can declare which they need::
     est.estimate()["mass_kg"]
 
 Registered names: ``mass_com``, ``resistance``, ``oe_reaction``, ``inclination``,
-``grasp_state``, ``operational_force``, ``hinge_resistance``, ``joint_overload`` (see
-:func:`names`).
+``grasp_state``, ``operational_force``, ``hinge_resistance``, ``edge_tilt``,
+``joint_overload`` (see :func:`names`).
 """
 
 from .base import DEFAULT_GRAVITY_M_S2, Estimator, EstimatorInputError
@@ -19,6 +19,7 @@ from .registry import UnknownEstimatorError, create, get, names, register
 from .wrench import SensorTare, hand_wrench_on_object_world
 
 # Importing the modules registers the estimators.
+from .edge_tilt import EdgeTiltEstimator
 from .grasp_state import GraspStateEstimator
 from .hinge_resistance import HingeResistanceEstimator
 from .inclination import InclinationEstimator
@@ -39,6 +40,7 @@ __all__ = [
     "register",
     "SensorTare",
     "hand_wrench_on_object_world",
+    "EdgeTiltEstimator",
     "GraspStateEstimator",
     "HingeResistanceEstimator",
     "InclinationEstimator",
