@@ -11,6 +11,7 @@ part                a dotted path to                       read by
 ``sim_builder``     an ``ObjectKind`` class (``csgc.sim``)  the simulator
 ``behaviour``       an ``ObjectBehaviour`` class           the strategies
 ``objective_check`` ``check(objective, start, end, all)``  the runtime's evaluation
+``envelope_check``  ``check(o: ObjectEnvelope) -> None``   ``csgc.spec.envelope``
 ==================  =====================================  ===============================
 
 plus plain data: ``truth_keys`` (what the simulator's ``truth()`` reports),
@@ -86,6 +87,11 @@ class ObjectKindBundle:
             kind (same signature); None: the generic check.
         primitives: the primitive types a task on this kind may use (``csgc validate``
             refuses others, with ``primitives_hint`` as the hint); None: any.
+        envelope_check: ``check(o: csgc.spec.envelope.ObjectEnvelope) -> None``, which
+            of the object's values meet which of the robot's ranges (robot.yaml
+            ``envelope``), reported through ``o.robot_range``; called for each object a
+            task manipulates. None: none of them (the kind's own ranges, its model's
+            ``envelope``, are checked either way).
     """
 
     name: str
@@ -101,6 +107,7 @@ class ObjectKindBundle:
     truth_marker: str = ""
     primitives: frozenset[str] | None = None
     primitives_hint: str = ""
+    envelope_check: Any = None
     _cache: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
 
     def _instance(self, part: str) -> Any:
@@ -138,6 +145,10 @@ class ObjectKindBundle:
     def objective_check_function(self) -> Callable[..., Any] | None:
         """The kind's own objective check, or None for the generic one."""
         return self._function("objective_check")
+
+    def envelope_check_function(self) -> Callable[..., Any] | None:
+        """The kind's robot-envelope check, or None."""
+        return self._function("envelope_check")
 
 
 _KINDS: dict[str, ObjectKindBundle] = {}
@@ -212,6 +223,7 @@ def load_plugin_kinds() -> list[str]:
 # --------------------------------------------------------------------------- built-ins
 _M = "csgc.spec.models:"
 _P = "csgc.spec.placement:"
+_E = "csgc.spec.kind_envelopes:"
 # in this order: a run without its plan is told by the first kind whose truth marker
 # its truths have (a shelf's truths have a resistance too, a door's a mass, a box's
 # a tilt)
@@ -223,6 +235,7 @@ register(ObjectKindBundle(
                           "hinge_stiffness_nm_per_rad", "hinge_resistance_nm",
                           "leaf_inertia_kgm2", "mass_kg", "pose_xyz_yaw"}),
     objectives=frozenset({"hinge_deg"}), supports_objects=False, stands_in_wall=True,
+    envelope_check=_E + "door_envelope",
 ))
 register(ObjectKindBundle(
     name="box", truth_marker="com_height_m", spec_model=_M + "Box", solid=_P + "box_solid",
@@ -231,6 +244,7 @@ register(ObjectKindBundle(
     truth_keys=frozenset({"mass_kg", "com_m", "com_height_m", "friction", "pose_xyz_yaw",
                           "tilt_deg"}),
     objectives=frozenset({"pose"}), supports_objects=False,
+    envelope_check=_E + "box_envelope",
     # no strategies tumble a box: hrp2box cannot hold its bar through a tumble
     primitives=frozenset(),
     primitives_hint="no primitive runs on a box yet: hrp2box cannot hold its bar through a "
@@ -241,6 +255,7 @@ register(ObjectKindBundle(
     name="shelf", truth_marker="tilt_deg", spec_model=_M + "Shelf", solid=_P + "shelf_solid",
     sim_builder="csgc.sim.objects.shelf:ShelfKind",
     behaviour="csgc.strategies.kinds.shelf:ShelfBehaviour",
+    envelope_check=_E + "shelf_envelope",
     truth_keys=frozenset({"mass_kg", "com_m", "friction", "pose_xyz_yaw", "tilt_deg",
                           "env_force_world_n", "env_moment_z_nm",
                           "grip_velocity_world_mps", "yaw_rate_rad_s"}),
@@ -249,12 +264,14 @@ register(ObjectKindBundle(
     name="basket", truth_marker="com_world_m", spec_model=_M + "Basket", solid=_P + "basket_solid",
     sim_builder="csgc.sim.objects.basket:BasketKind",
     behaviour="csgc.strategies.kinds.basket:BasketBehaviour",
+    envelope_check=_E + "basket_envelope",
     truth_keys=frozenset({"mass_kg", "com_m", "com_world_m", "pose_xyz_yaw"}),
 ))
 register(ObjectKindBundle(
     name="cart", truth_marker="resistance_force_n", spec_model=_M + "Cart", solid=_P + "cart_solid",
     sim_builder="csgc.sim.objects.cart:CartKind",
     behaviour="csgc.strategies.kinds.cart:CartBehaviour",
+    envelope_check=_E + "cart_envelope",
     truth_keys=frozenset({"mass_kg", "resistance_force_n", "resistance_moment_nm",
                           "pose_xyz_yaw"}),
 ))

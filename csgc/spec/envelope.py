@@ -12,26 +12,12 @@ Two sources of ranges, both read here and by ``docs/envelope.md``:
   :class:`~csgc.spec.models.KindRange`): geometry, mass and resistance values that runs
   have shown to work. Outside one is a warning.
 
-What is checked, for the objects a task manipulates (scenery is not checked), with the
-grasp geometry of ``csgc.strategies.object_frames`` (the cart's grips sit
-:data:`CART_GRIP_INSET_M` in from the handle's ends, the shelf's bars
-:data:`SHELF_BAR_INSET_M` in from its sides):
-
-* a door: the knob's height (pose z + ``knob_height_m``) against ``one_hand_height_m``
-  for single-arm tasks; the force on the knob that holds the hinge's friction and
-  closer at the objective's angle, ``(hinge_friction_nm + hinge_stiffness_nm_per_rad x
-  angle) / (width_m - knob_offset_m)``, against ``push_force_per_hand_n``;
-* a cart: the handle's height against ``two_hand_height_m`` (dual-arm) or
-  ``one_hand_height_m`` (single-arm), the grips' spread ``handle_width_m - 0.2``
-  against ``front_grip_spread_m`` (dual-arm), its ``resistance_force_n`` per hand
-  against ``push_force_per_hand_n`` (tasks that push it);
-* a shelf: ``grasp_height_m`` against ``two_hand_height_m``, the bars' spread
-  ``size_m[1] - 0.12`` against ``front_grip_spread_m``;
-* a basket: its handles' height (pose z + ``handles.height_m``) against
-  ``side_grip_height_m``, also where a ``place_on`` objective puts it (the support's
-  top + ``offset_xyz`` z + ``handles.height_m``), ``handles.spacing_m`` against
-  ``side_grip_spread_m``, ``sim.mass_kg`` against ``payload_kg``;
-* every kind's own ranges.
+For each object a task manipulates (scenery is not checked), in the order of
+``objects:``: first its kind's ``envelope_check`` (a part of the kind's bundle,
+``csgc.object_kinds``; the built-in kinds' are in ``csgc.spec.kind_envelopes``), called
+with the object's :class:`ObjectEnvelope`, which says which of the kind's values meet
+which of the robot's ranges; then the kind's own ranges. A kind without an
+``envelope_check`` meets none of the robot's ranges.
 
 Each finding is located at the value (file:line:col), or at the object when the value is
 a default the file does not write. Units: metres, kilograms, newtons, degrees. Imports
@@ -40,17 +26,15 @@ nothing of csgc outside the spec layer.
 
 from __future__ import annotations
 
-import math
+from collections.abc import Iterator
 from dataclasses import dataclass
 
+from csgc import object_kinds
 from csgc.spec.diagnostics import Diagnostic, YamlPath, format_yaml_path
+from csgc.spec.placement import object_solid
 from csgc.spec.yaml_source import SourceMap
 
 GRAVITY_MPS2 = 9.81
-CART_GRIP_INSET_M = 0.2
-"""The cart's grips are this much shorter than its handle (``object_frames.GRIP_INSET_M``)."""
-SHELF_BAR_INSET_M = 0.06
-"""The shelf's bars stand this far in from each side (``object_frames.SHELF_BAR_INSET_M``)."""
 
 
 @dataclass(frozen=True)
@@ -118,7 +102,7 @@ class _Checker:
                       "docs/envelope.md)")
 
     def kind_ranges(self, name: str, obj) -> None:
-        for kr in getattr(type(obj), "envelope", ()):
+        for kr in type(obj).envelope:
             value = obj
             for element in kr.path:
                 value = value[element] if isinstance(element, int) else getattr(value, element)
@@ -133,23 +117,55 @@ class _Checker:
                       f"shown by {kr.evidence}; docs/envelope.md lists the ranges")
 
 
-def _arms(model, name: str) -> set[str]:
-    return {p.arms for t in model.tasks if t.object == name for p in t.primitives}
+class ObjectEnvelope:
+    """One object a task manipulates, as its kind's ``envelope_check`` sees it.
 
+    Attributes:
+        name: the object's key in ``objects:``.
+        obj: its validated model (a ``csgc.spec.models.ObjectBase`` subclass).
+        model: the whole validated :class:`~csgc.spec.models.TaskFile`.
+        base: the object's YAML path, ``("objects", name)``.
+        z: its pose z (m, world).
+        arms: the ``arms`` of every primitive of the tasks on it (``"single"``,
+            ``"dual"``).
+        hands: 2 when a task on it may use both arms, else 1 (what a force divides by).
+        pushed: a task on it may use the ``push-pull`` primitive.
+    """
 
-def _pushes(model, name: str) -> bool:
-    return any(p.type == "push-pull" for t in model.tasks if t.object == name
-               for p in t.primitives)
+    def __init__(self, checker: _Checker, name: str):
+        model = checker.model
+        self._checker, self.name, self.model = checker, name, model
+        self.obj = model.objects[name]
+        self.base: YamlPath = ("objects", name)
+        self.z: float = self.obj.pose.xyz[2]
+        prims = [p for t in model.tasks if t.object == name for p in t.primitives]
+        self.arms: set[str] = {p.arms for p in prims}
+        self.hands = 2 if "dual" in self.arms else 1
+        self.pushed = any(p.type == "push-pull" for p in prims)
 
+    def robot_range(self, key: str, value: float, path: YamlPath, what: str) -> None:
+        """Check ``value`` against the robot's range ``key`` (a robot.yaml ``envelope``
+        name; its unit is the name's ending): a warning outside ``supported``, an error
+        beyond ``limit``, located at ``path`` (a YAML path from the document's root);
+        ``what`` starts the message ("'cart': the handle's height"). Nothing when the
+        robot has no such range."""
+        self._checker.robot_range(key, value, path, what)
 
-def _support_top(obj) -> float | None:
-    """Height (m) of what another object rests on: a cart's deck, a shelf's or basket's top."""
-    z = obj.pose.xyz[2]
-    if obj.kind == "cart":
-        return z + obj.deck_height_m
-    if obj.kind in ("shelf", "basket"):
-        return z + obj.size_m[2]
-    return None
+    def tasks(self) -> Iterator[tuple[int, object]]:
+        """``(index in tasks:, task)`` of the tasks on this object."""
+        for ti, task in enumerate(self.model.tasks):
+            if task.object == self.name:
+                yield ti, task
+
+    def support_top(self, name: str) -> float | None:
+        """Height (m, world) of the top of object ``name`` that others rest on (its
+        placement solid's top, ``csgc.spec.placement``), None when there is no such
+        object or its kind supports nothing (bundle ``supports_objects``)."""
+        support = self.model.objects.get(name)
+        if support is None or not object_kinds.get(support.kind).supports_objects:
+            return None
+        solid = object_solid(name, support)
+        return None if solid is None else solid.top_z
 
 
 def check_envelope(model, source_map: SourceMap,
@@ -160,63 +176,8 @@ def check_envelope(model, source_map: SourceMap,
     used = [n for n in model.objects if any(t.object == n for t in model.tasks)]
     for name in used:
         obj = model.objects[name]
-        base: YamlPath = ("objects", name)
-        arms = _arms(model, name)
-        z = obj.pose.xyz[2]
-        hands = 2 if "dual" in arms else 1
-        if obj.kind == "door":
-            if "single" in arms:
-                c.robot_range("one_hand_height_m", z + obj.knob_height_m,
-                              base + ("knob_height_m",), f"'{name}': the knob's height")
-            radius = obj.width_m - obj.knob_offset_m  # <= 0: a knob off the leaf
-            for ti, task in enumerate(model.tasks):
-                if task.object != name or task.objective.hinge_deg is None or radius <= 0:
-                    continue
-                torque = (obj.sim.hinge_friction_nm + obj.sim.hinge_stiffness_nm_per_rad
-                          * math.radians(abs(task.objective.hinge_deg)))
-                c.robot_range("push_force_per_hand_n", torque / radius / hands,
-                              base + ("sim",),
-                              f"'{name}': the force on the knob to turn the hinge to "
-                              f"{task.objective.hinge_deg:g} deg (tasks[{ti}])")
-        elif obj.kind == "cart":
-            if "dual" in arms:
-                c.robot_range("two_hand_height_m", z + obj.handle_height_m,
-                              base + ("handle_height_m",), f"'{name}': the handle's height")
-                c.robot_range("front_grip_spread_m", obj.handle_width_m - CART_GRIP_INSET_M,
-                              base + ("handle_width_m",),
-                              f"'{name}': the hands' spread on the handle (handle_width_m "
-                              f"- {CART_GRIP_INSET_M:g})")
-            if "single" in arms:
-                c.robot_range("one_hand_height_m", z + obj.handle_height_m,
-                              base + ("handle_height_m",), f"'{name}': the handle's height")
-            if _pushes(model, name):
-                c.robot_range("push_force_per_hand_n", obj.sim.resistance_force_n / hands,
-                              base + ("sim", "resistance_force_n"),
-                              f"'{name}': its resistance per hand")
-        elif obj.kind == "shelf":
-            c.robot_range("two_hand_height_m", z + obj.grasp_height_m,
-                          base + ("grasp_height_m",), f"'{name}': the grips' height")
-            c.robot_range("front_grip_spread_m", obj.size_m[1] - 2 * SHELF_BAR_INSET_M,
-                          base + ("size_m",),
-                          f"'{name}': the hands' spread on its bars (size_m[1] - "
-                          f"{2 * SHELF_BAR_INSET_M:g})")
-        elif obj.kind == "basket":
-            c.robot_range("side_grip_height_m", z + obj.handles.height_m,
-                          base + ("handles", "height_m"), f"'{name}': the handles' height")
-            c.robot_range("side_grip_spread_m", obj.handles.spacing_m,
-                          base + ("handles", "spacing_m"), f"'{name}': the handles' spacing")
-            c.robot_range("payload_kg", obj.sim.mass_kg, base + ("sim", "mass_kg"),
-                          f"'{name}': its mass")
-            for ti, task in enumerate(model.tasks):
-                place = task.objective.place_on
-                if task.object != name or place is None or place.object not in model.objects:
-                    continue
-                top = _support_top(model.objects[place.object])
-                if top is None:
-                    continue
-                c.robot_range("side_grip_height_m",
-                              top + place.offset_xyz[2] + obj.handles.height_m,
-                              ("tasks", ti, "objective", "place_on"),
-                              f"'{name}': the handles' height where it is put down")
+        check = object_kinds.get(obj.kind).envelope_check_function()
+        if check is not None:
+            check(ObjectEnvelope(c, name))
         c.kind_ranges(name, obj)
     return c.out

@@ -111,6 +111,10 @@ class ObjectBase(SpecModel):
     sim: ObjectSimBase
     """Ground truth for the simulator; never visible to the controller."""
 
+    envelope: ClassVar[tuple[KindRange, ...]] = ()
+    """The ranges of this kind's fields that runs have shown to work, for an object a
+    task manipulates (``csgc.spec.envelope`` warns outside them); none by default."""
+
     def known_model(self) -> dict[str, Any]:
         """Everything the robot may know about the object: all fields except ``sim``.
 
