@@ -147,7 +147,7 @@ class ObjectEnvelope:
         """Check ``value`` against the robot's range ``key`` (a robot.yaml ``envelope``
         name; its unit is the name's ending): a warning outside ``supported``, an error
         beyond ``limit``, located at ``path`` (a YAML path from the document's root);
-        ``what`` starts the message ("'cart': the handle's height"). Nothing when the
+        ``what`` starts the message ("'<name>': the handle's height"). Nothing when the
         robot has no such range."""
         self._checker.robot_range(key, value, path, what)
 

@@ -140,3 +140,91 @@ def test_an_object_kind_plugin_is_registered_only_when_asked(tmp_path):
                          text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert out.stdout.split() == ["False", "['crate']", "[]", "0.35"]
+
+
+CRATE_TASK = """\
+csgc: 1
+robot: hrp2box
+objects:
+  crate:
+    kind: crate
+    pose: {xyz: [0.8, 0.0, 0.0]}
+    bar_height_m: BAR
+  spare:
+    kind: crate
+    pose: {xyz: [0.8, 2.0, 0.0]}
+    bar_height_m: 0.1
+tasks:
+  - name: push-crate
+    object: crate
+    primitives: [{type: push-pull, arms: dual}]
+    objective: {move_by: {xyz: [0.5, 0.0, 0.0]}}
+"""
+
+
+def _crate_model():
+    """A ``crate`` task-file model defined here, outside csgc/spec/models.py."""
+    from typing import ClassVar, Literal
+
+    from pydantic import Field
+
+    from csgc.spec.models import KindRange, ObjectBase, ObjectSimBase
+
+    class CrateSim(ObjectSimBase):
+        mass_kg: float = 8.0
+
+    class Crate(ObjectBase):
+        kind: Literal["crate"]
+        bar_height_m: float = 0.9
+        sim: CrateSim = Field(default_factory=CrateSim)
+        envelope: ClassVar[tuple[KindRange, ...]] = (
+            KindRange(("sim", "mass_kg"), 5.0, 10.0, "the test"),)
+
+    return Crate
+
+
+def test_a_plugin_kinds_envelope_check_is_called_without_a_change_to_envelope_py():
+    from csgc.compiler import CompileContext
+    from csgc.spec.envelope import check_envelope
+    from csgc.spec.models import Task, TaskFile
+    from csgc.spec.yaml_source import parse_task_document
+
+    seen = []
+
+    def crate_envelope(o):
+        seen.append(o.name)
+        o.robot_range("two_hand_height_m", o.z + o.obj.bar_height_m,
+                      o.base + ("bar_height_m",), f"'{o.name}': the bar's height")
+
+    crate = _crate_model()
+    object_kinds.register(object_kinds.ObjectKindBundle(
+        name="crate", spec_model=crate, envelope_check=crate_envelope))
+    robot = CompileContext.default().robot_envelope("hrp2box")
+    try:
+        def findings(bar):
+            doc = parse_task_document(CRATE_TASK.replace("BAR", str(bar)), "crate.yaml")
+            model = TaskFile.model_construct(
+                robot="hrp2box",
+                objects={n: crate.model_validate(o) for n, o in doc.data["objects"].items()},
+                tasks=[Task.model_validate(t) for t in doc.data["tasks"]])
+            return check_envelope(model, doc.source_map, robot)
+
+        assert findings(0.95) == [] and seen == ["crate"]  # 'spare' is scenery
+        (e,) = findings(0.3)
+        assert (e.level, e.file, e.line, e.yaml_path) == (
+            "error", "crate.yaml", 7, "objects.crate.bar_height_m")
+        assert e.message.startswith("'crate': the bar's height is 0.3 m, beyond what the "
+                                    "robot can do")
+        assert "two_hand_height_m in robots/hrp2box/robot.yaml envelope" in e.hint
+    finally:
+        object_kinds.unregister("crate")
+    text = (ROOT / "csgc" / "spec" / "envelope.py").read_text()
+    assert "crate" not in text
+    assert not re.search(r"\.kind\s*(==|!=|in\b)|kind in \(", text)
+    assert not re.search("|".join(f"[\"']{k}[\"']" for k in BUILT_IN), text)
+
+
+def test_every_built_in_kind_has_an_envelope_check():
+    for name in BUILT_IN:
+        assert callable(object_kinds.get(name).envelope_check_function()), name
+    assert object_kinds.ObjectKindBundle(name="x").envelope_check_function() is None
