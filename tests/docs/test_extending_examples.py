@@ -303,12 +303,21 @@ def example_kind(registries, crate_model):
     # --8<-- [start:bundle]
     from csgc import object_kinds
 
+
+    def crate_envelope(o):
+        """The bar's height (m, world) against the robot's two-hand height range."""
+        if "dual" in o.arms:
+            o.robot_range("two_hand_height_m", o.z + o.obj.bar_height_m,
+                          o.base + ("bar_height_m",), f"'{o.name}': the bar's height")
+
+
     object_kinds.register(object_kinds.ObjectKindBundle(
         name="crate",
         spec_model=Crate,
         sim_builder=CrateKind,
         behaviour=CrateBehaviour,
         truth_keys=frozenset({"mass_kg", "friction", "pose_xyz_yaw"}),
+        envelope_check=crate_envelope,
     ))
     # --8<-- [end:bundle]
     return CrateKind, CrateBehaviour
@@ -538,6 +547,21 @@ def test_the_crate_is_built_registered_and_its_grasps_meet_its_handles(crate_mod
     from csgc.sim.truth import truth_keys
 
     assert set(truth) == truth_keys("crate")
+
+    # csgc validate's envelope check calls the bundle's envelope_check: a bar too low
+    from csgc.compiler import CompileContext
+    from csgc.spec.envelope import check_envelope
+    from csgc.spec.models import Task, TaskFile
+    from csgc.spec.yaml_source import SourceMap
+
+    task = Task.model_validate({"name": "push", "object": "crate",
+                                "primitives": [{"type": "push-pull", "arms": "dual"}],
+                                "objective": {"move_by": {"xyz": [0.5, 0.0, 0.0]}}})
+    low = crate.model_copy(update={"bar_height_m": 0.3})
+    plan = TaskFile.model_construct(robot="hrp2box", objects={"crate": low}, tasks=[task])
+    (err,) = check_envelope(plan, SourceMap("crate.yaml"),
+                            CompileContext.default().robot_envelope("hrp2box"))
+    assert err.level == "error" and err.message.startswith("'crate': the bar's height is 0.3")
 
 
 # ------------------------------------------------------------------ robot
