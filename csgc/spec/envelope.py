@@ -28,6 +28,7 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 from dataclasses import dataclass
+from typing import Any
 
 from csgc import object_kinds
 from csgc.spec.diagnostics import Diagnostic, YamlPath, format_yaml_path
@@ -151,7 +152,7 @@ class ObjectEnvelope:
         robot has no such range."""
         self._checker.robot_range(key, value, path, what)
 
-    def tasks(self) -> Iterator[tuple[int, object]]:
+    def tasks(self) -> Iterator[tuple[int, Any]]:
         """``(index in tasks:, task)`` of the tasks on this object."""
         for ti, task in enumerate(self.model.tasks):
             if task.object == self.name:
