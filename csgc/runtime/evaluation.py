@@ -223,6 +223,26 @@ def estimate_errors(estimates: dict, truth: dict) -> dict[str, Any]:
     return out
 
 
+def nearest_obstacle_point(xy, obstacles) -> list[float]:
+    """The point (x, y) (m, world) of the placed obstacles' footprints nearest to ``xy``:
+    the truth of an estimated obstacle contact point, whose error is then its distance
+    to the nearest obstacle (0 on or inside one). ``obstacles``: the ``fault_injected``
+    records of ``obstacle`` faults (``xyz`` the bottom centre, ``yaw_deg``, ``size_m``)."""
+    p = np.asarray(xy, dtype=float)[:2]
+    best, best_d = None, math.inf
+    for ob in obstacles:
+        c = np.asarray(ob["xyz"], dtype=float)[:2]
+        yaw = math.radians(float(ob.get("yaw_deg", 0.0)))
+        R = np.array([[math.cos(yaw), -math.sin(yaw)], [math.sin(yaw), math.cos(yaw)]])
+        h = np.asarray(ob["size_m"], dtype=float)[:2] / 2
+        q = np.clip(R.T @ (p - c), -h, h)
+        point = c + R @ q
+        d = float(np.linalg.norm(point - p))
+        if d < best_d:
+            best, best_d = point, d
+    return [float(v) for v in best]
+
+
 def _footprint_corners(pose_xyz_yaw, size_m) -> np.ndarray:
     """(4, 2) world corners of a ``size_m`` footprint about a pose ``[x, y, z, yaw_deg]``."""
     x, y, _, yaw_deg = pose_xyz_yaw

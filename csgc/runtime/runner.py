@@ -28,7 +28,7 @@ from csgc.control.errors import ControllerError
 from csgc.plan import Plan, TaskPlan
 from csgc.runtime.context import PhaseContext
 from csgc.runtime.evaluation import (EstimateTruth, estimate_errors, loads_and_room_check,
-                                     task_objective_check)
+                                     nearest_obstacle_point, task_objective_check)
 from csgc.runtime.executor import TaskExecutor, TaskResult
 from csgc.runtime.fault_schedule import FaultSchedule
 from csgc.runtime.run_log import RunLog
@@ -119,6 +119,7 @@ class Runner:
         self.task_estimates: dict[str, dict] = {}
         #: per task: the truth of each published estimate, taken when it was published
         self.estimate_truths: dict[str, EstimateTruth] = {}
+        self._placed_obstacles: list[dict[str, Any]] = []  # obstacle faults (evaluation)
         self._logged_estimators: set[tuple[str, str]] = set()
         self.task_truth: dict[str, dict] = {}
         """Each finished task's object truth at the task's end (a cart's resistance
@@ -336,6 +337,8 @@ class Runner:
 
     def _emit(self, t: float, type_: str, **fields: Any) -> None:
         self.log.event(t, type_, **fields)
+        if type_ == "fault_injected" and fields.get("fault") == "obstacle":
+            self._placed_obstacles.append(fields)
         if type_ == "estimate" and fields.get("task") in self.estimate_truths:
             self._take_estimate_truth(t, fields)
 
@@ -352,6 +355,12 @@ class Runner:
         self.estimate_truths[name].published(
             t, fields.get("phase"), values, truth, robot_frame_truth(self.world, obj, truth),
             moment_model=model)
+        if "obstacle_xy_m" in values and self._placed_obstacles:
+            # the truth of an obstacle's contact point: the nearest point of the placed
+            # obstacles' footprints (its error: how far off the obstacle the estimate is)
+            self.estimate_truths[name].truth["obstacle_xy_m"] = nearest_obstacle_point(
+                values["obstacle_xy_m"], self._placed_obstacles)
+            self.estimate_truths[name].truth_t["obstacle_xy_m"] = float(t)
 
     def _log_sample(self, ctx: PhaseContext, task: TaskPlan) -> None:
         t = self.world.time

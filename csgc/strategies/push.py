@@ -47,6 +47,7 @@ import numpy as np
 
 from csgc.strategies.base import ManipulationStrategy, PhasePattern, StrategyNotImplemented
 from csgc.strategies.kinds.base import DEFAULT_TUMBLING_THRESHOLD_DEG  # noqa: F401
+from csgc.strategies.push_obstacle import BlockedPushRecovery
 from csgc.strategies.push_estimation import (  # noqa: F401  (also imported from here)
     PushEstimation,
     PLANNED_TURN_MIN_RAD_S,
@@ -90,7 +91,7 @@ def _hinge_opening():
 
 
 @register_strategy
-class PushPull(PushEstimation, ManipulationStrategy):
+class PushPull(PushEstimation, BlockedPushRecovery, ManipulationStrategy):
     name = "push-pull"
     family = "push"
     description = "move the object along its objective under hand impedance; footsteps follow"
@@ -122,6 +123,7 @@ class PushPull(PushEstimation, ManipulationStrategy):
             raise RuntimeError("push-pull entered without a grasp (memory.grasp is unset)")
         self._enter_motion(ctx)
         self._enter_estimators(ctx)
+        self._enter_obstacle_watch(ctx)
 
     def _enter_motion(self, ctx) -> None:
         from csgc.strategies import motion
@@ -282,6 +284,7 @@ class PushPull(PushEstimation, ManipulationStrategy):
                         tumbling_time_s=self.inclination.estimate()["tumbling_time_s"])
             self._publish(ctx)
             return "tumbling"
+        self._watch_blocked(ctx)  # a fixed obstacle: stop, locate it, re-plan around it
         self._schedule_walk(ctx)
         self._command_hands(ctx)
         if self._check_force_vanished(ctx):
@@ -357,7 +360,12 @@ class PushPull(PushEstimation, ManipulationStrategy):
                      error_deg=math.degrees(err_rad), distance_m=self.distance_m,
                      belief=belief.as_list(), corrections=self.corrections,
                      unexpected_contacts=ctx.memory.unexpected_contacts,
-                     max_excess_without_contact_n=self.contact_watch.max_excess_n)
+                     max_excess_without_contact_n=self.contact_watch.max_excess_n,
+                     replans=self.replans,
+                     blocked_max_excess_ratio_moving=self.blocked.max_excess_ratio_moving,
+                     blocked_min_advance_ratio_forced=(
+                         None if not math.isfinite(self.blocked.min_advance_ratio_forced)
+                         else self.blocked.min_advance_ratio_forced))
             return "done"
         if self.corrections < MAX_CORRECTIONS:
             self._correct(ctx)
