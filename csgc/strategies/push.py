@@ -285,6 +285,7 @@ class PushPull(PushEstimation, BlockedPushRecovery, ManipulationStrategy):
             self._publish(ctx)
             return "tumbling"
         self._watch_blocked(ctx)  # a fixed obstacle: stop, locate it, re-plan around it
+        self._advance_detour(ctx)
         self._schedule_walk(ctx)
         self._command_hands(ctx)
         if self._check_force_vanished(ctx):
@@ -344,7 +345,7 @@ class PushPull(PushEstimation, BlockedPushRecovery, ManipulationStrategy):
         return float(np.linalg.norm(e[:2])), abs(math.remainder(float(e[2]), math.tau))
 
     def _transition(self, ctx) -> str | None:
-        if ctx.t < self.path.t_end + SETTLE_AFTER_S or ctx.port.walking:
+        if ctx.t < self.path.t_end + SETTLE_AFTER_S or ctx.port.walking or self.detour_pending:
             return None
         obj = ctx.objective
         err_m, err_rad = self._errors(ctx)

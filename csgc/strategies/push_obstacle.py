@@ -13,10 +13,16 @@ and without letting go:
    over the last :data:`WRENCH_WINDOW_S` (:func:`csgc.strategies.obstacle_location.locate_contact`)
    and publishes it (world frame, with its stated bounds);
 3. re-plans the Objective Motion around every contact met so far
-   (:func:`csgc.strategies.detour.plan_detour`) to the same goal, the walk following the
-   new path after :data:`STOP_HOLD_S`.
+   (:func:`csgc.strategies.detour.plan_detour`) to the same goal: after backing off by
+   the arms and :data:`STOP_HOLD_S` for the walk to stop, each leg of the detour is walked
+   on its own; its end (world-fixed, through ``ctx.odometry_map``) is expressed in the
+   odometry frame when the leg starts, so the heading drift of the legs before (the feet
+   twist while the robot side-steps with the cart; the map takes the drift in while the
+   robot stands) does not turn the rest of the way (measured on the bundled task: the
+   whole detour as one walk ended 7.5 cm beside the goal, the belief 1 cm from it).
 
-Events: ``push_blocked`` (the detection), ``obstacle_estimated``, ``push_replanned``.
+Events: ``push_blocked`` (the detection), ``obstacle_estimated``, ``push_replanned``,
+``detour_leg`` (each leg planned).
 At most :data:`MAX_REPLANS` re-plans per phase; an object without a ``size_m`` footprint
 is only stopped (no detour is planned) and the push goes on to its plan's end.
 
@@ -35,6 +41,9 @@ WRENCH_WINDOW_S = 0.5
 """The hands' wrenches are averaged over this long before the detection (s)."""
 STOP_HOLD_S = 1.5
 """The object holds this long after backing off before the detour, for the walk to stop (s)."""
+LEG_SETTLE_S = 0.3
+"""The robot stands this long after a leg's walk before the next leg is planned (s): the
+odometry map takes in the leg's heading drift meanwhile."""
 MAX_REPLANS = 2
 ROBOT_HALF_WIDTH_M = 0.3
 """Half-width (m) of the pushing robot's swept region about its mid-feet line (the body's
@@ -56,6 +65,52 @@ class BlockedPushRecovery:
         self.contacts: list = []
         self.replans = 0
         self._wrenches: deque = deque()
+        self._legs: list[tuple[float, float, float]] = []
+        self._stood_since: float | None = None
+
+    @property
+    def detour_pending(self) -> bool:
+        """True while legs of a detour remain to be planned."""
+        return bool(self._legs)
+
+    @staticmethod
+    def _to_world(ctx, pose) -> tuple[float, float, float]:
+        x, y, yaw = (float(v) for v in pose)
+        return (x, y, yaw) if ctx.odometry_map is None else ctx.odometry_map.to_world(x, y, yaw)
+
+    @staticmethod
+    def _to_odometry(ctx, pose) -> tuple[float, float, float]:
+        x, y, yaw = pose
+        return (x, y, yaw) if ctx.odometry_map is None else ctx.odometry_map.to_odometry(x, y, yaw)
+
+    def _advance_detour(self, ctx) -> None:
+        """Plan the next leg of the detour once the last one has ended and the robot
+        stands: from the plan's end to the leg's world-fixed end, in the odometry frame of
+        now; the last leg's end is the goal (``self.goal`` is re-expressed with it)."""
+        if ctx.port.walking:
+            self._stood_since = None
+            return
+        if self._stood_since is None:
+            self._stood_since = ctx.t
+        if not self._legs or ctx.t < self.path.t_end or ctx.t - self._stood_since < LEG_SETTLE_S:
+            return
+        from csgc.strategies.push import DEFAULT_TURN_RATE_RAD_S, RAMP_S
+        from csgc.strategies.push_path import travel_duration
+
+        target = np.array(self._to_odometry(ctx, self._legs.pop(0)))
+        if not self._legs:
+            self.goal = target.copy()
+        tm = ctx.port.config.timing
+        period = tm.single_support_s + tm.double_support_s
+        lead_in = tm.start_delay_s + tm.start_shift_s
+        T = travel_duration(self.path.end, target, self.speed, DEFAULT_TURN_RATE_RAD_S,
+                            ctx.port.config.limits, period, RAMP_S)
+        self.path.hold(lead_in + 0.05)
+        self.path.travel(tuple(target), T, RAMP_S)
+        self.t_walk = self.path.segments[-1].t_start - lead_in
+        self.walk_sent = False
+        ctx.emit(ctx.t, "detour_leg", task=ctx.task.name, target=target.tolist(),
+                 legs_left=len(self._legs), t_end=self.path.t_end)
 
     def _watch_blocked(self, ctx) -> bool:
         """Feed the detector; on a detection stop and re-plan. True when it re-planned."""
@@ -108,7 +163,7 @@ class BlockedPushRecovery:
     def _replan_around(self, ctx, d) -> None:
         from csgc.strategies.detour import obstacle_box, plan_detour
         from csgc.strategies.push import RAMP_S
-        from csgc.strategies.push_path import ObjectPath, travel_duration
+        from csgc.strategies.push_path import ObjectPath
 
         belief = ctx.beliefs[ctx.object_name]
         here = np.array([belief.x, belief.y, belief.yaw])
@@ -143,26 +198,16 @@ class BlockedPushRecovery:
                      -half_w, half_w)
         detour = plan_detour(here, self.goal, contact.normal,
                              [obstacle_box(c) for c in self.contacts], footprint)
-        tm = ctx.port.config.timing
-        limits = ctx.port.config.limits
-        period = tm.single_support_s + tm.double_support_s
-        lead_in = tm.start_delay_s + tm.start_shift_s
-        from csgc.strategies.push import DEFAULT_TURN_RATE_RAD_S
-
-        first, rest = detour.waypoints[0], detour.waypoints[1:]
+        first = detour.waypoints[0]
         T0 = max(2.0, float(np.linalg.norm(first[:2] - now[:2])) / self.speed + RAMP_S)
         self.path.travel(tuple(first), T0, RAMP_S)  # by the arms: the walk is stopping
-        self.path.hold(STOP_HOLD_S + lead_in)
-        prev = first
-        for wp in rest:
-            T = travel_duration(prev, wp, self.speed, DEFAULT_TURN_RATE_RAD_S, limits,
-                                period, RAMP_S)
-            self.path.travel(tuple(wp), T, RAMP_S)
-            prev = wp
-        self.t_walk = self.path.segments[1].t_end - lead_in
-        self.walk_sent = False
+        self.path.hold(STOP_HOLD_S)
+        self.walk_sent = True  # each leg sends its own walk (_advance_detour)
+        # the legs' ends, world-fixed (the obstacle and the goal do not move with the
+        # odometry): each leg is walked on its own, and the next one is expressed in the
+        # odometry frame when the robot stands, the heading drift of the last taken in
+        self._legs = [self._to_world(ctx, w) for w in detour.waypoints[1:]]
         self.replans += 1
         ctx.emit(ctx.t, "push_replanned", task=ctx.task.name, side=detour.side,
                  waypoints=[w.tolist() for w in detour.waypoints],
-                 min_clearance_m=detour.min_clearance_m, t_end=self.path.t_end,
-                 contacts=len(self.contacts))
+                 min_clearance_m=detour.min_clearance_m, contacts=len(self.contacts))

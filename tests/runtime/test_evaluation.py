@@ -68,3 +68,14 @@ def test_loads_and_room_check_follows_what_rode_on_the_object_and_where_it_ended
     # the basket fell off on the way
     end["basket"]["pose_xyz_yaw"] = [6.0, 0.4, 0.12, 30.0]
     assert loads_and_room_check("cart", (0.8, 0.5, 0.75), start, end, room)["loads"] == {"basket": False}
+
+
+def test_the_truth_of_an_obstacle_estimate_is_the_nearest_point_of_the_placed_boxes():
+    from csgc.runtime.evaluation import nearest_obstacle_point
+
+    boxes = [{"xyz": [1.9, 0.1, 0.0], "yaw_deg": 0.0, "size_m": [0.3, 0.3, 0.5]},
+             {"xyz": [5.0, 0.0, 0.0], "yaw_deg": 45.0, "size_m": [0.2, 0.2, 0.5]}]
+    assert nearest_obstacle_point([1.73, -0.06], boxes) == pytest.approx([1.75, -0.05])
+    assert nearest_obstacle_point([1.9, 0.0], boxes) == pytest.approx([1.9, 0.0])  # inside
+    # the turned box: its corner along world x
+    assert nearest_obstacle_point([4.0, 0.0], boxes) == pytest.approx([5.0 - 0.1 * 2 ** 0.5, 0.0])
