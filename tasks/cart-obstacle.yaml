@@ -21,7 +21,7 @@ objects:
     sim: {mass_kg: 12.0, resistance_force_n: 7.5, resistance_moment_nm: 0.8}
 
 tasks:
-  - name: push-cart
+  - name: push-cart-around
     object: cart
     primitives:
       - {type: push-pull, arms: dual}
@@ -32,5 +32,5 @@ tasks:
       time_limit_s: 120
 
 faults:
-  - {task: push-cart, phase: dbl-f-manip, at_s: 0.0, kind: obstacle,
+  - {task: push-cart-around, phase: dbl-f-manip, at_s: 0.0, kind: obstacle,
      pose: {xyz: [1.9, 0.1, 0.0]}, size_m: [0.3, 0.3, 0.5]}

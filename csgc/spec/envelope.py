@@ -31,7 +31,10 @@ grasp geometry of ``csgc.strategies.object_frames`` (the cart's grips sit
   ``side_grip_height_m``, also where a ``place_on`` objective puts it (the support's
   top + ``offset_xyz`` z + ``handles.height_m``), ``handles.spacing_m`` against
   ``side_grip_spread_m``, ``sim.mass_kg`` against ``payload_kg``;
-* every kind's own ranges.
+* every kind's own ranges;
+* an ``obstacle`` fault in a task that pushes: its footprint (``size_m[0]``,
+  ``size_m[1]``) against :data:`OBSTACLE_SIZE_M`, the largest obstacle the push's detour
+  plans for (a bigger one is met again and re-planned around, or not passed).
 
 Each finding is located at the value (file:line:col), or at the object when the value is
 a default the file does not write. Units: metres, kilograms, newtons, degrees. Imports
@@ -51,6 +54,9 @@ CART_GRIP_INSET_M = 0.2
 """The cart's grips are this much shorter than its handle (``object_frames.GRIP_INSET_M``)."""
 SHELF_BAR_INSET_M = 0.06
 """The shelf's bars stand this far in from each side (``object_frames.SHELF_BAR_INSET_M``)."""
+OBSTACLE_SIZE_M = 0.35
+"""The largest obstacle a push's detour plans for, across (m)
+(``csgc.strategies.detour.ASSUMED_OBSTACLE_SIZE_M``)."""
 
 
 @dataclass(frozen=True)
@@ -219,4 +225,15 @@ def check_envelope(model, source_map: SourceMap,
                               ("tasks", ti, "objective", "place_on"),
                               f"'{name}': the handles' height where it is put down")
         c.kind_ranges(name, obj)
+    for fi, fault in enumerate(model.faults or ()):
+        task = next((t for t in model.tasks if t.name == fault.task), None)
+        if fault.kind != "obstacle" or task is None or not _pushes(model, task.object):
+            continue
+        across = max(float(fault.size_m[0]), float(fault.size_m[1]))
+        if across > OBSTACLE_SIZE_M + 1e-9:
+            c._add("warning", ("faults", fi, "size_m"),
+                   f"faults[{fi}]: the obstacle is {_fmt(across)} m across, more than the "
+                   f"{_fmt(OBSTACLE_SIZE_M)} m the push's detour plans for; the robot may "
+                   "meet it again (it re-plans around both contacts, twice at most)",
+                   "csgc.strategies.detour.ASSUMED_OBSTACLE_SIZE_M, docs/envelope.md")
     return c.out

@@ -148,3 +148,20 @@ def test_the_compile_context_reads_the_robot_envelope():
     env = CompileContext.default().robot_envelope("hrp2box")
     assert env is not None and "one_hand_height_m" in env.ranges
     assert CompileContext.default().robot_envelope("no-such-robot") is None
+
+
+def test_an_obstacle_bigger_than_the_detour_plans_for_is_warned_at_its_size(tmp_path):
+    from csgc.spec.envelope import OBSTACLE_SIZE_M
+    from csgc.strategies.detour import ASSUMED_OBSTACLE_SIZE_M
+
+    assert OBSTACLE_SIZE_M == ASSUMED_OBSTACLE_SIZE_M  # the spec layer's copy
+    src = (ROOT / "tasks" / "cart-obstacle.yaml").read_text()
+    assert "size_m: [0.3, 0.3, 0.5]" in src
+    text = src.replace("size_m: [0.3, 0.3, 0.5]", "size_m: [0.3, 0.5, 0.5]")
+    path = tmp_path / "big-obstacle.yaml"
+    path.write_text(text)
+    _, diags = compile_file_warned(path)
+    found = [d for d in diags if "obstacle" in d.message]
+    assert len(found) == 1 and found[0].level == "warning"
+    assert found[0].line == _line_of(text, "size_m: [0.3, 0.5, 0.5]")
+    assert "0.5 m across" in found[0].message
