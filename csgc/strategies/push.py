@@ -33,7 +33,11 @@ How :class:`PushPull` moves a rolling/sliding object (paper Sec. IV-B, VI, ref [
    wobble of the gait comes with the forward push's own moment, not the turning
    resistance (fed with those samples, the moment came out 0.57 N m for a 0.8 N m truth
    with a 15 N resistance force, 1.07 N m with 4 N). The inclination estimator gets the
-   hands' rotation since the phase start; the object belief follows the measured hands.
+   hands' rotation since the phase start; the object belief follows the measured hands;
+5. a fixed obstacle (paper Sec. V-C (b-1)): when the push is blocked (the wrist forces
+   well above the resistance, the belief not advancing), the robot stops, estimates the
+   contact point and re-plans the Objective Motion around it to the same goal, in this
+   phase (:mod:`csgc.strategies.push_obstacle`).
 
 A door (``objective.hinge_deg``) is opened by :class:`csgc.strategies.door_motion.HingeOpening`,
 to which :class:`PushPull` delegates.
