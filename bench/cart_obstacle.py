@@ -51,7 +51,8 @@ def variant_text(v: dict) -> str:
     text = BUNDLED.read_text()
     for old, new in (("xyz: [1.9, 0.1, 0.0]", f"xyz: [{v['ox']}, {v['oy']}, 0.0]"),
                      ("size_m: [0.3, 0.3, 0.5]", f"size_m: [{v['sx']}, {v['sy']}, 0.5]"),
-                     ("move_by: {xyz: [2.4, 0.0, 0.0]}", f"move_by: {{xyz: [{v['move']}, 0.0, 0.0]}}"),
+                     ("move_by: {xyz: [2.4, 0.0, 0.0]}",
+                      f"move_by: {{xyz: [{v['move']}, 0.0, 0.0]}}"),
                      ("resistance_force_n: 7.5", f"resistance_force_n: {v['force']}")):
         assert old in text, old
         text = text.replace(old, new)

@@ -1,8 +1,8 @@
 """A pushed object's way around an obstacle it met: the re-planned Objective Motion.
 
 Paper Sec. V-C (b-1), "re-try by modifying the Objective Motion". The robot knows of the
-obstacle only where the object touched it (:class:`csgc.strategies.obstacle_location.ObstacleContact`),
-not its size, and a rigid contact is often one corner or edge of it. The planner takes
+obstacle only where the object touched it
+(:class:`csgc.strategies.obstacle_location.ObstacleContact`), not its size, and a rigid contact is often one corner or edge of it. The planner takes
 the obstacle as a box (:func:`obstacle_box`) that holds every obstacle up to
 :data:`ASSUMED_OBSTACLE_SIZE_M` across (the robot's prior) touching the contact point
 from beyond the face: that deep, and that wide to either side of the point (a bigger
@@ -131,8 +131,8 @@ class Detour:
 def plan_detour(start, goal, normal, obstacles, footprint,
                 back_off_m: float = BACK_OFF_M, margin_m: float = MARGIN_M) -> Detour:
     """The detour from ``start`` (the object's pose, touching the obstacle) to ``goal``
-    (poses (x, y, yaw)) around the ``obstacles`` (:class:`Rect`), ``normal`` the contact face's outward normal
-    (unit (2,), world), ``footprint`` = (x_min, x_max, y_min, y_max) the rectangle (m,
+    (poses (x, y, yaw)) around the ``obstacles`` (:class:`Rect`), ``normal`` the contact
+    face's outward normal (unit (2,), world), ``footprint`` = (x_min, x_max, y_min, y_max) the rectangle (m,
     object frame) to keep clear: the object's and the pushing robot's; see the module
     docstring."""
     start = np.asarray(start, dtype=float)

@@ -14,8 +14,8 @@ centre, ``e`` its unit tangent) sum to zero, so
 ``M_c`` the moment of the hands and of ``R`` about ``c``. The unknown parts give the
 stated lateral bound: the resistance's lateral part (up to the resistance force) on its
 arm ``|o - c|`` and the turning resistance (up to its moment),
-``(|o - c| F_res + M_res) / |(e x F_o)_z|``, at most the distance to the face's far end. Along the face normal,
-the uncertainty is the belief's: :data:`ALONG_BOUND_M`.
+``(|o - c| F_res + M_res) / |(e x F_o)_z|``, at most the distance to the face's far
+end. Along the face normal, the uncertainty is the belief's: :data:`ALONG_BOUND_M`.
 
 Frames: the controller's world (odometry) frame, planar; m, N, N m. Pure numpy.
 """

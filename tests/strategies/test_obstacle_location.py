@@ -65,8 +65,8 @@ def test_the_offset_is_exact_when_the_resistance_is_as_assumed(offset):
     P, F = _balance(pose, offset, -40.0 * d, -F_res * d, 0.0)
     est = locate_contact(pose, HL, HW, d, pose[:2], P, F, np.zeros((2, 3)), F_res, 0.8)
     assert est.offset_m == pytest.approx(offset, abs=1e-9)
-    expected = np.array(pose[:2]) + np.array([[math.cos(pose[2]), -math.sin(pose[2])],
-                                              [math.sin(pose[2]), math.cos(pose[2])]]) @ (HL, offset)
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    expected = np.array(pose[:2]) + np.array([[c, -s], [s, c]]) @ (HL, offset)
     assert np.allclose(est.xy, expected)
     assert np.allclose(est.obstacle_force_n, -40.0 * d)
     # the bound: (arm 0.4 m x 7.5 N + 0.8 N m) / 40 N
