@@ -12,8 +12,8 @@ process-free ``Runner`` run in turn (one heavy process at a time). Printed per r
 
 - ``met``, ``err_m`` / ``err_deg``: the objective in truth (the cart's true pose);
 - ``push_s``: the push phase's duration, ``task_s`` the task's (sim s);
-- ``delay_s``: detection time minus the true contact time (the cart's true front face
-  reaching the obstacle's near face, from the truth time series);
+- ``delay_s``: detection time minus the true contact's start (``contacts_truth`` in the
+  summary: the cart and the obstacle's geom); ``touches``: how many times they touched;
 - ``F_det``: the low-passed push at detection (N);
 - ``est_m``: the estimated contact point's distance to the true box (summary), and
   ``bound_m``: its stated bound, ``hypot(along, lateral)``;
@@ -84,17 +84,18 @@ def run_one(path: Path, out: Path) -> dict:
     blocked = next((e for e in events if e["type"] == "push_blocked"), None)
     est = next((e for e in events if e["type"] == "obstacle_estimated"), None)
     pose = np.asarray(read_timeseries(out)["truth/cart/pose_xyz_yaw"])
-    near = obstacle["xyz"][0] - obstacle["size_m"][0] / 2
-    t_contact = float(pose[np.argmax(pose[:, 1] + 0.4 >= near - 0.003), 0])
+    touches = [c for c in task["contacts_truth"]
+               if any(p.startswith("world/" + obstacle["slot"]) for p in c["parts"])]
     push = next((p for p in task["phases"] if p["phase"] == "dbl-f-manip"), None)
     row = {"met": task["objective_truth"].get("met"),
            "err_m": task["objective_truth"].get("position_error_m"),
            "err_deg": task["objective_truth"].get("angle_error_deg"),
            "push_s": None if push is None else push["t_end"] - push["t_start"],
            "task_s": task["phases"][-1]["t_end"] - task["phases"][0]["t_start"],
-           "fell": summary["fell"], "replans": sum(e["type"] == "push_replanned" for e in events)}
-    if blocked is not None:
-        row.update(delay_s=blocked["t"] - t_contact, F_det=blocked["push_force_n"])
+           "fell": summary["fell"], "replans": sum(e["type"] == "push_replanned" for e in events),
+           "touches": len(touches)}
+    if blocked is not None and touches:
+        row.update(delay_s=blocked["t"] - touches[0]["t_start_s"], F_det=blocked["push_force_n"])
         back_off_end = next((e["t"] for e in events if e["type"] == "detour_leg"), blocked["t"])
         after = pose[pose[:, 0] >= back_off_end]
         row["clear_m"] = min(box_clearance(p[1:], obstacle) for p in after[::5])
@@ -124,7 +125,7 @@ def main(argv: list[str] | None = None) -> int:
             f.write_text(variant_text(v))
             cases.append((str(seed), f, v))
     cols = ["met", "err_m", "err_deg", "push_s", "task_s", "delay_s", "F_det", "est_m",
-            "bound_m", "clear_m", "replans", "fell"]
+            "bound_m", "clear_m", "touches", "replans", "fell"]
     print("| case | obstacle (x, y; sides) | F_res | " + " | ".join(cols) + " |")
     print("|---|---|---:|" + "---:|" * len(cols))
     for name, f, v in cases:

@@ -3,7 +3,8 @@ simulator's truth, and the recoveries on the way (paper Sec. V-C and VI-B).
 
 Recoveries are read from the run's events: a failed grasp released and grasped again
 (b: re-try), a switch of primitive (c: the shelf's tumbling), an unexpected contact the
-push absorbed without changing its Objective Motion (a: the cart meeting the door), a
+push absorbed without changing its Objective Motion (a: the cart meeting the door), an
+obstacle that blocked the push and the Objective Motion re-planned around it (b-1), a
 walk refused or planned round known objects. Next to them, from the summary's
 ``contacts_truth``, what the task's object really touched (the simulator's truth, to
 tell a missed detection from no contact at all).
@@ -11,6 +12,7 @@ tell a missed detection from no contact at all).
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 from csgc.report.rundir import RunData
@@ -49,6 +51,21 @@ def recovery_rows(run: RunData) -> list[dict[str, Any]]:
         elif kind == "unexpected_contact_ended":
             text = f"the unexpected contact ended after {float(e.get('duration_s', 0)):.1f} s"
             rows.append({"t": t, "task": task, "kind": "unexpected-contact", "text": text})
+        elif kind == "push_blocked":
+            text = (f"push blocked: pushing {float(e.get('push_force_n', 0)):.1f} N where "
+                    f"{float(e.get('expected_n', 0)):.1f} N were needed, the object not "
+                    "advancing; stopped without letting go")
+            rows.append({"t": t, "task": task, "kind": "obstacle", "text": text})
+        elif kind == "obstacle_estimated":
+            xy = e.get("xy") or [math.nan, math.nan]
+            text = (f"obstacle estimated at ({float(xy[0]):.2f}, {float(xy[1]):.2f}) m, "
+                    f"within {float(e.get('along_bound_m', 0)):.2f} m along the push and "
+                    f"{float(e.get('lateral_bound_m', 0)):.2f} m across")
+            rows.append({"t": t, "task": task, "kind": "obstacle", "text": text})
+        elif kind == "push_replanned":
+            text = (f"the Objective Motion re-planned around it (b-1): passing on the "
+                    f"{e.get('side')}, {len(e.get('waypoints') or [])} legs, to the same goal")
+            rows.append({"t": t, "task": task, "kind": "obstacle", "text": text})
         elif kind == "walk_refused":
             rows.append({"t": t, "task": task, "kind": "way-blocked",
                          "text": f"walk refused: blocked by {e.get('blocked_by')}"})

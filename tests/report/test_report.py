@@ -228,3 +228,22 @@ def test_tasks_objectives_and_recoveries_are_reported_in_run_order(tmp_path):
         "NOT met (basket FELL OFF)"
     text = (Path(build_report(tmp_path / "run", tmp_path / "rep")[0])).read_text()
     assert "## Tasks" in text and "unexpected contact" in text
+
+
+def test_a_blocked_push_and_its_re_plan_are_reported(tmp_path):
+    from csgc.report.outcomes import recovery_rows
+
+    cart = _task("push-cart-around", "cart", {}, {})
+    events = [{"t": 23.7, "type": "push_blocked", "task": "push-cart-around",
+               "push_force_n": 74.3, "expected_n": 8.5},
+              {"t": 23.7, "type": "obstacle_estimated", "task": "push-cart-around",
+               "xy": [1.73, -0.061], "along_bound_m": 0.03, "lateral_bound_m": 0.074},
+              {"t": 23.7, "type": "push_replanned", "task": "push-cart-around", "side": "left",
+               "waypoints": [[1.2, 0.0, 0.0]] * 4}]
+    _write_run(tmp_path / "run", [cart], [_cart_task_plan()], {"cart": {"kind": "cart"}},
+               events=events)
+    rows = recovery_rows(load_run(tmp_path / "run"))
+    assert [r["kind"] for r in rows] == ["obstacle"] * 3
+    assert "74.3 N where 8.5 N" in rows[0]["text"] and "without letting go" in rows[0]["text"]
+    assert "(1.73, -0.06) m" in rows[1]["text"] and "0.07 m across" in rows[1]["text"]
+    assert "re-planned" in rows[2]["text"] and "left" in rows[2]["text"]

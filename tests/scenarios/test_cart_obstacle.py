@@ -4,8 +4,8 @@ estimates where the cart met it, goes around it and on to the goal in the same p
 
 One short seeded physics run with the obstacle's position drawn from a range (the
 robot's code never sees it: it is a ``faults`` entry, placed by the simulator). The
-truth side (the contact time from the cart's true pose, the obstacle's true box) is read
-from the run's outputs only.
+truth side (the contact times, the obstacle's true box) is read from the run's outputs
+only (``contacts_truth`` and ``errors`` in the summary).
 """
 
 from __future__ import annotations
@@ -70,14 +70,10 @@ def run(tmp_path, values: dict) -> tuple[dict, list[dict]]:
     return summary, events
 
 
-def true_contact_time(run_dir, values: dict) -> float:
-    """When the cart's true front face reached the obstacle's near face (s)."""
-    from csgc.runtime.timeseries import read_timeseries
-
-    pose = np.asarray(read_timeseries(run_dir)["truth/cart/pose_xyz_yaw"])
-    near = values["ox"] - values["sx"] / 2
-    touching = pose[:, 1] + 0.4 >= near - 0.003
-    return float(pose[np.argmax(touching), 0])
+def obstacle_contacts(task: dict) -> list[dict]:
+    """The truth's contact intervals of the cart with the fault's obstacle (summary)."""
+    return [c for c in task["contacts_truth"]
+            if any(p.startswith("world/fault_obstacle") for p in c["parts"])]
 
 
 @pytest.mark.physics
@@ -99,9 +95,11 @@ def test_the_push_goes_around_an_unknown_obstacle_to_its_goal(tmp_path):
     est = next(e for e in events if e["type"] == "obstacle_estimated")
     replan = next(e for e in events if e["type"] == "push_replanned")
     assert blocked["t"] == est["t"] == replan["t"]
-    # detected within a second of the true contact, from the wrist forces
-    t_contact = true_contact_time(tmp_path / "run", values)
-    assert 0.0 < blocked["t"] - t_contact < 1.0
+    # detected within a second of the true contact, from the wrist forces; the cart
+    # touched the obstacle once (the detour kept it clear)
+    touches = obstacle_contacts(task)
+    assert len(touches) == 1, touches
+    assert 0.0 < blocked["t"] - touches[0]["t_start_s"] < 1.0
     assert blocked["push_force_n"] > blocked["expected_n"] + blocked["bound_n"]
     # the estimated contact point lies on the obstacle within its stated bounds (the
     # error is the distance to the true box, summary side)
