@@ -41,6 +41,7 @@ gives standard errors from the residual variance (white-noise assumption).
 
 from __future__ import annotations
 
+import copy
 import math
 from typing import Any
 
@@ -234,6 +235,16 @@ class ResistanceEstimator(Estimator):
         self._moment_fit.add(psi_dd, m_c)
         self._sum_F_h += F_c
         self._sum_a_h += a_h
+
+    def snapshot(self) -> dict[str, Any]:
+        """A copy of the estimator's whole state now (fits, window, time), for
+        :meth:`restore`."""
+        return copy.deepcopy(self.__dict__)
+
+    def restore(self, state: dict[str, Any]) -> None:
+        """Go back to a :meth:`snapshot`: the samples taken since are forgotten (a push
+        found blocked: the hands felt the obstacle before it was found)."""
+        self.__dict__.update(copy.deepcopy(state))
 
     @property
     def n_samples(self) -> int:

@@ -8,7 +8,8 @@ believed pose against the plan. When the push is blocked, the robot, in the same
 and without letting go:
 
 1. stops the walk and takes the plan back to where the object is (the hands stop
-   pressing: the hold has no push force reference);
+   pressing: the hold has no push force reference); the resistance estimator goes back
+   to its state of before the contact (:data:`ROLLBACK_S`);
 2. estimates the contact point from the believed pose and the hands' wrenches averaged
    over the last :data:`WRENCH_WINDOW_S` (:func:`csgc.strategies.obstacle_location.locate_contact`)
    and publishes it (world frame, with its stated bounds);
@@ -21,8 +22,8 @@ and without letting go:
    robot stands) does not turn the rest of the way (measured on the bundled task: the
    whole detour as one walk ended 7.5 cm beside the goal, the belief 1 cm from it).
 
-Events: ``push_blocked`` (the detection), ``obstacle_estimated``, ``push_replanned``,
-``detour_leg`` (each leg planned).
+Events: ``push_blocked`` (the detection), ``resistance_rolled_back``,
+``obstacle_estimated``, ``push_replanned``, ``detour_leg`` (each leg planned).
 At most :data:`MAX_REPLANS` re-plans per phase; an object without a ``size_m`` footprint
 is only stopped (no detour is planned) and the push goes on to its plan's end.
 
@@ -53,6 +54,14 @@ ROBOT_BEHIND_M = 0.25
 """How far the robot's region reaches behind its mid-feet point (m): the heels, the step."""
 WATCH_MIN_SPEED_FRACTION = 0.5
 """The blocked-push watch runs while the plan travels at least this fraction of its speed."""
+SNAPSHOT_PERIOD_S = 0.25
+"""While travelling, the resistance estimator's state is kept this often (s)..."""
+ROLLBACK_S = 0.8
+"""...and on a detection it goes back to the state of at least this long before the
+detector's onset (s): the contact began up to the detector's window (0.6 s) before the
+onset, and the estimator's samples span its own window (0.4 s) centred 0.2 s back
+(measured: the samples of a blocked push's first half second took a 8.4 N resistance
+estimate to 9.8 N)."""
 
 
 class BlockedPushRecovery:
@@ -67,6 +76,7 @@ class BlockedPushRecovery:
         self._wrenches: deque = deque()
         self._legs: list[tuple[float, float, float]] = []
         self._stood_since: float | None = None
+        self._snapshots: deque = deque()  # (t, resistance estimator state)
 
     @property
     def detour_pending(self) -> bool:
@@ -123,6 +133,11 @@ class BlockedPushRecovery:
             self.blocked.reset()
             self._wrenches.clear()
             return False
+        if not self._snapshots or ctx.t - self._snapshots[-1][0] >= SNAPSHOT_PERIOD_S:
+            self._snapshots.append((ctx.t, self.resistance.snapshot()))
+            while len(self._snapshots) > 2 and \
+                    self._snapshots[1][0] <= ctx.t - 2.0 * ROLLBACK_S:
+                self._snapshots.popleft()
         sample = [motion.hand_wrench_world(ctx, h) for h in self.hands]
         self._wrenches.append((ctx.t, sample))
         while self._wrenches and self._wrenches[0][0] < ctx.t - WRENCH_WINDOW_S:
@@ -140,8 +155,20 @@ class BlockedPushRecovery:
                  planned_advance_m=adv[0], believed_advance_m=adv[1],
                  belief=belief.as_list())
         ctx.port.stop_walk()
+        self._roll_back_resistance(ctx)
         self._replan_around(ctx, d)
         return True
+
+    def _roll_back_resistance(self, ctx) -> None:
+        """Forget the resistance samples of the blocked push (:data:`ROLLBACK_S`)."""
+        old = [(t, s) for t, s in self._snapshots if t <= self.blocked.onset_t - ROLLBACK_S]
+        if not old:
+            return
+        t, state = old[-1]
+        n_before = self.resistance.n_samples
+        self.resistance.restore(state)
+        ctx.emit(ctx.t, "resistance_rolled_back", task=ctx.task.name, to_t=t,
+                 samples_dropped=n_before - self.resistance.n_samples)
 
     def _locate(self, ctx, d):
         from csgc.strategies.obstacle_location import locate_contact

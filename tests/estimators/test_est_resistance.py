@@ -91,3 +91,21 @@ def test_coulomb_moment_needs_turning():
     assert e["n_turning_samples"] == 0 and e["resistance_moment_model"] is None
     assert e["resistance_moment_nm"] is None and not est.ready and est.force_ready
     assert e["resistance_force_n"] == pytest.approx(7.5, rel=0.02)
+
+
+def test_restore_forgets_the_samples_after_the_snapshot():
+    data = push_dataset(7.5, 0.79, np.random.default_rng(21))
+    mid = len(data) // 2
+    est = ResistanceEstimator(moment_model="steady")
+    for s in data[:mid]:
+        est.update(s["t"], s["p"], s["f"], s["n"])
+    before, state = est.estimate(), est.snapshot()
+    for s in data[mid:mid + 300]:  # pressed against something: three times the force
+        est.update(s["t"], s["p"], 3.0 * np.asarray(s["f"]), s["n"])
+    assert est.estimate()["resistance_force_n"] > 1.2 * before["resistance_force_n"]
+    est.restore(state)
+    assert est.estimate() == before
+    for s in data[mid + 300:]:  # and it goes on learning from later samples
+        est.update(s["t"], s["p"], s["f"], s["n"])
+    assert est.n_samples > before["n_samples"]
+    assert est.estimate()["resistance_force_n"] == pytest.approx(7.5, rel=0.03)
