@@ -34,7 +34,7 @@ tasks:
     objective:
       move_by: {{xyz: [{move}, 0.0, 0.0]}}
       speed_mps: 0.1
-      tolerance_m: 0.08
+      tolerance_m: 0.05
       time_limit_s: 120
 faults:
   - {{task: push-cart, phase: dbl-f-manip, at_s: 0.0, kind: obstacle,
