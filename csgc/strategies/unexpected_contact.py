@@ -27,7 +27,14 @@ its motion, while a change of the lateral force alone is the push steering the o
 (measured with ``--noise`` on the paper experiment: 1.6 N across and 0.16 N along, 21 s
 before the cart reached the leaf, as the push brought back a cart that had started 1.6
 deg off its path). It *ends* when the magnitude has stayed below half the bound for
-``clear_s``. While a contact lasts, the
+``clear_s``.
+
+Over a window, what counts is the impulse: a knock of ``bound * window_s`` (1.3 N s at
+the 0.8 N bound) or more within one gait cycle starts a contact. The paper experiment's
+leaf is a series of such knocks (a few ms at 45-237 N each, the leaf swinging away and
+the cart catching up), 1.2-2.4 N averaged along the push. The bound leaves a margin of
+about 2 over what the calm cruise showed: at most 0.43 N along the push before the leaf
+(0.42 N with ``--noise``), and 0.29 N on ``tasks/cart-push.yaml`` with ``--noise``. While a contact lasts, the
 push keeps the resistance estimator's samples out (the hands then feel the object and
 the obstacle together) and the lateral baseline is frozen.
 
@@ -59,9 +66,9 @@ class UnexpectedContactDetector:
     """
 
     window_s: float = 1.6
-    min_excess_n: float = 1.2
-    excess_fraction: float = 0.10
-    along_share: float = 0.5
+    min_excess_n: float = 0.8
+    excess_fraction: float = 0.06
+    along_share: float = 0.75
     persist_s: float = 0.4
     clear_s: float = 1.0
     lateral_tau_s: float = 6.0

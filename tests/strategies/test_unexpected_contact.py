@@ -42,8 +42,8 @@ def test_a_lasting_excess_starts_a_contact_and_its_end_ends_it():
     t, changes = _feed(det, t, 5.0, lambda t: 20.0)  # 8 N more than expected
     assert [c for _, c in changes] == ["started"]
     t_start = changes[0][0]
-    # the 1.6 s average reaches the 1.2 N bound after 0.24 s, then it must persist 0.4 s
-    assert t_start == pytest.approx(5.64, abs=0.01)
+    # the 1.6 s average reaches the 0.8 N bound after 0.16 s, then it must persist 0.4 s
+    assert t_start == pytest.approx(5.56, abs=0.01)
     assert det.in_contact
     t, changes = _feed(det, t, 5.0, lambda t: 12.0)
     assert [c for _, c in changes] == ["ended"]
@@ -55,20 +55,29 @@ def test_a_lasting_excess_starts_a_contact_and_its_end_ends_it():
 def test_a_short_knock_is_no_contact():
     det = UnexpectedContactDetector()
     t, _ = _feed(det, 0.0, 3.0, lambda t: 12.0)
-    t, changes = _feed(det, t, 0.2, lambda t: 20.0)  # 8 N more for 0.2 s: 1 N averaged
+    t, changes = _feed(det, t, 0.1, lambda t: 20.0)  # 8 N more for 0.1 s: 0.5 N averaged
     t, more = _feed(det, t, 3.0, lambda t: 12.0)
     assert changes == [] and more == []
-    assert 0.9 < det.max_excess_n < det.bound_n(12.0)  # the knock is the margin used
+    assert 0.45 < det.max_excess_n < det.bound_n(12.0)  # the knock is the margin used
+
+
+def test_a_knock_of_more_than_the_bound_times_the_window_is_a_contact():
+    det = UnexpectedContactDetector()
+    t, _ = _feed(det, 0.0, 3.0, lambda t: 12.0)
+    # a leaf knocked open: 2.8 N s in 12 ms, twice 0.5 s apart (1.7 N averaged)
+    t, changes = _feed(det, t, 1.6, lambda t: 12.0 + (233.0 if (t - 3.0) % 0.5 < 0.012
+                                                        and t < 4.0 else 0.0))
+    assert [c for _, c in changes] == ["started"]
 
 
 def test_a_sideways_force_counts_with_a_resisted_push():
     """A door leaf brushing the cart's side pushes it across the path (the 2.4 N of the
     paper experiment) while it holds it back a little: that starts a contact, though
-    the push's own excess (0.7 N) is below the bound."""
+    the push's own excess (0.62 N) is below the bound."""
     det = UnexpectedContactDetector()
     t, changes = _feed(det, 0.0, 8.0, lambda t: 12.0, lateral=lambda t: -1.7)
     assert changes == [] and det.lateral_baseline_n == pytest.approx(-1.7)
-    t, changes = _feed(det, t, 4.0, lambda t: 12.7, lateral=lambda t: 0.7)
+    t, changes = _feed(det, t, 4.0, lambda t: 12.62, lateral=lambda t: 0.7)
     assert [c for _, c in changes] == ["started"]
     # less what the baseline followed while the averages rose to the bound
     assert det.lateral_excess_n() == pytest.approx(2.4, abs=0.3)
@@ -78,10 +87,11 @@ def test_a_sideways_force_counts_with_a_resisted_push():
 
 def test_a_sideways_force_alone_is_the_push_steering():
     """The push bringing a cart back onto its path leans on it sideways, the force along
-    the push unchanged (measured with --noise: 1.6 N across, 0.16 N along): no contact."""
+    the push barely changed (measured with --noise: 1.6 N across, 0.16 N along; here
+    0.42 N, the most the calm pushes showed): no contact."""
     det = UnexpectedContactDetector()
     t, _ = _feed(det, 0.0, 8.0, lambda t: 12.0, lateral=lambda t: 0.0)
-    t, changes = _feed(det, t, 6.0, lambda t: 12.16, lateral=lambda t: 2.5)
+    t, changes = _feed(det, t, 15.0, lambda t: 12.42, lateral=lambda t: 2.5)
     assert changes == [] and not det.in_contact
     assert det.max_excess_n > det.bound_n(12.0)  # big enough, but nothing resisted
     assert det.excess_n(12.0) < det.bound_n(12.0)  # and the baseline has taken it up
@@ -93,6 +103,6 @@ def test_the_window_must_fill_before_anything_counts():
     assert changes == [] and det.filtered_n is None and det.excess_n(12.0) == 0.0
 
 
-@pytest.mark.parametrize("expected, bound", [(2.0, 1.2), (12.0, 1.2), (40.0, 4.0)])
+@pytest.mark.parametrize("expected, bound", [(2.0, 0.8), (12.0, 0.8), (40.0, 2.4)])
 def test_the_bound_is_the_larger_of_a_floor_and_a_fraction(expected, bound):
     assert UnexpectedContactDetector().bound_n(expected) == pytest.approx(bound)
