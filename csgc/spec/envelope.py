@@ -17,7 +17,10 @@ For each object a task manipulates (scenery is not checked), in the order of
 ``csgc.object_kinds``; the built-in kinds' are in ``csgc.spec.kind_envelopes``), called
 with the object's :class:`ObjectEnvelope`, which says which of the kind's values meet
 which of the robot's ranges; then the kind's own ranges. A kind without an
-``envelope_check`` meets none of the robot's ranges.
+``envelope_check`` meets none of the robot's ranges. Then each ``obstacle`` fault in a
+task that pushes: its footprint (``size_m[0]``, ``size_m[1]``) against
+:data:`OBSTACLE_SIZE_M`, the largest obstacle the push's detour plans for (a bigger one
+is met again and re-planned around, or not passed).
 
 Each finding is located at the value (file:line:col), or at the object when the value is
 a default the file does not write. Units: metres, kilograms, newtons, degrees. Imports
@@ -36,6 +39,9 @@ from csgc.spec.placement import object_solid
 from csgc.spec.yaml_source import SourceMap
 
 GRAVITY_MPS2 = 9.81
+OBSTACLE_SIZE_M = 0.35
+"""The largest obstacle a push's detour plans for, across (m)
+(``csgc.strategies.detour.ASSUMED_OBSTACLE_SIZE_M``)."""
 
 
 @dataclass(frozen=True)
@@ -169,6 +175,12 @@ class ObjectEnvelope:
         return None if solid is None else solid.top_z
 
 
+def _pushes(model, name: str) -> bool:
+    """Whether a task on object ``name`` may use the ``push-pull`` primitive."""
+    return any(p.type == "push-pull" for t in model.tasks if t.object == name
+               for p in t.primitives)
+
+
 def check_envelope(model, source_map: SourceMap,
                    robot: RobotEnvelope | None = None) -> list[Diagnostic]:
     """Warnings and errors for a validated :class:`~csgc.spec.models.TaskFile`'s values
@@ -181,4 +193,15 @@ def check_envelope(model, source_map: SourceMap,
         if check is not None:
             check(ObjectEnvelope(c, name))
         c.kind_ranges(name, obj)
+    for fi, fault in enumerate(model.faults or ()):
+        task = next((t for t in model.tasks if t.name == fault.task), None)
+        if fault.kind != "obstacle" or task is None or not _pushes(model, task.object):
+            continue
+        across = max(float(fault.size_m[0]), float(fault.size_m[1]))
+        if across > OBSTACLE_SIZE_M + 1e-9:
+            c._add("warning", ("faults", fi, "size_m"),
+                   f"faults[{fi}]: the obstacle is {_fmt(across)} m across, more than the "
+                   f"{_fmt(OBSTACLE_SIZE_M)} m the push's detour plans for; the robot may "
+                   "meet it again (it re-plans around both contacts, twice at most)",
+                   "csgc.strategies.detour.ASSUMED_OBSTACLE_SIZE_M, docs/envelope.md")
     return c.out
