@@ -34,7 +34,11 @@ How :class:`PushPull` moves a rolling/sliding object (paper Sec. IV-B, VI, ref [
    wobble of the gait comes with the forward push's own moment, not the turning
    resistance (fed with those samples, the moment came out 0.57 N m for a 0.8 N m truth
    with a 15 N resistance force, 1.07 N m with 4 N). The inclination estimator gets the
-   hands' rotation since the phase start; the object belief follows the measured hands.
+   hands' rotation since the phase start; the object belief follows the measured hands;
+5. a fixed obstacle (paper Sec. V-C (b-1)): when the push is blocked (the wrist forces
+   well above the resistance, the belief not advancing), the robot stops, estimates the
+   contact point and re-plans the Objective Motion around it to the same goal, in this
+   phase (:mod:`csgc.strategies.push_obstacle`).
 
 A door (``objective.hinge_deg``) is opened by :class:`csgc.strategies.door_motion.HingeOpening`,
 to which :class:`PushPull` delegates.
@@ -48,6 +52,7 @@ import numpy as np
 
 from csgc.strategies.base import ManipulationStrategy, PhasePattern, StrategyNotImplemented
 from csgc.strategies.kinds.base import DEFAULT_TUMBLING_THRESHOLD_DEG  # noqa: F401
+from csgc.strategies.push_obstacle import BlockedPushRecovery
 from csgc.strategies.push_estimation import (  # noqa: F401  (also imported from here)
     PushEstimation,
     PLANNED_TURN_MIN_RAD_S,
@@ -91,7 +96,7 @@ def _hinge_opening():
 
 
 @register_strategy
-class PushPull(PushEstimation, ManipulationStrategy):
+class PushPull(PushEstimation, BlockedPushRecovery, ManipulationStrategy):
     name = "push-pull"
     family = "push"
     description = "move the object along its objective under hand impedance; footsteps follow"
@@ -127,6 +132,7 @@ class PushPull(PushEstimation, ManipulationStrategy):
         from csgc.strategies.overload_watch import OverloadWatch
 
         self.overload = OverloadWatch.start(ctx)
+        self._enter_obstacle_watch(ctx)
 
     def _enter_motion(self, ctx) -> None:
         from csgc.strategies import motion
@@ -297,6 +303,8 @@ class PushPull(PushEstimation, ManipulationStrategy):
             ctx.port.stop_walk()  # the footsteps followed the object's planned path
             self._publish(ctx)
             return "joint-overload"
+        self._watch_blocked(ctx)  # a fixed obstacle: stop, locate it, re-plan around it
+        self._advance_detour(ctx)
         self._schedule_walk(ctx)
         self._command_hands(ctx)
         if self._check_force_vanished(ctx):
@@ -356,7 +364,7 @@ class PushPull(PushEstimation, ManipulationStrategy):
         return float(np.linalg.norm(e[:2])), abs(math.remainder(float(e[2]), math.tau))
 
     def _transition(self, ctx) -> str | None:
-        if ctx.t < self.path.t_end + SETTLE_AFTER_S or ctx.port.walking:
+        if ctx.t < self.path.t_end + SETTLE_AFTER_S or ctx.port.walking or self.detour_pending:
             return None
         obj = ctx.objective
         err_m, err_rad = self._errors(ctx)
@@ -374,7 +382,12 @@ class PushPull(PushEstimation, ManipulationStrategy):
                      error_deg=math.degrees(err_rad), distance_m=self.distance_m,
                      belief=belief.as_list(), corrections=self.corrections,
                      unexpected_contacts=ctx.memory.unexpected_contacts,
-                     max_excess_without_contact_n=self.contact_watch.max_excess_n)
+                     max_excess_without_contact_n=self.contact_watch.max_excess_n,
+                     replans=self.replans,
+                     blocked_max_excess_ratio_moving=self.blocked.max_excess_ratio_moving,
+                     blocked_min_advance_ratio_forced=(
+                         None if not math.isfinite(self.blocked.min_advance_ratio_forced)
+                         else self.blocked.min_advance_ratio_forced))
             return "done"
         if self.corrections < MAX_CORRECTIONS:
             self._correct(ctx)
