@@ -10,8 +10,8 @@ registered by name so strategies can declare which they need::
     est.estimate()["mass_kg"]
 
 Registered names: ``mass_com``, ``resistance``, ``oe_reaction``, ``inclination``,
-``grasp_state``, ``operational_force``, ``hinge_resistance``, ``edge_tilt`` (see
-:func:`names`).
+``grasp_state``, ``operational_force``, ``hinge_resistance``, ``edge_tilt``,
+``joint_overload`` (see :func:`names`).
 """
 
 from .base import DEFAULT_GRAVITY_M_S2, Estimator, EstimatorInputError
@@ -23,6 +23,7 @@ from .edge_tilt import EdgeTiltEstimator
 from .grasp_state import GraspStateEstimator
 from .hinge_resistance import HingeResistanceEstimator
 from .inclination import InclinationEstimator
+from .joint_overload import JointOverloadEstimator
 from .mass_com import MassComEstimator
 from .oe_reaction import OEReactionEstimator
 from .operational_force import OperationalForceEstimator
@@ -43,6 +44,7 @@ __all__ = [
     "GraspStateEstimator",
     "HingeResistanceEstimator",
     "InclinationEstimator",
+    "JointOverloadEstimator",
     "MassComEstimator",
     "OEReactionEstimator",
     "OperationalForceEstimator",

@@ -3,9 +3,10 @@
 Motion Generator: follow the Objective Motion (relative move, target pose, velocity with
 a stop condition, hinge angle) with the hands under impedance; the footsteps follow the
 hands. Manip. Info: resistance force and moment (cart), operational force (door),
-inclination (shelf). Transition Condition: ``done`` when the objective converged,
-``tumbling`` when the inclination detector fires, ``contact-lost`` when a hand loses
-its contact (the err state).
+inclination (shelf), joint overload (:mod:`csgc.strategies.overload_watch`). Transition
+Condition: ``done`` when the objective converged, ``tumbling`` when the inclination
+detector fires, ``joint-overload`` when an arm joint's torque stays near its limit and a
+next primitive exists, ``contact-lost`` when a hand loses its contact (the err state).
 
 How :class:`PushPull` moves a rolling/sliding object (paper Sec. IV-B, VI, ref [12]):
 
@@ -100,8 +101,9 @@ class PushPull(PushEstimation, BlockedPushRecovery, ManipulationStrategy):
     family = "push"
     description = "move the object along its objective under hand impedance; footsteps follow"
     serves = (PhasePattern("dbl-f-manip", primitive="push-pull"),)
-    outcomes = frozenset({"done", "tumbling", "contact-lost"})
-    estimators = ("resistance", "operational_force", "hinge_resistance", "inclination")
+    outcomes = frozenset({"done", "tumbling", "contact-lost", "joint-overload"})
+    estimators = ("resistance", "operational_force", "hinge_resistance", "inclination",
+                  "joint_overload")
     implemented = True
 
     # ------------------------------------------------------------------ enter
@@ -127,6 +129,9 @@ class PushPull(PushEstimation, BlockedPushRecovery, ManipulationStrategy):
             raise RuntimeError("push-pull entered without a grasp (memory.grasp is unset)")
         self._enter_motion(ctx)
         self._enter_estimators(ctx)
+        from csgc.strategies.overload_watch import OverloadWatch
+
+        self.overload = OverloadWatch.start(ctx)
         self._enter_obstacle_watch(ctx)
 
     def _enter_motion(self, ctx) -> None:
@@ -185,10 +190,16 @@ class PushPull(PushEstimation, BlockedPushRecovery, ManipulationStrategy):
         further.
         """
         obj = ctx.objective
-        if ctx.memory.push_origin is None:
-            ctx.memory.push_origin = tuple(float(v) for v in self.start_pose)
-        x0, y0, yaw0 = ctx.memory.push_origin
         omap = ctx.odometry_map
+        if ctx.memory.push_origin is None:
+            # kept in the world frame: the odometry frame turns from the world when the
+            # soles twist (a one-armed push of a heavy cart turned the robot 4.8 deg
+            # before the switch to both arms; the goal kept in odometry coordinates then
+            # lay 9 cm and 5 deg off in the world)
+            start = tuple(float(v) for v in self.start_pose)
+            ctx.memory.push_origin = start if omap is None else omap.to_world(*start)
+        x0, y0, yaw0 = (ctx.memory.push_origin if omap is None
+                        else omap.to_odometry(*ctx.memory.push_origin))
         if obj.kind == "pose":
             # a world pose, where the odometry frame has it now (the heading drift)
             pose = (float(obj.pose.xyz[0]), float(obj.pose.xyz[1]), math.radians(obj.pose.yaw_deg))
@@ -288,6 +299,10 @@ class PushPull(PushEstimation, BlockedPushRecovery, ManipulationStrategy):
                         tumbling_time_s=self.inclination.estimate()["tumbling_time_s"])
             self._publish(ctx)
             return "tumbling"
+        if self.overload is not None and self.overload.tick(ctx):
+            ctx.port.stop_walk()  # the footsteps followed the object's planned path
+            self._publish(ctx)
+            return "joint-overload"
         self._watch_blocked(ctx)  # a fixed obstacle: stop, locate it, re-plan around it
         self._advance_detour(ctx)
         self._schedule_walk(ctx)
@@ -360,6 +375,8 @@ class PushPull(PushEstimation, BlockedPushRecovery, ManipulationStrategy):
             reached = err_m <= self.tol_m and err_rad <= self.tol_rad
         if reached:
             self._publish(ctx)
+            if self.overload is not None:
+                self.overload.publish(ctx)
             belief = ctx.beliefs[ctx.object_name]
             ctx.emit(ctx.t, "push_converged", task=ctx.task.name, error_m=err_m,
                      error_deg=math.degrees(err_rad), distance_m=self.distance_m,

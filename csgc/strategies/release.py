@@ -8,7 +8,7 @@ standing posture (first raising the hands and stepping back when they would come
 over a known object, e.g. the deck a basket was put on) and decides where the graph goes next: ``done`` when the task ended
 normally, ``retry`` to re-reach and re-grasp after an error (recovery heuristic),
 ``switch`` to the next primitive by priority after an error that re-trying cannot fix
-(``tumbling``, multi-primitive heuristic).
+(``tumbling``, ``joint-overload``: multi-primitive heuristic).
 """
 
 from __future__ import annotations
@@ -48,7 +48,7 @@ over the whole retreat (same probe)."""
 STEP_BACK_INCREMENT_M = 0.05
 MAX_STEP_BACK_M = 0.4
 """The retreat steps back in increments of this, at most this far (m)."""
-SWITCH_REASONS = frozenset({"tumbling"})
+SWITCH_REASONS = frozenset({"tumbling", "joint-overload"})
 """Errors answered by switching primitive rather than re-trying the same one."""
 
 
@@ -184,9 +184,13 @@ def _kind_back_off(ctx, T_hand) -> tuple:
 
 
 def _eases_to_measured(ctx) -> bool:
-    """Whether the hands' references come back to the measured hands before they open
-    (the object kind's ``release_eases_to_measured``, default False)."""
-    return bool(_kind_of(ctx).release_eases_to_measured)
+    """Whether the hands' references come back to the measured hands before they open:
+    the object kind's ``release_eases_to_measured`` (default False), and always after a
+    push stopped on joint overload (the arm yielded under a load at its limit: the
+    reference ran ahead of the hand, 65 N on one arm; opened, the hand sprang forward
+    and its palm shoved the cart 4.6 cm and turned it 4 deg, measured)."""
+    return bool(_kind_of(ctx).release_eases_to_measured) or \
+        ctx.memory.release_reason == "joint-overload"
 
 
 def _lands_on(model, belief, xy: np.ndarray, z: float, z_from: float) -> bool:

@@ -102,6 +102,26 @@ sensors:
     position_std_m: 0.002
     position_std_per_m: 0.003
     yaw_std_deg: 0.3
+  # arm joint torques (N m): the servo's output torque (MuJoCo actuatorfrc) stands in for
+  # HRP-2's estimate from the motor current (csgc.sim.sensors, SensorFrame.tau)
+  joint_torque:
+    joints: ["*_shoulder_*", "*_elbow", "*_wrist_*"]
+
+# An arm joint is overloaded when its measured torque stays above `fraction` of its
+# effort limit (the URDF's) for `hold_s` (csgc.estimators.joint_overload; push-pull's
+# joint-overload detector switches to the next primitive, e.g. one arm -> two).
+# The arms' effort limits (tools/build_hrp2box_urdf.py; the simulator clips the servos
+# there) are those of an HRP-2-class arm with 100:1 harmonic drives: shoulder pitch and
+# roll 80 N m, shoulder yaw and elbow 60 N m, wrist 25 N m, about the repeated peak
+# torques of drive sizes 20, 17 and 14. Such a drive's rated (continuous) torque is
+# 0.4-0.5 of its repeated peak: 0.45 is that rating, which the arm must not be held
+# above. Measured (docs/benchmarks.md): one arm pushing a cart holds the shoulder pitch
+# at about 7 N m + 0.5 m x the push force, so one arm overloads from about 55-60 N of
+# resistance, two arms at 70 N stay below.
+joint_overload:
+  joints: ["*_shoulder_*", "*_elbow"]
+  fraction: 0.45
+  hold_s: 0.5
 
 # stiff joint position servos, as on HRP-2 (first matching group wins)
 gains:
