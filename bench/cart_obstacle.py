@@ -32,19 +32,10 @@ from pathlib import Path
 
 import numpy as np
 
+from csgc.benchkit.obstacle_draws import draw_obstacle_variant
+
 ROOT = Path(__file__).resolve().parents[1]
 BUNDLED = ROOT / "tasks" / "cart-obstacle.yaml"
-CART_FRONT_X = 1.4
-
-
-def draw(seed: int) -> dict:
-    rng = np.random.default_rng(seed)
-    sx, sy = rng.uniform(0.2, 0.3), rng.uniform(0.2, 0.3)
-    gap = rng.uniform(0.15, 0.35)
-    oy = rng.uniform(-0.2, 0.2)
-    return {"ox": round(CART_FRONT_X + gap + sx / 2, 3), "oy": round(oy, 3),
-            "sx": round(sx, 3), "sy": round(sy, 3), "force": round(rng.uniform(6.0, 10.0), 2),
-            "move": round(2.0 + gap, 2)}
 
 
 def variant_text(v: dict) -> str:
@@ -120,7 +111,7 @@ def main(argv: list[str] | None = None) -> int:
         a, b = (int(v) for v in args.seeds.split(".."))
         cases = []
         for seed in range(a, b + 1):
-            v = draw(seed)
+            v = draw_obstacle_variant(seed)
             f = out / f"variant-{seed}.yaml"
             f.write_text(variant_text(v))
             cases.append((str(seed), f, v))

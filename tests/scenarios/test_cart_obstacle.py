@@ -13,8 +13,9 @@ from __future__ import annotations
 import json
 import math
 
-import numpy as np
 import pytest
+
+from csgc.benchkit.obstacle_draws import draw_obstacle_variant
 
 TASK = """\
 csgc: 1
@@ -40,19 +41,6 @@ faults:
   - {{task: push-cart, phase: dbl-f-manip, at_s: 0.0, kind: obstacle,
      pose: {{xyz: [{ox}, {oy}, 0.0]}}, size_m: [{sx}, {sy}, 0.5]}}
 """
-CART_FRONT_X = 1.4  # the cart's front face at the start (m, world)
-
-
-def draw(seed: int) -> dict:
-    """The hidden values of one variant: the obstacle's gap ahead of the cart, its lateral
-    position (its box overlaps the cart's front face) and size; the cart's resistance."""
-    rng = np.random.default_rng(seed)
-    sx, sy = rng.uniform(0.2, 0.3), rng.uniform(0.2, 0.3)
-    gap = rng.uniform(0.15, 0.35)
-    oy = rng.uniform(-0.2, 0.2)
-    return {"ox": round(CART_FRONT_X + gap + sx / 2, 3), "oy": round(oy, 3),
-            "sx": round(sx, 3), "sy": round(sy, 3), "force": round(rng.uniform(6.0, 10.0), 2),
-            "move": round(2.0 + gap, 2)}
 
 
 def run(tmp_path, values: dict) -> tuple[dict, list[dict]]:
@@ -78,7 +66,7 @@ def obstacle_contacts(task: dict) -> list[dict]:
 
 @pytest.mark.physics
 def test_the_push_goes_around_an_unknown_obstacle_to_its_goal(tmp_path):
-    values = draw(4)
+    values = draw_obstacle_variant(4)
     summary, events = run(tmp_path, values)
     task = summary["tasks"][0]
     assert not summary["fell"] and not summary["controller_failed"]
