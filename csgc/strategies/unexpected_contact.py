@@ -90,6 +90,8 @@ class UnexpectedContactDetector:
     _above_since: float | None = field(default=None, repr=False)
     _below_since: float | None = field(default=None, repr=False)
     _t_last: float | None = field(default=None, repr=False)
+    _dt: float = field(default=0.0, repr=False)
+    """The time since the sample before (s)."""
     _excursion_max_n: float = field(default=0.0, repr=False)
 
     def bound_n(self, expected_n: float) -> float:
@@ -128,7 +130,7 @@ class UnexpectedContactDetector:
 
     def _average(self, t: float, push_n: float, lateral_n: float) -> bool:
         """Add a sample to the window; True once it spans ``window_s``."""
-        dt = 0.0 if self._t_last is None else max(0.0, t - self._t_last)
+        self._dt = dt = 0.0 if self._t_last is None else max(0.0, t - self._t_last)
         self._t_last = t
         self._samples.append((t, float(push_n), float(lateral_n)))
         self._sums[0] += float(push_n)
@@ -157,8 +159,7 @@ class UnexpectedContactDetector:
             if excess <= bound or not resisted:
                 self._end_excursion(started=False)
                 self.max_excess_n = max(self.max_excess_n, excess)
-                dt = t - self._samples[-2][0] if len(self._samples) > 1 else 0.0
-                self.lateral_baseline_n += (dt / self.lateral_tau_s) * (
+                self.lateral_baseline_n += (self._dt / self.lateral_tau_s) * (
                     self.filtered_lateral_n - self.lateral_baseline_n)
                 return None
             if self._above_since is None:
